@@ -1,0 +1,38 @@
+# The two commands: `make run` and `make test`. Both create .venv themselves.
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+SPEC ?= specs/quickstart.yaml
+
+.PHONY: setup run test lint typecheck unit bench clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml constraints.txt
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade "pip>=24"
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e ".[dev]"
+	touch $(STAMP)
+
+run: setup
+	$(BIN)/uavspec run $(SPEC)
+
+lint: setup
+	$(BIN)/ruff check uavspec tests runners
+	$(BIN)/ruff format --check uavspec tests runners
+
+typecheck: setup
+	$(BIN)/mypy
+
+unit: setup
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python -m pytest
+
+test: lint typecheck unit
+
+bench: setup
+	$(BIN)/python -m pip install --quiet -c constraints.txt -c constraints-bench.txt -e ".[dev,bench]"
+	$(BIN)/python runners/bench_env.py --out reports/bench/env.md
+
+clean:
+	rm -rf $(VENV) runs

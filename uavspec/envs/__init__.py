@@ -1,0 +1,1 @@
+"""Compile a spec into gymnasium (and later PettingZoo) environments; thin adapters."""

@@ -1,0 +1,46 @@
+"""The contract of a reward term: a documented function of one decision step."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import ClassVar
+
+import numpy as np
+from pydantic import Field
+
+from uavspec.sim.types import SceneInfo, Transition
+from uavspec.spec.base import StrictModel
+
+
+class RewardTermConfig(StrictModel):
+    """Fields every reward term has. Subclasses add ``kind: Literal[...]`` and parameters."""
+
+    name: str | None = Field(None, description="Unique name in info['reward_terms']; default: kind.")
+    weight: float = Field(1.0, description="Multiplies the term's value in the reward.")
+    objective: str | None = Field(
+        None, description="Objective this term belongs to (vector rewards); default: 'main'."
+    )
+
+
+class RewardTerm(ABC):
+    """Computes the *unweighted* value of one term for N envs; the formula is in the docstring.
+
+    Stateful terms (e.g. accumulated rotation) keep (N,) arrays and clear them in ``reset``.
+    """
+
+    Config: ClassVar[type[RewardTermConfig]]
+
+    def __init__(self, config: RewardTermConfig, scene: SceneInfo) -> None:
+        self.config = config
+        self.scene = scene
+
+    @property
+    def name(self) -> str:
+        return self.config.name or str(getattr(self.config, "kind"))
+
+    def reset(self, num_envs: int, mask: np.ndarray) -> None:  # noqa: B027 - optional hook
+        """Forget per-episode memory of the envs where ``mask`` (N,) is true."""
+
+    @abstractmethod
+    def __call__(self, transition: Transition) -> np.ndarray:
+        """(N,) float64 unweighted value."""

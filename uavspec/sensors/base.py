@@ -1,0 +1,55 @@
+"""The contract of a sensor: a named, fixed-width reading of a :class:`~uavspec.sim.types.Frame`."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import ClassVar
+
+import numpy as np
+from pydantic import Field
+
+from uavspec.sim.types import Frame, SceneInfo
+from uavspec.spec.base import NonNegativeFloat, Probability, StrictModel
+
+
+class SensorConfig(StrictModel):
+    """Fields every sensor has. Subclasses add ``kind: Literal[...]`` and their own fields."""
+
+    name: str | None = Field(None, description="Unique name in the observation; default: kind.")
+    noise_std: NonNegativeFloat = Field(
+        0.0, description="Std of additive Gaussian noise, in the reading's normalised units."
+    )
+    dropout: Probability = Field(
+        0.0, description="Probability that a reading element is lost (replaced by its null value)."
+    )
+    stack: int = Field(1, ge=1, le=16, description="Frame stack: the last k readings, newest first.")
+
+
+class Sensor(ABC):
+    """Reads N envs at once. ``read`` is pure; noise, dropout and stacking are applied outside."""
+
+    Config: ClassVar[type[SensorConfig]]
+
+    def __init__(self, config: SensorConfig, scene: SceneInfo) -> None:
+        self.config = config
+        self.scene = scene
+
+    @property
+    def name(self) -> str:
+        return self.config.name or str(getattr(self.config, "kind"))
+
+    @abstractmethod
+    def components(self) -> list[tuple[str, int]]:
+        """The reading's layout: ``(component name, width)`` pairs, in order."""
+
+    @property
+    def width(self) -> int:
+        return sum(w for _, w in self.components())
+
+    @abstractmethod
+    def read(self, frame: Frame) -> np.ndarray:
+        """Clean reading, (N, width) float32, each element roughly within [-1, 1]."""
+
+    def null_value(self) -> np.ndarray:
+        """(width,) value a dropped-out element takes; zeros unless the sensor says otherwise."""
+        return np.zeros(self.width, dtype=np.float32)

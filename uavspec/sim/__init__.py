@@ -1,0 +1,1 @@
+"""Pure batched physics and geometry. Nothing here imports gymnasium or torch."""

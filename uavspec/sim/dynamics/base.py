@@ -1,0 +1,50 @@
+"""The contract of a dynamics model: pure batched functions over an explicit state dict."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from typing import ClassVar, Generic, TypeVar
+
+import numpy as np
+
+from uavspec.sim.types import BodyState, State
+from uavspec.spec.base import StrictModel
+
+ConfigT = TypeVar("ConfigT", bound=StrictModel)
+
+
+class Dynamics(ABC, Generic[ConfigT]):
+    """A flight model. Actions are in [-1, 1] per named channel; the model maps them to commands.
+
+    Subclasses set ``Config`` (a StrictModel with ``kind: Literal[...]``) and register with
+    ``@DYNAMICS.register("kind")``. Every method is pure: no hidden RNG, no mutation of inputs.
+    """
+
+    Config: ClassVar[type[StrictModel]]
+
+    def __init__(self, config: ConfigT) -> None:
+        self.config = config
+
+    @property
+    @abstractmethod
+    def action_names(self) -> tuple[str, ...]:
+        """Names of the action channels, in order (e.g. ``("vx", "vy", "vz", "yaw_rate")``)."""
+
+    @property
+    @abstractmethod
+    def collision_radius(self) -> float:
+        """Radius of the sphere that stands for the airframe in collisions [m]."""
+
+    @abstractmethod
+    def initial_state(self, position: np.ndarray, yaw: np.ndarray) -> State:
+        """Rest state at ``position`` (N, 3) m with heading ``yaw`` (N,) rad, level, hovering
+        where the model can hover (rotors spun up to hover thrust)."""
+
+    @abstractmethod
+    def step(self, state: State, action: np.ndarray, wind: np.ndarray, dt: float) -> State:
+        """One integration step of ``dt`` seconds; ``action`` (N, A) in [-1, 1], ``wind`` (N, 3)
+        air velocity in m/s (world). Returns a new state dict."""
+
+    @abstractmethod
+    def body(self, state: State) -> BodyState:
+        """Rigid-body view of ``state``."""

@@ -1,0 +1,162 @@
+"""The array types every part of the simulator exchanges. Shapes lead with N, the batch of envs.
+
+World frame: x east, y north, z up (ENU), metres. Body frame: x forward, y left, z up (FLU).
+Quaternions are (w, x, y, z) and rotate body vectors into the world frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+FloatArray = np.ndarray
+"""A float64 array (physics) or float32 array (observations); shapes are in the docstrings."""
+
+State = dict[str, np.ndarray]
+"""Dynamics-specific state, every entry shaped (N, ...). Pure functions return a new dict."""
+
+
+@dataclass(frozen=True)
+class BodyState:
+    """The rigid-body view of any dynamics state, what sensors, rewards and events read."""
+
+    position: FloatArray  # (N, 3) m, world
+    velocity: FloatArray  # (N, 3) m/s, world
+    attitude: FloatArray  # (N, 4) unit quaternion (w, x, y, z), body -> world
+    angular_velocity: FloatArray  # (N, 3) rad/s, body frame
+
+
+@dataclass(frozen=True)
+class ObstacleArrays:
+    """Every env's obstacles, padded to a common count; ``*_mask`` marks the real ones.
+
+    cylinders: (N, C, 4) = (x, y, radius, height), standing on the ground plane.
+    boxes:     (N, B, 6) = (cx, cy, cz, half_x, half_y, half_z), axis-aligned.
+    spheres:   (N, S, 4) = (cx, cy, cz, radius).
+    """
+
+    cylinders: FloatArray
+    cylinder_mask: np.ndarray
+    boxes: FloatArray
+    box_mask: np.ndarray
+    spheres: FloatArray
+    sphere_mask: np.ndarray
+
+    @staticmethod
+    def empty(n: int) -> ObstacleArrays:
+        return ObstacleArrays(
+            cylinders=np.zeros((n, 0, 4)),
+            cylinder_mask=np.zeros((n, 0), dtype=bool),
+            boxes=np.zeros((n, 0, 6)),
+            box_mask=np.zeros((n, 0), dtype=bool),
+            spheres=np.zeros((n, 0, 4)),
+            sphere_mask=np.zeros((n, 0), dtype=bool),
+        )
+
+    def take(self, index: np.ndarray) -> ObstacleArrays:
+        """The obstacles of the envs selected by ``index`` (an int or bool index over N)."""
+        return ObstacleArrays(
+            self.cylinders[index],
+            self.cylinder_mask[index],
+            self.boxes[index],
+            self.box_mask[index],
+            self.spheres[index],
+            self.sphere_mask[index],
+        )
+
+
+@dataclass(frozen=True)
+class Frame:
+    """Everything observable or scorable about one instant, for N envs (one agent each).
+
+    ``action`` is the last action applied (in [-1, 1], after axis locks), zeros after reset.
+    ``step`` counts decision steps since reset; ``elapsed`` is ``step * control_period``.
+    """
+
+    body: BodyState
+    target: FloatArray  # (N, 3) m, world
+    obstacles: ObstacleArrays
+    action: FloatArray  # (N, A)
+    step: np.ndarray  # (N,) int64
+
+
+# Outcome codes, shared by events, info["outcome"] and evaluation tables.
+OUTCOMES: tuple[str, ...] = (
+    "running",
+    "success",
+    "crash_ground",
+    "crash_obstacle",
+    "out_of_bounds",
+    "timeout",
+)
+
+
+@dataclass(frozen=True)
+class Events:
+    """What happened on the last decision step, each (N,) bool.
+
+    ``obstacle_trigger`` fires inside an obstacle's proximity zone without touching it;
+    it never terminates. ``timeout`` truncates; the others terminate.
+    """
+
+    success: np.ndarray
+    crash_ground: np.ndarray
+    crash_obstacle: np.ndarray
+    out_of_bounds: np.ndarray
+    timeout: np.ndarray
+    obstacle_trigger: np.ndarray
+
+    @property
+    def terminated(self) -> np.ndarray:
+        return self.success | self.crash_ground | self.crash_obstacle | self.out_of_bounds
+
+    @property
+    def truncated(self) -> np.ndarray:
+        return self.timeout & ~self.terminated
+
+    def outcome_codes(self) -> np.ndarray:
+        """(N,) int index into :data:`OUTCOMES`; the first event that holds wins, in order."""
+        code = np.zeros(self.success.shape, dtype=np.int64)
+        for i, name in reversed(list(enumerate(OUTCOMES[1:], start=1))):
+            code = np.where(getattr(self, name), i, code)
+        return code
+
+
+@dataclass(frozen=True)
+class Transition:
+    """One decision step, what a reward term sees: the frame before, the frame after, events."""
+
+    before: Frame
+    after: Frame
+    events: Events
+    control_period: float  # s between decisions
+    max_steps: int
+
+
+@dataclass(frozen=True)
+class SceneInfo:
+    """Static facts a sensor, reward term or event detector is compiled against."""
+
+    world_shape: str  # "box" or "cylinder"
+    world_x: tuple[float, float]  # m (box)
+    world_y: tuple[float, float]  # m (box)
+    world_center: tuple[float, float]  # m (cylinder)
+    world_radius: float  # m (cylinder)
+    ground: float  # m, ground plane height
+    ceiling: float  # m above the ground
+    target_radius: float  # m, success radius
+    trigger_margin: float  # m, obstacle proximity zone
+    collision_radius: float  # m, the agent's body radius
+    action_names: tuple[str, ...]
+    control_period: float  # s between decisions
+    max_steps: int
+
+    @property
+    def horizontal_extent(self) -> float:
+        """A length scale of the area [m]: its diagonal (box) or diameter (cylinder)."""
+        if self.world_shape == "box":
+            dx = self.world_x[1] - self.world_x[0]
+            dy = self.world_y[1] - self.world_y[0]
+            return float((dx * dx + dy * dy) ** 0.5)
+        return 2.0 * self.world_radius

@@ -1,0 +1,211 @@
+"""The scenario section: world, obstacles, target, wind and the list of agents.
+
+Units are SI throughout: metres, seconds, m/s; angles say ``_deg`` or ``_rad`` in their name.
+World frame: x east, y north, z up; the ground plane is ``z = world.ground``.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from uavspec.spec.base import NonNegativeFloat, PositiveFloat, Range, StrictModel, Vec3
+from uavspec.spec.plugins import DynamicsConfig, SensorSpec
+from uavspec.spec.task import Rewards
+
+
+class World(StrictModel):
+    """The operational area: a box or a vertical cylinder, from the ground up to a ceiling."""
+
+    shape: Literal["box", "cylinder"] = Field("box", description="Shape of the operational area.")
+    x: Range = Field((-50.0, 50.0), description="Box extent along x [m] (shape: box).")
+    y: Range = Field((-50.0, 50.0), description="Box extent along y [m] (shape: box).")
+    center: tuple[float, float] = Field((0.0, 0.0), description="Cylinder axis (x, y) [m].")
+    radius: PositiveFloat = Field(50.0, description="Operational radius [m] (shape: cylinder).")
+    ground: float = Field(0.0, description="Height of the ground plane [m].")
+    ceiling: PositiveFloat = Field(40.0, description="Ceiling height above the ground [m].")
+
+    def contains(self, point: Vec3, margin: float = 0.0) -> bool:
+        """Whether ``point`` lies inside the area, at least ``margin`` from each wall."""
+        x, y, z = point
+        if not (self.ground + margin <= z <= self.ground + self.ceiling - margin):
+            return False
+        if self.shape == "box":
+            return (
+                self.x[0] + margin <= x <= self.x[1] - margin
+                and self.y[0] + margin <= y <= self.y[1] - margin
+            )
+        dx, dy = x - self.center[0], y - self.center[1]
+        return bool((dx * dx + dy * dy) ** 0.5 <= self.radius - margin)
+
+
+# --- spawn distributions (agents and target) -------------------------------------------
+
+
+class FixedSpawn(StrictModel):
+    """Always the same point."""
+
+    kind: Literal["fixed"] = "fixed"
+    position: Vec3 = Field(description="Position [m].")
+
+
+class UniformBoxSpawn(StrictModel):
+    """Uniform in an axis-aligned box."""
+
+    kind: Literal["uniform_box"] = "uniform_box"
+    low: Vec3 = Field(description="Lower corner [m].")
+    high: Vec3 = Field(description="Upper corner [m].")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> UniformBoxSpawn:
+        if any(lo > hi for lo, hi in zip(self.low, self.high, strict=True)):
+            raise ValueError(f"low must be <= high on every axis, but got low={self.low}, high={self.high}")
+        return self
+
+
+class AnnulusSpawn(StrictModel):
+    """Uniform in a horizontal annulus around ``center``, height from a range."""
+
+    kind: Literal["annulus"] = "annulus"
+    center: tuple[float, float] = Field((0.0, 0.0), description="Centre (x, y) [m].")
+    radius: Range = Field(description="Inner and outer radius [m].")
+    height: Range = Field(description="Height above the ground [m].")
+
+
+class PerimeterSpawn(StrictModel):
+    """On the boundary of the world, ``margin`` inside it, height from a range."""
+
+    kind: Literal["perimeter"] = "perimeter"
+    margin: NonNegativeFloat = Field(2.0, description="Distance inside the boundary [m].")
+    height: Range = Field(description="Height above the ground [m].")
+
+
+SpawnDistribution = Annotated[
+    FixedSpawn | UniformBoxSpawn | AnnulusSpawn | PerimeterSpawn, Field(discriminator="kind")
+]
+
+
+# --- obstacles ---------------------------------------------------------------------------
+
+
+class CylinderObstacle(StrictModel):
+    """A vertical cylinder standing on the ground (a tree trunk or a mast)."""
+
+    kind: Literal["cylinder"] = "cylinder"
+    position: tuple[float, float] = Field(description="Axis (x, y) [m].")
+    radius: PositiveFloat = Field(description="Radius [m].")
+    height: PositiveFloat = Field(description="Height above the ground [m].")
+
+
+class BoxObstacle(StrictModel):
+    """An axis-aligned box."""
+
+    kind: Literal["box"] = "box"
+    center: Vec3 = Field(description="Centre [m].")
+    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = Field(description="Edge lengths [m].")
+
+
+class SphereObstacle(StrictModel):
+    """A sphere (a balloon, a hovering obstacle)."""
+
+    kind: Literal["sphere"] = "sphere"
+    center: Vec3 = Field(description="Centre [m].")
+    radius: PositiveFloat = Field(description="Radius [m].")
+
+
+FixedObstacle = Annotated[
+    CylinderObstacle | BoxObstacle | SphereObstacle, Field(discriminator="kind")
+]
+
+
+class Obstacles(StrictModel):
+    """Fixed obstacles plus a random layout of vertical cylinders (trees).
+
+    The random layout is drawn per episode from the environment's generator, or once from
+    ``layout_seed`` when it is set (a fixed, reproducible layout such as an unseen test scene).
+    """
+
+    fixed: list[FixedObstacle] = Field(default_factory=list, description="Obstacles always present.")
+    count: int | tuple[int, int] = Field(0, description="Number of random trees, or [min, max].")
+    radius: Range = Field((0.3, 0.6), description="Trunk radius of random trees [m].")
+    height: Range = Field((6.0, 12.0), description="Height of random trees [m].")
+    region_x: Range | None = Field(None, description="Placement region along x [m]; default: world.")
+    region_y: Range | None = Field(None, description="Placement region along y [m]; default: world.")
+    min_spacing: NonNegativeFloat = Field(2.0, description="Minimum gap between trunks [m].")
+    keep_out: NonNegativeFloat = Field(
+        3.0, description="No tree within this horizontal distance of a spawn or the target [m]."
+    )
+    layout_seed: int | None = Field(None, description="Fix the random layout with this seed.")
+    trigger_margin: NonNegativeFloat = Field(
+        1.0, description="Proximity zone around each obstacle that fires `obstacle_trigger` [m]."
+    )
+
+    @model_validator(mode="after")
+    def _count(self) -> Obstacles:
+        lo, hi = self.count_range
+        if lo < 0 or lo > hi:
+            raise ValueError(f"count must be >= 0 or [min, max] with min <= max, but got {self.count}")
+        return self
+
+    @property
+    def count_range(self) -> tuple[int, int]:
+        return self.count if isinstance(self.count, tuple) else (self.count, self.count)
+
+
+class Target(StrictModel):
+    """The point to reach; success when the agent is within ``radius`` of it."""
+
+    spawn: SpawnDistribution = Field(description="Where the target is placed each episode.")
+    radius: PositiveFloat = Field(1.5, description="Success radius [m].")
+
+
+class Wind(StrictModel):
+    """A constant wind plus Ornstein-Uhlenbeck gusts, applied as air velocity to drag."""
+
+    constant: Vec3 = Field((0.0, 0.0, 0.0), description="Mean wind velocity [m/s].")
+    gust_std: NonNegativeFloat = Field(0.0, description="Stationary std of gusts per axis [m/s].")
+    gust_tau: PositiveFloat = Field(2.0, description="Gust correlation time [s].")
+
+
+class Agent(StrictModel):
+    """One controlled aircraft. Several agents (and teams) share one scenario."""
+
+    name: str = Field("uav", description="Unique agent name (the PettingZoo agent id).")
+    team: str | None = Field(None, description="Team name for multi-team scenarios.")
+    dynamics: DynamicsConfig = Field(description="Flight dynamics model, by `kind`.")
+    spawn: SpawnDistribution = Field(description="Start position distribution.")
+    yaw_deg: Range = Field((0.0, 0.0), description="Initial heading range [deg], 0 = +x.")
+    face_target: bool = Field(False, description="Start heading towards the target (adds yaw_deg).")
+    sensors: list[SensorSpec] | None = Field(None, description="This agent's sensors; default: spec's.")
+    rewards: Rewards | None = Field(None, description="This agent's rewards; default: spec's.")
+
+
+class Physics(StrictModel):
+    """Fixed-step integration: each env step applies the action for ``action_repeat`` steps."""
+
+    dt: PositiveFloat = Field(0.02, le=0.1, description="Physics integration step [s].")
+    action_repeat: int = Field(5, ge=1, description="Physics steps per decision step.")
+
+    @property
+    def control_period(self) -> float:
+        """Seconds between two decisions."""
+        return self.dt * self.action_repeat
+
+
+class Scenario(StrictModel):
+    world: World = Field(default_factory=World)
+    obstacles: Obstacles = Field(default_factory=Obstacles)
+    target: Target
+    wind: Wind = Field(default_factory=Wind)
+    agents: list[Agent] = Field(min_length=1, description="The aircraft; a single-agent env uses one.")
+
+    physics: Physics = Field(default_factory=lambda: Physics())
+
+    @model_validator(mode="after")
+    def _unique_names(self) -> Scenario:
+        names = [a.name for a in self.agents]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"agent names must be unique, but got duplicates {dup}")
+        return self

@@ -1,0 +1,61 @@
+"""What the agent sees, does and is scored on: sensors, actions, rewards, termination."""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from uavspec.spec.base import Range, StrictModel
+from uavspec.spec.plugins import RewardTermSpec, SensorSpec
+
+
+class Actions(StrictModel):
+    """The action space is the dynamics' channels in [-1, 1]; a stage may lock some of them.
+
+    A locked channel is held at 0 (its neutral command) whatever the policy outputs, so the
+    action space keeps its shape across curriculum stages and a policy carries over unchanged.
+    """
+
+    locked: list[str] = Field(default_factory=list, description="Channels held at neutral (0).")
+
+
+class Scalarisation(StrictModel):
+    """How objectives (groups of reward terms) combine into the scalar reward.
+
+    Either fixed ``weights`` per objective, or weights drawn per episode from ``sample`` ranges
+    (normalised to sum to 1) and, with ``observe``, appended to the observation.
+    """
+
+    weights: dict[str, float] | None = Field(None, description="Fixed weight per objective.")
+    sample: dict[str, Range] | None = Field(None, description="Per-episode weight ranges.")
+    observe: bool = Field(True, description="Append sampled weights to the observation.")
+
+    @model_validator(mode="after")
+    def _one_of(self) -> Scalarisation:
+        if (self.weights is None) == (self.sample is None):
+            raise ValueError("give exactly one of 'weights' or 'sample'")
+        return self
+
+    @property
+    def objectives(self) -> list[str]:
+        return sorted((self.weights or self.sample or {}).keys())
+
+
+class Rewards(StrictModel):
+    """Named, weighted reward terms; reward = sum of weight * term (or a scalarised vector)."""
+
+    terms: list[RewardTermSpec] = Field(min_length=1, description="Reward terms, by `kind`.")
+    scalarisation: Scalarisation | None = Field(
+        None, description="Combine objectives (set per term with `objective`) into one reward."
+    )
+
+
+class Termination(StrictModel):
+    """Episode end rules (gymnasium semantics: crashes and success terminate, the limit truncates)."""
+
+    max_steps: int = Field(500, ge=1, description="Decision steps before the episode is truncated.")
+    crash_ground: bool = Field(True, description="End the episode on ground contact.")
+    crash_obstacle: bool = Field(True, description="End the episode on obstacle contact.")
+    out_of_bounds: bool = Field(True, description="End the episode on leaving the world.")
+
+
+__all__ = ["Actions", "Rewards", "Scalarisation", "SensorSpec", "Termination"]

@@ -49,3 +49,7 @@ class SpecError(UavspecError):
 
 class CompatibilityError(UavspecError):
     """A checkpoint, spec or stage does not fit another (observation or action spaces differ)."""
+
+
+class DivergenceError(UavspecError):
+    """Training diverged: a loss or statistic became NaN or infinite (the message says which)."""

@@ -15,7 +15,9 @@ from uavspec.spec.base import StrictModel
 class RewardTermConfig(StrictModel):
     """Fields every reward term has. Subclasses add ``kind: Literal[...]`` and parameters."""
 
-    name: str | None = Field(None, description="Unique name in info['reward_terms']; default: kind.")
+    name: str | None = Field(
+        None, description="Unique name in info['reward_terms']; default: kind."
+    )
     weight: float = Field(1.0, description="Multiplies the term's value in the reward.")
     objective: str | None = Field(
         None, description="Objective this term belongs to (vector rewards); default: 'main'."
@@ -36,7 +38,7 @@ class RewardTerm(ABC):
 
     @property
     def name(self) -> str:
-        return self.config.name or str(getattr(self.config, "kind"))
+        return self.config.name or str(getattr(self.config, "kind"))  # noqa: B009
 
     def reset(self, num_envs: int, mask: np.ndarray) -> None:  # noqa: B027 - optional hook
         """Forget per-episode memory of the envs where ``mask`` (N,) is true."""

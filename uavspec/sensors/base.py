@@ -22,7 +22,9 @@ class SensorConfig(StrictModel):
     dropout: Probability = Field(
         0.0, description="Probability that a reading element is lost (replaced by its null value)."
     )
-    stack: int = Field(1, ge=1, le=16, description="Frame stack: the last k readings, newest first.")
+    stack: int = Field(
+        1, ge=1, le=16, description="Frame stack: the last k readings, newest first."
+    )
 
 
 class Sensor(ABC):
@@ -36,7 +38,7 @@ class Sensor(ABC):
 
     @property
     def name(self) -> str:
-        return self.config.name or str(getattr(self.config, "kind"))
+        return self.config.name or str(getattr(self.config, "kind"))  # noqa: B009
 
     @abstractmethod
     def components(self) -> list[tuple[str, int]]:

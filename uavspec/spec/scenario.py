@@ -60,7 +60,9 @@ class UniformBoxSpawn(StrictModel):
     @model_validator(mode="after")
     def _ordered(self) -> UniformBoxSpawn:
         if any(lo > hi for lo, hi in zip(self.low, self.high, strict=True)):
-            raise ValueError(f"low must be <= high on every axis, but got low={self.low}, high={self.high}")
+            raise ValueError(
+                f"low must be <= high on every axis, but got low={self.low}, high={self.high}"
+            )
         return self
 
 
@@ -103,7 +105,9 @@ class BoxObstacle(StrictModel):
 
     kind: Literal["box"] = "box"
     center: Vec3 = Field(description="Centre [m].")
-    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = Field(description="Edge lengths [m].")
+    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = Field(
+        description="Edge lengths [m]."
+    )
 
 
 class SphereObstacle(StrictModel):
@@ -126,12 +130,18 @@ class Obstacles(StrictModel):
     ``layout_seed`` when it is set (a fixed, reproducible layout such as an unseen test scene).
     """
 
-    fixed: list[FixedObstacle] = Field(default_factory=list, description="Obstacles always present.")
+    fixed: list[FixedObstacle] = Field(
+        default_factory=list, description="Obstacles always present."
+    )
     count: int | tuple[int, int] = Field(0, description="Number of random trees, or [min, max].")
     radius: Range = Field((0.3, 0.6), description="Trunk radius of random trees [m].")
     height: Range = Field((6.0, 12.0), description="Height of random trees [m].")
-    region_x: Range | None = Field(None, description="Placement region along x [m]; default: world.")
-    region_y: Range | None = Field(None, description="Placement region along y [m]; default: world.")
+    region_x: Range | None = Field(
+        None, description="Placement region along x [m]; default: world."
+    )
+    region_y: Range | None = Field(
+        None, description="Placement region along y [m]; default: world."
+    )
     min_spacing: NonNegativeFloat = Field(2.0, description="Minimum gap between trunks [m].")
     keep_out: NonNegativeFloat = Field(
         3.0, description="No tree within this horizontal distance of a spawn or the target [m]."
@@ -145,7 +155,9 @@ class Obstacles(StrictModel):
     def _count(self) -> Obstacles:
         lo, hi = self.count_range
         if lo < 0 or lo > hi:
-            raise ValueError(f"count must be >= 0 or [min, max] with min <= max, but got {self.count}")
+            raise ValueError(
+                f"count must be >= 0 or [min, max] with min <= max, but got {self.count}"
+            )
         return self
 
     @property
@@ -177,7 +189,9 @@ class Agent(StrictModel):
     spawn: SpawnDistribution = Field(description="Start position distribution.")
     yaw_deg: Range = Field((0.0, 0.0), description="Initial heading range [deg], 0 = +x.")
     face_target: bool = Field(False, description="Start heading towards the target (adds yaw_deg).")
-    sensors: list[SensorSpec] | None = Field(None, description="This agent's sensors; default: spec's.")
+    sensors: list[SensorSpec] | None = Field(
+        None, description="This agent's sensors; default: spec's."
+    )
     rewards: Rewards | None = Field(None, description="This agent's rewards; default: spec's.")
 
 
@@ -198,7 +212,9 @@ class Scenario(StrictModel):
     obstacles: Obstacles = Field(default_factory=Obstacles)
     target: Target
     wind: Wind = Field(default_factory=Wind)
-    agents: list[Agent] = Field(min_length=1, description="The aircraft; a single-agent env uses one.")
+    agents: list[Agent] = Field(
+        min_length=1, description="The aircraft; a single-agent env uses one."
+    )
 
     physics: Physics = Field(default_factory=lambda: Physics())
 

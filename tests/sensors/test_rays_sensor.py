@@ -1,0 +1,109 @@
+"""The ray sensor: fan geometry, per-ray encoding, frames, null value."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+from sensor_scene import cylinders, make_frame, make_scene
+
+from uavspec.sensors.rays import Rays, RaysConfig
+from uavspec.sim.rotation import quat_to_matrix
+
+
+def test_width_and_component_names_match_ml_agents_layout() -> None:
+    cfg = RaysConfig(rays_per_direction=4, max_ray_degrees=80, elevations_deg=[0, -30, -60])
+    sensor = Rays(cfg, make_scene())
+    assert sensor.width == 135
+    assert cfg.azimuths_deg == [0.0, -20.0, 20.0, -40.0, 40.0, -60.0, 60.0, -80.0, 80.0]
+    names = [n for n, _ in sensor.components()]
+    assert names[:3] == ["el+0.az+0", "el+0.az-20", "el+0.az+20"]
+    assert names[9 + 2] == "el-30.az+20"
+    assert {w for _, w in sensor.components()} == {5}
+    np.testing.assert_array_equal(sensor.null_value()[:10], [0, 0, 0, 1, 1, 0, 0, 0, 1, 1])
+
+
+def test_config_rules() -> None:
+    with pytest.raises(ValidationError, match="not both"):
+        RaysConfig(angles_deg=[0.0, 30.0], rays_per_direction=2)
+    with pytest.raises(ValidationError, match="unique"):
+        RaysConfig(tags=["ground", "ground"])
+    with pytest.raises(ValidationError):
+        RaysConfig(tags=["tree"])
+    assert RaysConfig(angles_deg=[10.0, -5.0]).azimuths_deg == [10.0, -5.0]
+
+
+def test_encoding_ground_obstacle_target_and_miss() -> None:
+    scene = make_scene()  # ground at z = 1
+    cfg = RaysConfig(angles_deg=[0.0, 90.0, 180.0, -90.0], elevations_deg=[0.0, -30.0],
+                     max_length=10.0)  # fmt: skip
+    obs = cylinders([(6.0, 0.0, 1.0, 10.0)])  # 5 m ahead of the surface
+    fr = make_frame([0.0, 0.0, 3.0], target=[0.0, 4.0, 3.0], obstacles=obs)
+    got = Rays(cfg, scene).read(fr).reshape(8, 5)
+    assert got.dtype == np.float32
+    ground = 2.0 / np.sin(np.radians(30.0)) / 10.0  # 2 m above ground at -30 deg: 4 m
+    expect = np.array([
+        [0, 1, 0, 0, 0.5],          # forward: trunk at 5 m
+        [0, 0, 1, 0, 0.25],         # left: target sphere surface at 4 - 1.5 = 2.5 m
+        [0, 0, 0, 1, 1.0],          # back: nothing within 10 m
+        [0, 0, 0, 1, 1.0],          # right: nothing
+        [1, 0, 0, 0, ground],       # forward-down: ground at 4 m before the trunk
+        [1, 0, 0, 0, ground],       # left-down: passes 4 sin 30 = 2 m > 1.5 m from the target
+        [1, 0, 0, 0, ground],
+        [1, 0, 0, 0, ground],
+    ], dtype=np.float32)  # fmt: skip
+    np.testing.assert_allclose(got, expect, rtol=1e-6)
+
+
+def test_undetectable_hits_block_and_read_as_misses() -> None:
+    cfg = RaysConfig(angles_deg=[0.0], tags=["target"], max_length=20.0)
+    obs = cylinders([(5.0, 0.0, 1.0, 10.0)])
+    fr = make_frame([0.0, 0.0, 3.0], target=[10.0, 0.0, 3.0], obstacles=obs)
+    np.testing.assert_array_equal(Rays(cfg, make_scene()).read(fr), [[0, 1, 1]])
+    fr = make_frame([0.0, 0.0, 3.0], target=[10.0, 0.0, 3.0])
+    np.testing.assert_allclose(Rays(cfg, make_scene()).read(fr), [[1, 0, 8.5 / 20]])
+
+
+def test_boundary_only_when_listed() -> None:
+    scene = make_scene()  # box x in [-20, 20], ceiling at z = 31
+    fr = make_frame([10.0, 0.0, 3.0])
+    seen = Rays(RaysConfig(angles_deg=[0.0], tags=["obstacle", "boundary"], max_length=20.0), scene)
+    np.testing.assert_allclose(seen.read(fr), [[0, 1, 0, 0.5]])
+    blind = Rays(RaysConfig(angles_deg=[0.0], tags=["obstacle"], max_length=20.0), scene)
+    np.testing.assert_allclose(blind.read(fr), [[0, 1, 1]])
+
+
+def test_heading_frame_turns_with_yaw_only_and_body_frame_with_attitude() -> None:
+    scene = make_scene()
+    roll = 0.4  # roll about x, then yaw 90 deg
+    q_roll = np.array([np.cos(roll / 2), np.sin(roll / 2), 0.0, 0.0])
+    q_yaw = np.array([np.cos(np.pi / 4), 0.0, 0.0, np.sin(np.pi / 4)])
+    w1, x1, y1, z1 = q_yaw
+    w2, x2, y2, z2 = q_roll
+    q = np.array(
+        [
+            w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+            w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+            w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+            w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2,
+        ]
+    )
+    fr = make_frame([0.0, 0.0, 3.0], attitude=q)
+    cfg = dict(angles_deg=[0.0, 90.0], elevations_deg=[0.0, -45.0])
+    heading = Rays(RaysConfig(**cfg), scene).directions(fr)[0]
+    s = np.sqrt(0.5)
+    np.testing.assert_allclose(
+        heading, [[0, 1, 0], [-1, 0, 0], [0, s, -s], [-s, 0, -s]], atol=1e-12
+    )
+    body = Rays(RaysConfig(frame="body", **cfg), scene).directions(fr)[0]
+    local = np.array([[1, 0, 0], [0, 1, 0], [s, 0, -s], [0, s, -s]])
+    np.testing.assert_allclose(body, local @ quat_to_matrix(q[None])[0].T, atol=1e-12)
+
+
+def test_batched_envs_read_their_own_scene() -> None:
+    n = 3
+    obs = cylinders([(6.0, 0.0, 1.0, 10.0)], n=n)
+    fr = make_frame(np.array([[0.0, 0.0, 3.0], [1.0, 0.0, 3.0], [0.0, 0.0, 3.0]]),
+                    yaw=[0.0, 0.0, np.pi], obstacles=obs)  # fmt: skip
+    got = Rays(RaysConfig(angles_deg=[0.0], max_length=10.0), make_scene()).read(fr)
+    np.testing.assert_allclose(got, [[0, 1, 0, 0, 0.5], [0, 1, 0, 0, 0.4], [0, 0, 0, 1, 1]])

@@ -1,0 +1,18 @@
+# The scenario has no target.
+# expect: scenario.target:6
+# expect-message: missing required key 'target'
+name: tiny
+seed: 1
+scenario:
+  world: {shape: box, x: [-10, 10], y: [-10, 10], ceiling: 10}
+  agents:
+    - name: uav
+      dynamics: {kind: point_mass, mass: 1.0}
+      spawn: {kind: fixed, position: [0, 0, 2]}
+sensors:
+  - kind: time_fraction
+rewards:
+  terms:
+    - kind: time_penalty
+      weight: 0.01
+termination: {max_steps: 100}

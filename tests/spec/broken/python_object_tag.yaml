@@ -1,0 +1,19 @@
+# A tag that would build a Python object.
+# expect: :5
+# expect-message: not allowed
+name: tiny
+seed: !!python/object/apply:os.system [echo hi]
+scenario:
+  world: {shape: box, x: [-10, 10], y: [-10, 10], ceiling: 10}
+  target: {spawn: {kind: fixed, position: [5, 0, 2]}, radius: 1.0}
+  agents:
+    - name: uav
+      dynamics: {kind: point_mass, mass: 1.0}
+      spawn: {kind: fixed, position: [0, 0, 2]}
+sensors:
+  - kind: time_fraction
+rewards:
+  terms:
+    - kind: time_penalty
+      weight: 0.01
+termination: {max_steps: 100}

@@ -1,0 +1,22 @@
+# A spawn box reaching above the ceiling.
+# expect: scenario.agents.0.spawn.high:15
+# expect-message: high corner [1.0, 1.0, 12.0] is outside the world
+name: tiny
+seed: 1
+scenario:
+  world: {shape: box, x: [-10, 10], y: [-10, 10], ceiling: 10}
+  target: {spawn: {kind: fixed, position: [5, 0, 2]}, radius: 1.0}
+  agents:
+    - name: uav
+      dynamics: {kind: point_mass, mass: 1.0}
+      spawn:
+        kind: uniform_box
+        low: [-1, -1, 1]
+        high: [1, 1, 12]
+sensors:
+  - kind: time_fraction
+rewards:
+  terms:
+    - kind: time_penalty
+      weight: 0.01
+termination: {max_steps: 100}

@@ -1,0 +1,103 @@
+"""Episode bookkeeping from a vector env's step results (autoreset mode SAME_STEP)."""
+
+from __future__ import annotations
+
+from collections import deque
+from typing import Any
+
+import numpy as np
+
+
+def final_observations(obs: np.ndarray, infos: dict[str, Any]) -> np.ndarray:
+    """The true next observations (N, D): ``obs`` with ``infos["final_obs"]`` where the
+    episode ended (on such a step ``obs`` is already the reset observation)."""
+    mask = infos.get("_final_obs")
+    if mask is None or not np.any(mask):
+        return obs
+    out = np.array(obs, copy=True)
+    out[mask] = np.stack(list(infos["final_obs"][mask]))
+    return out
+
+
+class EpisodeTracker:
+    """Returns, lengths, reward terms and outcomes of the episodes that end.
+
+    Returns and lengths are summed here from the rewards (no wrapper needed); ``success`` and
+    ``outcome`` come from ``infos["episode"]`` where the env provides them, and the summed
+    per-episode contribution of each ``infos["reward_terms"][name]`` is recorded too.
+    """
+
+    def __init__(self, num_envs: int, window: int = 100) -> None:
+        self.returns = np.zeros(num_envs, dtype=np.float64)
+        self.lengths = np.zeros(num_envs, dtype=np.int64)
+        self.term_sums: dict[str, np.ndarray] = {}
+        self.finished: list[dict[str, Any]] = []
+        self.recent: deque[dict[str, Any]] = deque(maxlen=window)
+        self.episodes = 0
+
+    def discard_running(self) -> None:
+        """Forget the episodes in progress (after an explicit ``env.reset()``)."""
+        self.returns[:] = 0.0
+        self.lengths[:] = 0
+        for sums in self.term_sums.values():
+            sums[:] = 0.0
+
+    def step(self, rewards: np.ndarray, dones: np.ndarray, infos: dict[str, Any]) -> None:
+        """Account one vector step: rewards, dones (N,) and the step's infos."""
+        self.returns += rewards
+        self.lengths += 1
+        for name, values in infos.get("reward_terms", {}).items():
+            self.term_sums.setdefault(name, np.zeros_like(self.returns))
+            self.term_sums[name] += values
+        if not dones.any():
+            return
+        episode = infos.get("episode", {})
+        mask = infos.get("_episode", np.zeros_like(dones))
+        for i in np.flatnonzero(dones):
+            record: dict[str, Any] = {
+                "return": float(self.returns[i]),
+                "length": int(self.lengths[i]),
+            }
+            if mask[i] and "success" in episode:
+                record["success"] = bool(episode["success"][i])
+            if mask[i] and "outcome" in episode:
+                record["outcome"] = str(episode["outcome"][i])
+            record["terms"] = {name: float(s[i]) for name, s in self.term_sums.items()}
+            self.finished.append(record)
+            self.recent.append(record)
+        self.episodes += int(dones.sum())
+        self.returns[dones] = 0.0
+        self.lengths[dones] = 0
+        for sums in self.term_sums.values():
+            sums[dones] = 0.0
+
+    def pop_metrics(self) -> dict[str, float]:
+        """Means over the episodes finished since the last call (empty if none)."""
+        metrics = summarise(self.finished)
+        self.finished = []
+        return metrics
+
+    def recent_metrics(self) -> dict[str, float]:
+        """Means over the last ``window`` finished episodes."""
+        return summarise(list(self.recent))
+
+
+def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
+    """``charts/episodic_return``, ``charts/episode_length``, ``charts/success_rate``,
+    ``outcomes/<name>`` (fractions) and ``reward_terms/<name>`` (mean summed contribution)."""
+    if not records:
+        return {}
+    metrics = {
+        "charts/episodic_return": float(np.mean([r["return"] for r in records])),
+        "charts/episode_length": float(np.mean([r["length"] for r in records])),
+    }
+    successes = [r["success"] for r in records if "success" in r]
+    if successes:
+        metrics["charts/success_rate"] = float(np.mean(successes))
+    outcomes = [r["outcome"] for r in records if "outcome" in r]
+    for name in sorted(set(outcomes)):
+        metrics[f"outcomes/{name}"] = outcomes.count(name) / len(outcomes)
+    for name in sorted(records[-1]["terms"]):
+        values = [r["terms"][name] for r in records if name in r["terms"]]
+        metrics[f"reward_terms/{name}"] = float(np.mean(values))
+    return metrics

@@ -1,0 +1,87 @@
+"""A trained policy, detached from its trainer: obs (N, D) -> actions (N, A) in env bounds."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from uavspec.algos.common.checkpoint import load_checkpoint
+from uavspec.algos.common.nets import Actor, build_actor
+from uavspec.algos.common.normalize import ObsNormalizer
+
+
+def to_env_action(action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Rescale from [-1, 1] to the Box ``[low, high]``: ``low + (a + 1)(high - low)/2``."""
+    return low + (np.clip(action, -1.0, 1.0) + 1.0) * 0.5 * (high - low)
+
+
+class Policy:
+    """The actor of a checkpoint with its observation normaliser and action bounds.
+
+    Attributes: ``observation_size``, ``action_size``, ``metadata`` (algorithm, config,
+    observation_layout, global_step).
+    """
+
+    def __init__(
+        self,
+        actor: Actor,
+        *,
+        normalizer: ObsNormalizer | None,
+        action_low: np.ndarray,
+        action_high: np.ndarray,
+        observation_size: int,
+        metadata: dict[str, Any],
+        device: torch.device,
+        seed: int = 0,
+    ) -> None:
+        self.actor = actor.to(device).eval()
+        self.normalizer = normalizer
+        self.action_low = action_low
+        self.action_high = action_high
+        self.observation_size = observation_size
+        self.action_size = int(action_low.shape[0])
+        self.metadata = metadata
+        self.device = device
+        self.generator = torch.Generator(device=device).manual_seed(seed)
+
+    @classmethod
+    def load(cls, path: Path, *, device: str = "cpu", seed: int = 0) -> Policy:
+        payload = load_checkpoint(path)
+        actor = build_actor(payload["actor_spec"], torch.Generator().manual_seed(0))
+        actor.load_state_dict(payload["modules"]["actor"])
+        normalizer = None
+        if payload["obs_normalizer"] is not None:
+            normalizer = ObsNormalizer(payload["observation_size"], clip=1.0)
+            normalizer.load_state_dict(payload["obs_normalizer"])
+        metadata = {
+            "algorithm": payload["algorithm"],
+            "config": payload["config"],
+            "observation_layout": payload["observation_layout"],
+            "global_step": payload["global_step"],
+        }
+        return cls(
+            actor,
+            normalizer=normalizer,
+            action_low=np.asarray(payload["action_low"], dtype=np.float64),
+            action_high=np.asarray(payload["action_high"], dtype=np.float64),
+            observation_size=payload["observation_size"],
+            metadata=metadata,
+            device=torch.device(device),
+            seed=seed,
+        )
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        """Actions (N, A) in the env's bounds for observations (N, D)."""
+        obs = np.asarray(obs)
+        if obs.ndim != 2 or obs.shape[1] != self.observation_size:
+            raise ValueError(
+                f"obs must have shape (N, {self.observation_size}), but got {obs.shape}"
+            )
+        x = self.normalizer(obs, update=False) if self.normalizer else obs.astype(np.float32)
+        action = self.actor.act(torch.from_numpy(x).to(self.device), deterministic, self.generator)
+        out: np.ndarray = to_env_action(action.cpu().numpy(), self.action_low, self.action_high)
+        return out.astype(np.float32)

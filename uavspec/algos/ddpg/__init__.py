@@ -1,0 +1,1 @@
+"""DDPG: deterministic actor with Gaussian exploration noise, one critic with targets."""

@@ -1,0 +1,1 @@
+"""PPO: clipped surrogate, GAE, optional value clipping, dual-clip and normalisation."""

@@ -1,0 +1,164 @@
+"""PPO, in the paper's order: rollout, GAE, flatten, minibatch epochs, log.
+
+Follows CleanRL's ``ppo_continuous_action.py``, plus bootstrapping at truncation from
+``V(final_obs)``, optional dual-clip, and normalisation done in the trainer (so the
+observation statistics travel with the checkpoint).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+import torch
+from torch import nn
+
+from uavspec.algos.common.buffers import RolloutBuffer
+from uavspec.algos.common.distributions import gaussian_entropy, gaussian_log_prob
+from uavspec.algos.common.episodes import final_observations
+from uavspec.algos.common.losses import ppo_policy_loss, ppo_value_loss
+from uavspec.algos.common.nets import GaussianActor, ValueCritic, adam
+from uavspec.algos.common.normalize import RewardNormalizer
+from uavspec.algos.common.returns import explained_variance, gae, next_values
+from uavspec.algos.common.trainer import BaseTrainer
+from uavspec.algos.ppo.config import PPOConfig
+
+
+class Trainer(BaseTrainer):
+    config: PPOConfig
+    actor: GaussianActor
+
+    def build(self) -> None:
+        c, g = self.config, self.gens.init
+        self.actor = GaussianActor(
+            self.obs_size,
+            self.act_size,
+            c.actor.hidden,
+            c.actor.activation,
+            generator=g,
+            log_std_init=c.log_std_init,
+        ).to(self.device)
+        self.critic = ValueCritic(
+            self.obs_size, c.critic.hidden, c.critic.activation, generator=g
+        ).to(self.device)
+        params = [*self.actor.parameters(), *self.critic.parameters()]
+        self.optimizer = adam(params, c.learning_rate, eps=1e-5)
+        self.buffer = RolloutBuffer(c.num_steps, self.num_envs, self.obs_size, self.act_size)
+        self.reward_normalizer = (
+            RewardNormalizer(self.num_envs, c.gamma, c.reward_clip) if c.normalize_reward else None
+        )
+        self.num_iterations = math.ceil(self.total_timesteps / c.batch_size)
+
+    def modules(self) -> dict[str, nn.Module]:
+        return {"actor": self.actor, "critic": self.critic}
+
+    def actor_spec(self) -> dict[str, Any]:
+        a = self.config.actor
+        return {
+            "type": "gaussian",
+            "obs_size": self.obs_size,
+            "act_size": self.act_size,
+            "hidden": list(a.hidden),
+            "activation": a.activation,
+        }
+
+    def iteration(self) -> dict[str, float]:
+        c = self.config
+        if c.anneal_lr:
+            fraction = 1.0 - self.iteration_index / self.num_iterations
+            self.optimizer.param_groups[0]["lr"] = fraction * c.learning_rate
+        t0 = time.perf_counter()
+        last_values = self.rollout()
+        t1 = time.perf_counter()
+        b = self.buffer
+        nv = next_values(b.values, last_values, b.final_values, b.dones)
+        advantages = gae(b.rewards, b.values, nv, b.terminated, b.dones, c.gamma, c.gae_lambda)
+        returns = advantages + b.values
+        metrics = self.update(advantages, returns)
+        metrics["losses/explained_variance"] = explained_variance(b.values, returns)
+        metrics["charts/learning_rate"] = float(self.optimizer.param_groups[0]["lr"])
+        metrics["perf/rollout_s"] = t1 - t0
+        metrics["perf/update_s"] = time.perf_counter() - t1
+        return metrics
+
+    @torch.no_grad()
+    def rollout(self) -> np.ndarray:
+        """Fill the buffer with ``num_steps`` steps of every env; returns ``V(s_T)`` (N,)."""
+        b, gen = self.buffer, self.gens.actions
+        for t in range(self.config.num_steps):
+            obs = self.tensor(self.obs)
+            mean, log_std = self.actor(obs)
+            action = mean + log_std.exp() * torch.randn(
+                mean.shape, generator=gen, device=self.device
+            )
+            b.obs[t] = self.obs
+            b.actions[t] = action.cpu().numpy()
+            b.logprobs[t] = gaussian_log_prob(action, mean, log_std).cpu().numpy()
+            b.values[t] = self.critic(obs).cpu().numpy()
+            next_obs, rewards, terminated, truncated, infos = self.step_env(b.actions[t])
+            dones = terminated | truncated
+            if self.reward_normalizer is not None:
+                rewards = self.reward_normalizer(rewards, dones)
+            b.rewards[t], b.terminated[t], b.dones[t] = rewards, terminated, dones
+            b.final_values[t] = 0.0
+            if truncated.any():
+                final = self.observe(final_observations(next_obs, infos)[truncated], False)
+                b.final_values[t, truncated] = self.critic(self.tensor(final)).cpu().numpy()
+            self.obs = self.observe(next_obs)
+        last: np.ndarray = self.critic(self.tensor(self.obs)).cpu().numpy()
+        return last
+
+    def update(self, advantages: np.ndarray, returns: np.ndarray) -> dict[str, float]:
+        """``update_epochs`` passes of shuffled minibatches over the flattened batch."""
+        c, b = self.config, self.buffer
+        obs = self.tensor(b.obs.reshape(-1, self.obs_size))
+        actions = self.tensor(b.actions.reshape(-1, self.act_size))
+        old_logprobs = self.tensor(b.logprobs.reshape(-1))
+        old_values = self.tensor(b.values.reshape(-1))
+        adv_all = self.tensor(advantages.reshape(-1))
+        ret_all = self.tensor(returns.reshape(-1))
+        sums: dict[str, torch.Tensor] = {}
+        count = 0
+        approx_kl = torch.zeros(())
+        for _ in range(c.update_epochs):
+            order = torch.randperm(c.batch_size, generator=self.gens.minibatch, device=self.device)
+            for start in range(0, c.batch_size - c.minibatch_size + 1, c.minibatch_size):
+                mb = order[start : start + c.minibatch_size]
+                mean, log_std = self.actor(obs[mb])
+                logratio = gaussian_log_prob(actions[mb], mean, log_std) - old_logprobs[mb]
+                ratio = logratio.exp()
+                adv = adv_all[mb]
+                if c.norm_adv:
+                    adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+                pg_loss = ppo_policy_loss(ratio, adv, c.clip_coef, c.dual_clip).mean()
+                values = self.critic(obs[mb])
+                clip_v = c.clip_coef if c.clip_vloss else None
+                v_loss = ppo_value_loss(values, old_values[mb], ret_all[mb], clip_v)
+                entropy = gaussian_entropy(log_std).mean()
+                loss = pg_loss - c.ent_coef * entropy + c.vf_coef * v_loss
+                self.optimizer.zero_grad()
+                loss.backward()
+                nn.utils.clip_grad_norm_(
+                    [*self.actor.parameters(), *self.critic.parameters()], c.max_grad_norm
+                )
+                self.optimizer.step()
+                with torch.no_grad():
+                    approx_kl = ((ratio - 1) - logratio).mean()
+                    clipfrac = ((ratio - 1.0).abs() > c.clip_coef).float().mean()
+                step_metrics = {
+                    "losses/policy_loss": pg_loss.detach(),
+                    "losses/value_loss": v_loss.detach(),
+                    "losses/entropy": entropy.detach(),
+                    "losses/approx_kl": approx_kl,
+                    "losses/clipfrac": clipfrac,
+                }
+                for name, value in step_metrics.items():
+                    sums[name] = sums.get(name, torch.zeros((), device=self.device)) + value
+                count += 1
+            if c.target_kl is not None and float(approx_kl) > c.target_kl:
+                break
+        metrics = {name: float(total) / count for name, total in sums.items()}
+        metrics["losses/std"] = float(self.actor.log_std.detach().exp().mean())
+        return metrics

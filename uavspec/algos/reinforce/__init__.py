@@ -1,0 +1,1 @@
+"""REINFORCE: Monte-Carlo policy gradient with a scheduled-std Gaussian policy."""

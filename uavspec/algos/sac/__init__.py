@@ -1,0 +1,1 @@
+"""SAC: twin Q with target networks, tanh-squashed Gaussian actor, entropy tuning."""

@@ -1,0 +1,28 @@
+"""SAC hyperparameters (torch-free). Defaults: CleanRL ``sac_continuous_action.py``."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from uavspec.algos.common.config import OffPolicyConfig
+from uavspec.algos.registry import ALGORITHM_CONFIGS
+
+
+@ALGORITHM_CONFIGS.register("sac")
+class SACConfig(OffPolicyConfig):
+    """Soft Actor-Critic (Haarnoja et al. 2018) with automatic entropy tuning."""
+
+    kind: Literal["sac"] = "sac"
+    alpha: float = Field(0.2, gt=0, description="Entropy temperature α (initial if autotune).")
+    autotune: bool = Field(True, description="Learn α so the entropy tracks target_entropy.")
+    target_entropy: float | None = Field(
+        None, description="Target policy entropy [nats]; null: -action_size (SAC paper)."
+    )
+    alpha_lr: float | None = Field(
+        None, gt=0, description="Adam learning rate of log α; null: q_lr (CleanRL)."
+    )
+    target_network_frequency: int = Field(
+        1, ge=1, description="Gradient steps between Polyak updates of the target critics."
+    )

@@ -1,0 +1,123 @@
+"""SAC, after CleanRL's ``sac_continuous_action.py``: twin Q with Polyak targets, a
+tanh-squashed Gaussian actor (log-prob with the change-of-variables correction), delayed actor
+updates and automatic entropy tuning. Rewards are multiplied by ``reward_scale`` in the target.
+
+Critic target: ``y = s r + γ (1 - terminated) (min_i Q'_i(s', a') - α log π(a'|s'))``,
+``a' ~ π(·|s')``; actor loss ``E[α log π(a|s) - min_i Q_i(s, a)]``;
+temperature loss ``E[-log α (log π(a|s) + H_target)]``.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from uavspec.algos.common.nets import QCritic, SquashedGaussianActor, adam, polyak_update
+from uavspec.algos.common.off_policy import OffPolicyTrainer
+from uavspec.algos.sac.config import SACConfig
+
+
+class Trainer(OffPolicyTrainer):
+    config: SACConfig
+    actor: SquashedGaussianActor
+
+    def build(self) -> None:
+        c, g = self.config, self.gens.init
+        self.actor = SquashedGaussianActor(
+            self.obs_size, self.act_size, c.actor.hidden, c.actor.activation, generator=g
+        ).to(self.device)
+        self.qf1, self.qf2 = (
+            QCritic(
+                self.obs_size, self.act_size, c.critic.hidden, c.critic.activation, generator=g
+            ).to(self.device)
+            for _ in range(2)
+        )
+        self.qf1_target, self.qf2_target = copy.deepcopy(self.qf1), copy.deepcopy(self.qf2)
+        self.q_optimizer = adam([*self.qf1.parameters(), *self.qf2.parameters()], c.q_lr)
+        self.actor_optimizer = adam(list(self.actor.parameters()), c.policy_lr)
+        self.target_entropy = (
+            c.target_entropy if c.target_entropy is not None else -float(self.act_size)
+        )
+        self.log_alpha = torch.tensor(
+            float(torch.tensor(c.alpha).log()), device=self.device, requires_grad=c.autotune
+        )
+        self.alpha_optimizer = adam([self.log_alpha], c.alpha_lr or c.q_lr)
+        self.build_replay()
+
+    def modules(self) -> dict[str, nn.Module]:
+        return {
+            "actor": self.actor,
+            "qf1": self.qf1,
+            "qf2": self.qf2,
+            "qf1_target": self.qf1_target,
+            "qf2_target": self.qf2_target,
+        }
+
+    def actor_spec(self) -> dict[str, Any]:
+        a = self.config.actor
+        return {
+            "type": "squashed_gaussian",
+            "obs_size": self.obs_size,
+            "act_size": self.act_size,
+            "hidden": list(a.hidden),
+            "activation": a.activation,
+        }
+
+    def explore(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.actor.sample(obs, self.gens.actions)[0]
+
+    def update(self, batch: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        c = self.config
+        alpha = self.log_alpha.detach().exp()
+        with torch.no_grad():
+            next_action, next_logp = self.actor.sample(batch["next_obs"], self.gens.actions)
+            q_next = torch.minimum(
+                self.qf1_target(batch["next_obs"], next_action),
+                self.qf2_target(batch["next_obs"], next_action),
+            )
+            target = c.reward_scale * batch["rewards"] + c.gamma * (1.0 - batch["terminated"]) * (
+                q_next - alpha * next_logp
+            )
+        q1 = self.qf1(batch["obs"], batch["actions"])
+        q2 = self.qf2(batch["obs"], batch["actions"])
+        qf_loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
+        self.q_optimizer.zero_grad()
+        qf_loss.backward()
+        self.q_optimizer.step()
+        metrics = {
+            "losses/value_loss": qf_loss.detach() / 2,
+            "losses/qf_values": q1.mean().detach(),
+        }
+
+        if self.updates % c.policy_frequency == 0:
+            for _ in range(c.policy_frequency):  # compensate for the delay (CleanRL)
+                metrics.update(self.update_actor(batch["obs"]))
+        if self.updates % c.target_network_frequency == 0:
+            polyak_update(self.qf1_target, self.qf1, c.tau)
+            polyak_update(self.qf2_target, self.qf2, c.tau)
+        return metrics
+
+    def update_actor(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
+        alpha = self.log_alpha.detach().exp()
+        action, logp = self.actor.sample(obs, self.gens.actions)
+        q = torch.minimum(self.qf1(obs, action), self.qf2(obs, action))
+        actor_loss = (alpha * logp - q).mean()
+        self.actor_optimizer.zero_grad()
+        actor_loss.backward()
+        self.actor_optimizer.step()
+        metrics = {
+            "losses/policy_loss": actor_loss.detach(),
+            "losses/entropy": -logp.mean().detach(),
+            "losses/alpha": alpha,
+        }
+        if self.config.autotune:
+            alpha_loss = (-self.log_alpha.exp() * (logp.detach() + self.target_entropy)).mean()
+            self.alpha_optimizer.zero_grad()
+            alpha_loss.backward()
+            self.alpha_optimizer.step()
+            metrics["losses/alpha_loss"] = alpha_loss.detach()
+        return metrics

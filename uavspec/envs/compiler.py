@@ -1,0 +1,78 @@
+"""Compile one agent of a spec into the parts the batched simulator runs: dynamics, static scene
+facts, sensors and the reward function. Pure construction, no state."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from uavspec.errors import SpecError
+from uavspec.sensors._pipeline import build_sensors
+from uavspec.sensors.base import Sensor
+from uavspec.sim.dynamics import DYNAMICS, Dynamics
+from uavspec.sim.types import SceneInfo
+from uavspec.spec.models import Spec
+from uavspec.spec.scenario import Agent
+
+
+@dataclass(frozen=True)
+class CompiledAgent:
+    """Everything static about one agent in one spec."""
+
+    spec: Spec
+    agent: Agent
+    dynamics: Dynamics[Any]
+    scene: SceneInfo
+    sensors: list[Sensor]
+    locked: np.ndarray  # (A,) bool: channels held at neutral
+
+    @property
+    def action_names(self) -> tuple[str, ...]:
+        return self.scene.action_names
+
+
+def scene_info(spec: Spec, agent: Agent, dynamics: Dynamics[Any]) -> SceneInfo:
+    scenario = spec.scenario
+    world = scenario.world
+    return SceneInfo(
+        world_shape=world.shape,
+        world_x=world.x,
+        world_y=world.y,
+        world_center=world.center,
+        world_radius=world.radius,
+        ground=world.ground,
+        ceiling=world.ceiling,
+        target_radius=scenario.target.radius,
+        trigger_margin=scenario.obstacles.trigger_margin,
+        collision_radius=dynamics.collision_radius,
+        action_names=dynamics.action_names,
+        control_period=scenario.physics.control_period,
+        max_steps=spec.termination.max_steps,
+    )
+
+
+def compile_agent(spec: Spec, agent_index: int = 0) -> CompiledAgent:
+    """Build the static parts of agent ``agent_index``; bad combinations raise SpecError."""
+    agent = spec.scenario.agents[agent_index]
+    dynamics = DYNAMICS.get(agent.dynamics.kind)(agent.dynamics)  # type: ignore[attr-defined]
+    scene = scene_info(spec, agent, dynamics)
+    unknown = [name for name in spec.actions.locked if name not in scene.action_names]
+    if unknown:
+        from uavspec.errors import Problem
+
+        raise SpecError(
+            [
+                Problem(
+                    spec.name,
+                    0,
+                    0,
+                    "actions.locked",
+                    f"unknown action channel(s) {unknown}; channels: {list(scene.action_names)}",
+                )
+            ]
+        )
+    locked = np.array([name in spec.actions.locked for name in scene.action_names], dtype=bool)
+    sensors = build_sensors(list(spec.agent_sensors(agent_index)), scene)
+    return CompiledAgent(spec, agent, dynamics, scene, sensors, locked)

@@ -1,0 +1,232 @@
+"""The batched simulator: N envs of one single-agent spec, all state in arrays.
+
+One ``step`` call advances every env by one decision (``action_repeat`` physics steps); envs are
+reset by mask. The gymnasium adapters in :mod:`uavspec.envs.vector` and
+:mod:`uavspec.envs.single` only add autoreset bookkeeping and the gymnasium types.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from uavspec.envs.compiler import CompiledAgent, compile_agent
+from uavspec.rewards._compose import RewardFunction
+from uavspec.sensors._pipeline import ObservationPipeline
+from uavspec.sim.events import detect_events
+from uavspec.sim.geometry import obstacle_clearance
+from uavspec.sim.layout import sample_obstacles
+from uavspec.sim.spawn import sample_spawn
+from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
+from uavspec.sim.wind import air_velocity, wind_init, wind_step
+from uavspec.spec.models import Spec
+from uavspec.spec.scenario import FixedSpawn
+
+_SPAWN_RETRIES = 32
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What one decision step returns for N envs (before any autoreset)."""
+
+    observation: np.ndarray  # (N, D) float32
+    reward: np.ndarray  # (N,) float64
+    terminated: np.ndarray  # (N,) bool
+    truncated: np.ndarray  # (N,) bool
+    reward_terms: dict[str, np.ndarray]  # name -> (N,) weighted contribution
+    reward_vector: np.ndarray  # (N, K) per objective
+    outcome: np.ndarray  # (N,) int index into OUTCOMES
+
+
+def _padded(arrays: ObstacleArrays, widths: tuple[int, int, int]) -> ObstacleArrays:
+    """Pad (or keep) obstacle arrays to fixed widths so per-env rows can be replaced in place."""
+
+    def pad(values: np.ndarray, mask: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
+        n, k = mask.shape
+        if k > width:
+            raise ValueError(f"layout produced {k} obstacles, more than the {width} planned")
+        out = np.zeros((n, width, values.shape[2]))
+        out_mask = np.zeros((n, width), dtype=bool)
+        out[:, :k], out_mask[:, :k] = values, mask
+        return out, out_mask
+
+    c, cm = pad(arrays.cylinders, arrays.cylinder_mask, widths[0])
+    b, bm = pad(arrays.boxes, arrays.box_mask, widths[1])
+    s, sm = pad(arrays.spheres, arrays.sphere_mask, widths[2])
+    return ObstacleArrays(c, cm, b, bm, s, sm)
+
+
+class BatchedSim:
+    """N independent episodes of agent ``agent_index`` of ``spec``, stepped together.
+
+    Randomness: one ``np.random.Generator`` seeded from ``seed`` spawns independent streams for
+    scenario sampling, wind, sensor noise and reward weights, so the same seed and N give
+    bit-identical trajectories.
+    """
+
+    def __init__(self, spec: Spec, num_envs: int, seed: int, agent_index: int = 0) -> None:
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be >= 1, but got num_envs={num_envs}")
+        self.spec = spec
+        self.num_envs = num_envs
+        self.compiled: CompiledAgent = compile_agent(spec, agent_index)
+        self.scene = self.compiled.scene
+        self.dynamics = self.compiled.dynamics
+        streams = np.random.SeedSequence(seed).spawn(4)
+        self._rng_scenario, self._rng_wind, rng_obs, rng_reward = (
+            np.random.default_rng(s) for s in streams
+        )
+        self.pipeline = ObservationPipeline(self.compiled.sensors, num_envs, rng_obs)
+        self.rewards = RewardFunction(
+            spec.agent_rewards(agent_index), self.scene, num_envs, rng_reward
+        )
+        obstacles = spec.scenario.obstacles
+        fixed_kinds = [o.kind for o in obstacles.fixed]
+        self._obstacle_widths = (
+            fixed_kinds.count("cylinder") + obstacles.count_range[1],
+            fixed_kinds.count("box"),
+            fixed_kinds.count("sphere"),
+        )
+        self.action_size = len(self.scene.action_names)
+        weights = self.rewards.observed_weights()
+        self.weights_size = 0 if weights is None else weights.shape[1]
+        self.observation_size = self.pipeline.size + self.weights_size
+        self.observation_layout: list[tuple[str, slice]] = list(self.pipeline.layout)
+        if self.weights_size:
+            start = self.pipeline.size
+            self.observation_layout += [
+                (f"objective_weight.{name}", slice(start + i, start + i + 1))
+                for i, name in enumerate(self.rewards.objective_names)
+            ]
+        self.state: State = {}
+        self.target = np.zeros((num_envs, 3))
+        self.obstacles = _padded(ObstacleArrays.empty(num_envs), self._obstacle_widths)
+        self.action = np.zeros((num_envs, self.action_size))
+        self.steps = np.zeros(num_envs, dtype=np.int64)
+        self.gust = np.zeros((num_envs, 3))
+        self.frame: Frame | None = None
+
+    # --- reset ----------------------------------------------------------------------------
+
+    def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
+        """Start new episodes where ``mask`` (N,) is true (all when None); returns observations."""
+        mask = np.ones(self.num_envs, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
+        m = int(mask.sum())
+        if m:
+            self._reset_rows(mask, m)
+        return self._observe(reset_mask=mask)
+
+    def _reset_rows(self, mask: np.ndarray, m: int) -> None:
+        scenario = self.spec.scenario
+        world, rng = scenario.world, self._rng_scenario
+        agent = self.compiled.agent
+        target = sample_spawn(scenario.target.spawn, world, m, rng)
+        start = sample_spawn(agent.spawn, world, m, rng)
+        keep_out = np.stack([start, target], axis=1)
+        layout = _padded(
+            sample_obstacles(scenario.obstacles, world, m, rng, keep_out), self._obstacle_widths
+        )
+        start = self._clear_spawns(start, layout)
+        yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
+        if agent.face_target:
+            delta = target - start
+            yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
+        fresh = self.dynamics.initial_state(start, yaw)
+        if not self.state:
+            self.state = {k: np.zeros((self.num_envs, *v.shape[1:])) for k, v in fresh.items()}
+        for key, value in fresh.items():
+            self.state[key][mask] = value
+        self.target[mask] = target
+        for name in ("cylinders", "cylinder_mask", "boxes", "box_mask", "spheres", "sphere_mask"):
+            getattr(self.obstacles, name)[mask] = getattr(layout, name)
+        self.action[mask] = 0.0
+        self.steps[mask] = 0
+        self.gust[mask] = wind_init(scenario.wind, m, self._rng_wind)
+        self.rewards.reset(mask)
+
+    def _clear_spawns(self, start: np.ndarray, layout: ObstacleArrays) -> np.ndarray:
+        """Redraw spawn points that would start inside an obstacle (fixed layouts only)."""
+        spawn = self.compiled.agent.spawn
+        needed = self.scene.collision_radius + self.scene.trigger_margin
+        for _ in range(_SPAWN_RETRIES):
+            bad = obstacle_clearance(start, layout, ground=self.scene.ground) <= needed
+            if not bad.any() or isinstance(spawn, FixedSpawn):
+                break
+            redraw = sample_spawn(
+                spawn, self.spec.scenario.world, int(bad.sum()), self._rng_scenario
+            )
+            start = start.copy()
+            start[bad] = redraw
+        return start
+
+    # --- step -----------------------------------------------------------------------------
+
+    def step(self, action: np.ndarray) -> StepResult:
+        """Advance every env one decision step with ``action`` (N, A) in [-1, 1].
+
+        Events are detected once per decision, after the ``action_repeat`` physics steps. A
+        spec is safe from tunnelling when the distance flown per decision (speed x control
+        period) stays below the smallest obstacle diameter plus the collision diameter, and
+        below the target diameter (e.g. 5 m/s x 0.1 s = 0.5 m here).
+        """
+        if self.frame is None:
+            raise RuntimeError("call reset() before step()")
+        action = np.clip(np.asarray(action, dtype=np.float64).reshape(self.num_envs, -1), -1, 1)
+        if action.shape[1] != self.action_size:
+            raise ValueError(
+                f"action must have shape (N, {self.action_size}), but got {action.shape}"
+            )
+        action[:, self.compiled.locked] = 0.0
+        before = self.frame
+        physics = self.spec.scenario.physics
+        wind_cfg = self.spec.scenario.wind
+        for _ in range(physics.action_repeat):
+            self.gust = wind_step(self.gust, wind_cfg, physics.dt, self._rng_wind)
+            self.state = self.dynamics.step(
+                self.state, action, air_velocity(wind_cfg, self.gust), physics.dt
+            )
+        self.action = action
+        self.steps = self.steps + 1
+        after = self._frame(action, self.steps)
+        events = detect_events(after, self.scene, self.spec.termination)
+        out = self.rewards(
+            Transition(before, after, events, physics.control_period, self.scene.max_steps)
+        )
+        self.frame = after
+        return StepResult(
+            observation=self._observe(reset_mask=None),
+            reward=out.reward,
+            terminated=events.terminated,
+            truncated=events.truncated,
+            reward_terms=out.terms,
+            reward_vector=out.vector,
+            outcome=np.where(events.terminated | events.truncated, events.outcome_codes(), 0),
+        )
+
+    # --- views ----------------------------------------------------------------------------
+
+    def _frame(self, action: np.ndarray, steps: np.ndarray) -> Frame:
+        return Frame(
+            body=self.dynamics.body(self.state),
+            target=self.target,
+            obstacles=self.obstacles,
+            action=action,
+            step=steps,
+        )
+
+    def _observe(self, reset_mask: np.ndarray | None) -> np.ndarray:
+        frame = self._frame(self.action, self.steps)
+        if reset_mask is not None:
+            self.frame = frame
+            obs = self.pipeline.reset(frame, reset_mask)
+        else:
+            obs = self.pipeline.observe(frame)
+        weights = self.rewards.observed_weights()
+        if weights is not None:
+            obs = np.concatenate([obs, weights.astype(np.float32)], axis=1)
+        return obs
+
+    def outcome_names(self, codes: np.ndarray) -> np.ndarray:
+        """(N,) int codes -> (N,) object array of outcome names."""
+        return np.asarray(OUTCOMES, dtype=object)[codes]

@@ -1,0 +1,223 @@
+"""Draw one env of a frame as an RGB image: a top-down (x-y) and a side (x-z) view.
+
+Uses matplotlib's Agg canvas on a private :class:`~matplotlib.figure.Figure` (no pyplot, no
+GUI); one figure per image size is kept and redrawn, so rendering an episode is cheap.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import PatchCollection
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Patch, Rectangle
+
+from uavspec.sim.rotation import quat_to_matrix
+from uavspec.sim.types import Frame, SceneInfo
+
+DPI = 100
+HEADING_LENGTH = 0.06  # heading arrow length as a fraction of the area's horizontal extent
+MARGIN = 0.05  # empty border around the world as a fraction of its size
+
+_OBSTACLE = {"facecolor": "#6b8e23", "edgecolor": "#3b5e13", "alpha": 0.8}
+_SPHERE = {"facecolor": "#8e6bbf", "edgecolor": "#5e3b8f", "alpha": 0.7}
+_ZONE = {"facecolor": "none", "edgecolor": "#c9a227", "linestyle": "--", "linewidth": 0.6}
+_TARGET = "#d62728"
+_AGENT = "#1f77b4"
+
+
+class SceneRenderer:
+    """A reusable two-panel figure of ``size`` = (width, height) pixels."""
+
+    def __init__(self, size: tuple[int, int] = (640, 320)) -> None:
+        width, height = size
+        if width < 64 or height < 64:
+            raise ValueError(f"size must be at least (64, 64) pixels, but got size={size}")
+        self.size = (int(width), int(height))
+        self.figure = Figure(figsize=(width / DPI, height / DPI), dpi=DPI)
+        self.canvas = FigureCanvasAgg(self.figure)
+        self.top, self.side = self.figure.subplots(1, 2)
+
+    def render(
+        self, scene: SceneInfo, frame: Frame, env_index: int = 0, trail: np.ndarray | None = None
+    ) -> np.ndarray:
+        """(H, W, 3) uint8 image of env ``env_index``; ``trail`` (T, 3) m is its past path."""
+        n = frame.body.position.shape[0]
+        if not 0 <= env_index < n:
+            raise IndexError(f"env_index must be in [0, {n}), but got env_index={env_index}")
+        if trail is not None and (trail.ndim != 2 or trail.shape[1] != 3):
+            raise ValueError(f"trail must have shape (T, 3), but got {trail.shape}")
+        for ax in (self.top, self.side):
+            ax.clear()
+            ax.tick_params(labelsize=6, length=2, pad=1)
+        x_lim, y_lim = _horizontal_limits(scene)
+        z_lim = _vertical_limits(scene)
+        _draw_top(self.top, scene, frame, env_index, trail, x_lim, y_lim)
+        _draw_side(self.side, scene, frame, env_index, trail, x_lim, z_lim)
+        step = int(frame.step[env_index])
+        self.top.set_title(f"top view (x-y) [m], step {step}", fontsize=7, pad=2)
+        self.side.set_title("side view (x-z) [m]", fontsize=7, pad=2)
+        self.figure.subplots_adjust(left=0.06, right=0.99, bottom=0.08, top=0.92, wspace=0.18)
+        self.canvas.draw()
+        image = np.asarray(self.canvas.buffer_rgba())[..., :3]
+        return np.ascontiguousarray(image, dtype=np.uint8)
+
+
+@lru_cache(maxsize=4)
+def _renderer(size: tuple[int, int]) -> SceneRenderer:
+    return SceneRenderer(size)
+
+
+def render_scene(
+    scene: SceneInfo,
+    frame: Frame,
+    env_index: int = 0,
+    trail: np.ndarray | None = None,
+    size: tuple[int, int] = (640, 320),
+) -> np.ndarray:
+    """Draw env ``env_index`` of ``frame``: (H, W, 3) uint8 for ``size`` = (W, H) pixels.
+
+    Top-down view: world boundary, obstacles (cylinders, boxes, spheres) with their trigger
+    zone, the target and its success radius, the agent with its heading, and ``trail`` (T, 3).
+    Side view (x-z): ground, ceiling, obstacles, target, agent and trail.
+    """
+    return _renderer((int(size[0]), int(size[1]))).render(scene, frame, env_index, trail)
+
+
+def save_animation(frames: Sequence[np.ndarray], path: str | Path, *, fps: float = 10.0) -> Path:
+    """Write ``frames`` ((H, W, 3) uint8 each) to ``path``: ``.png`` keeps the last frame,
+    ``.gif`` is an animation at ``fps`` frames per second (looping). Returns the path."""
+    from PIL import Image
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".png", ".gif"):
+        raise ValueError(f"path must end in .png or .gif, but got path={str(path)!r}")
+    if not frames:
+        raise ValueError("frames must hold at least one image, but got an empty list")
+    if fps <= 0:
+        raise ValueError(f"fps must be > 0, but got fps={fps}")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    images = [Image.fromarray(np.asarray(f, dtype=np.uint8)) for f in frames]
+    if suffix == ".png":
+        images[-1].save(path)
+    else:
+        duration = max(1, round(1000.0 / fps))  # ms per frame
+        images[0].save(path, save_all=True, append_images=images[1:], duration=duration, loop=0)
+    return path
+
+
+# --- drawing -------------------------------------------------------------------------------
+
+
+def _horizontal_limits(scene: SceneInfo) -> tuple[tuple[float, float], tuple[float, float]]:
+    if scene.world_shape == "box":
+        (x0, x1), (y0, y1) = scene.world_x, scene.world_y
+    else:
+        (cx, cy), r = scene.world_center, scene.world_radius
+        x0, x1, y0, y1 = cx - r, cx + r, cy - r, cy + r
+    mx, my = MARGIN * (x1 - x0 or 1.0), MARGIN * (y1 - y0 or 1.0)
+    return (x0 - mx, x1 + mx), (y0 - my, y1 + my)
+
+
+def _vertical_limits(scene: SceneInfo) -> tuple[float, float]:
+    margin = MARGIN * scene.ceiling
+    return scene.ground - margin, scene.ground + scene.ceiling + margin
+
+
+def _heading(frame: Frame, i: int) -> np.ndarray:
+    """(3,) unit forward axis of the body in the world frame."""
+    return quat_to_matrix(frame.body.attitude[i : i + 1])[0][:, 0]
+
+
+def _add(ax: Axes, patches: list[Patch], style: dict[str, object]) -> None:
+    if patches:
+        ax.add_collection(PatchCollection(patches, match_original=False, **style))
+
+
+def _draw_top(
+    ax: Axes,
+    scene: SceneInfo,
+    frame: Frame,
+    i: int,
+    trail: np.ndarray | None,
+    x_lim: tuple[float, float],
+    y_lim: tuple[float, float],
+) -> None:
+    if scene.world_shape == "box":
+        (x0, x1), (y0, y1) = scene.world_x, scene.world_y
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="black"))
+    else:
+        ax.add_patch(Circle(scene.world_center, scene.world_radius, fill=False, edgecolor="black"))
+    obstacles = frame.obstacles
+    cylinders = obstacles.cylinders[i][obstacles.cylinder_mask[i]]
+    boxes = obstacles.boxes[i][obstacles.box_mask[i]]
+    spheres = obstacles.spheres[i][obstacles.sphere_mask[i]]
+    margin = scene.trigger_margin
+    solid: list[Patch] = [Circle((x, y), r) for x, y, r, _ in cylinders]
+    solid += [Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy) for cx, cy, _, hx, hy, _ in boxes]
+    _add(ax, solid, _OBSTACLE)
+    _add(ax, [Circle((x, y), r) for x, y, _, r in spheres], _SPHERE)
+    if margin > 0:
+        zones: list[Patch] = [Circle((x, y), r + margin) for x, y, r, _ in cylinders]
+        zones += [Circle((x, y), r + margin) for x, y, _, r in spheres]
+        _add(ax, zones, _ZONE)
+    target = frame.target[i]
+    ax.add_patch(Circle((target[0], target[1]), scene.target_radius, color=_TARGET, alpha=0.25))
+    ax.plot(target[0], target[1], marker="*", color=_TARGET, markersize=8)
+    _draw_agent(ax, frame, i, trail, scene.horizontal_extent, axes=(0, 1))
+    ax.set_xlim(*x_lim)
+    ax.set_ylim(*y_lim)
+    ax.set_aspect("equal", adjustable="box")
+
+
+def _draw_side(
+    ax: Axes,
+    scene: SceneInfo,
+    frame: Frame,
+    i: int,
+    trail: np.ndarray | None,
+    x_lim: tuple[float, float],
+    z_lim: tuple[float, float],
+) -> None:
+    ground, top = scene.ground, scene.ground + scene.ceiling
+    ax.axhspan(z_lim[0], ground, color="#a0825a", alpha=0.5, linewidth=0)
+    ax.axhline(ground, color="#6b4f2a", linewidth=1.0)
+    ax.axhline(top, color="gray", linestyle="--", linewidth=0.8)
+    obstacles = frame.obstacles
+    cylinders = obstacles.cylinders[i][obstacles.cylinder_mask[i]]
+    boxes = obstacles.boxes[i][obstacles.box_mask[i]]
+    spheres = obstacles.spheres[i][obstacles.sphere_mask[i]]
+    solid: list[Patch] = [Rectangle((x - r, ground), 2 * r, h) for x, _, r, h in cylinders]
+    solid += [Rectangle((cx - hx, cz - hz), 2 * hx, 2 * hz) for cx, _, cz, hx, _, hz in boxes]
+    _add(ax, solid, _OBSTACLE)
+    _add(ax, [Circle((x, z), r) for x, _, z, r in spheres], _SPHERE)
+    target = frame.target[i]
+    ax.add_patch(Circle((target[0], target[2]), scene.target_radius, color=_TARGET, alpha=0.25))
+    ax.plot(target[0], target[2], marker="*", color=_TARGET, markersize=8)
+    _draw_agent(ax, frame, i, trail, scene.horizontal_extent, axes=(0, 2))
+    ax.set_xlim(*x_lim)
+    ax.set_ylim(*z_lim)
+
+
+def _draw_agent(
+    ax: Axes,
+    frame: Frame,
+    i: int,
+    trail: np.ndarray | None,
+    extent: float,
+    axes: tuple[int, int],
+) -> None:
+    """The trail, the agent's position and its heading, projected on world ``axes``."""
+    a, b = axes
+    if trail is not None and len(trail) > 1:
+        ax.plot(trail[:, a], trail[:, b], color=_AGENT, alpha=0.5, linewidth=1.0)
+    p = frame.body.position[i]
+    tip = p + HEADING_LENGTH * extent * _heading(frame, i)
+    ax.plot([p[a], tip[a]], [p[b], tip[b]], color="black", linewidth=1.2)
+    ax.plot(p[a], p[b], marker="o", color=_AGENT, markersize=5)

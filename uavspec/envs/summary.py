@@ -1,0 +1,63 @@
+"""A one-screen, human summary of a compiled spec: what the policy sees, does and is paid for."""
+
+from __future__ import annotations
+
+from uavspec.spec.models import Spec
+
+
+def _ranges(layout: list[tuple[str, slice]]) -> list[tuple[str, int, int, int]]:
+    """Group layout entries by their sensor (the part before the first dot): name, start, stop, n."""
+    groups: list[tuple[str, int, int, int]] = []
+    for name, where in layout:
+        head = name.split(".", 1)[0]
+        if groups and groups[-1][0] == head and groups[-1][2] == where.start:
+            g = groups[-1]
+            groups[-1] = (head, g[1], where.stop, g[3] + 1)
+        else:
+            groups.append((head, where.start, where.stop, 1))
+    return groups
+
+
+def describe_spec(spec: Spec) -> str:
+    """Observation size and layout, action space and reward terms of every agent of ``spec``."""
+    from uavspec.envs.core import BatchedSim
+
+    lines = [f"spec {spec.name!r} (seed {spec.seed})"]
+    if spec.description:
+        lines.append(f"  {spec.description.strip().splitlines()[0]}")
+    world = spec.scenario.world
+    area = (
+        f"box x{list(world.x)} y{list(world.y)}"
+        if world.shape == "box"
+        else f"cylinder r={world.radius} m about {list(world.center)}"
+    )
+    obstacles = spec.scenario.obstacles
+    lines.append(
+        f"world: {area}, ceiling {world.ceiling} m; obstacles: {len(obstacles.fixed)} fixed + "
+        f"{obstacles.count_range[0]}-{obstacles.count_range[1]} random trees"
+    )
+    physics = spec.scenario.physics
+    lines.append(
+        f"time: dt {physics.dt} s x {physics.action_repeat} = {physics.control_period:g} s per "
+        f"decision, at most {spec.termination.max_steps} decisions"
+    )
+    for index, agent in enumerate(spec.scenario.agents):
+        sim = BatchedSim(spec, 1, spec.seed, agent_index=index)
+        locked = set(spec.actions.locked)
+        channels = ", ".join(f"{n} (locked)" if n in locked else n for n in sim.scene.action_names)
+        lines.append(f"agent {agent.name!r}: {agent.dynamics.kind} dynamics")  # type: ignore[attr-defined]
+        lines.append(f"  actions: Box([-1, 1], ({sim.action_size},)): {channels}")
+        lines.append(f"  observation: Box(({sim.observation_size},)) float32")
+        for head, start, stop, count in _ranges(sim.observation_layout):
+            lines.append(
+                f"    [{start:4d}:{stop:4d}] {head} ({stop - start} values, {count} parts)"
+            )
+        lines.append("  reward terms (weight, objective):")
+        for term in sim.rewards.terms:
+            cfg = term.config
+            lines.append(f"    {term.name:<24} {cfg.weight:>10g}  {cfg.objective or 'main'}")
+    lines.append(
+        "algorithms: "
+        + (", ".join(a.label for a in spec.algorithms) if spec.algorithms else "none")
+    )
+    return "\n".join(lines)

@@ -1,0 +1,124 @@
+"""A natively batched ``gymnasium.vector.VectorEnv`` over :class:`~uavspec.envs.core.BatchedSim`.
+
+Autoreset follows gymnasium 1.x: ``NEXT_STEP`` (the default) resets a finished env on the next
+``step`` call, whose action for it is ignored and whose reward is 0; ``SAME_STEP`` resets at once
+and returns the last observation in ``infos["final_obs"]`` (masked by ``infos["_final_obs"]``).
+
+``infos`` carries, every step: ``reward_terms`` (name -> (N,) weighted contribution; they sum to
+the reward), ``reward_vector`` (N, K) per objective and ``outcome`` (N,) names ("running" while
+an episode goes on); at the end of an episode, ``episode`` with ``r`` (return), ``l`` (length),
+``success`` and ``outcome``, masked by ``_episode``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+
+from uavspec.envs.core import BatchedSim
+from uavspec.sim.types import OUTCOMES
+from uavspec.spec.models import Spec
+
+_SUCCESS = OUTCOMES.index("success")
+
+
+class UavVectorEnv(VectorEnv):
+    """N envs of one spec stepped as arrays; see the module docstring for ``infos``."""
+
+    def __init__(
+        self,
+        spec: Spec,
+        num_envs: int,
+        *,
+        seed: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        render_mode: str | None = None,
+    ) -> None:
+        self.uav_spec = spec
+        self.num_envs = num_envs
+        self._seed = spec.seed if seed is None else seed
+        self.sim = BatchedSim(spec, num_envs, self._seed)
+        mode = AutoresetMode(autoreset_mode)
+        if mode == AutoresetMode.DISABLED:
+            raise ValueError("autoreset_mode must be NEXT_STEP or SAME_STEP, but got DISABLED")
+        self.autoreset_mode = mode
+        self.metadata = {"autoreset_mode": mode, "render_modes": ["rgb_array"], "render_fps": 10}
+        self.render_mode = render_mode
+        d, a = self.sim.observation_size, self.sim.action_size
+        self.single_observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (d,), np.float32)
+        self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (a,), np.float32)
+        self.observation_space = gymnasium.vector.utils.batch_space(
+            self.single_observation_space, num_envs
+        )
+        self.action_space = gymnasium.vector.utils.batch_space(self.single_action_space, num_envs)
+        self.observation_layout = self.sim.observation_layout
+        self.action_names = self.sim.scene.action_names
+        self._needs_reset = np.zeros(num_envs, dtype=bool)
+        self._return = np.zeros(num_envs)
+        self._length = np.zeros(num_envs, dtype=np.int64)
+
+    def reset(
+        self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        if seed is not None:
+            if not isinstance(seed, int):
+                raise ValueError("UavVectorEnv takes one int seed for the whole batch")
+            self.sim = BatchedSim(self.uav_spec, self.num_envs, seed)
+        obs = self.sim.reset()
+        self._needs_reset[:] = False
+        self._return[:] = 0.0
+        self._length[:] = 0
+        return obs, {}
+
+    def step(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        pending = self._needs_reset.copy()
+        result = self.sim.step(actions)
+        reward = result.reward.copy()
+        terminated, truncated = result.terminated.copy(), result.truncated.copy()
+        obs = result.observation
+        if pending.any():  # NEXT_STEP: these envs start over instead of stepping
+            obs = obs.copy()
+            obs[pending] = self.sim.reset(pending)[pending]
+            reward[pending], terminated[pending], truncated[pending] = 0.0, False, False
+            self._return[pending], self._length[pending] = 0.0, 0
+        live = ~pending
+        self._return[live] += reward[live]
+        self._length[live] += 1
+        done = terminated | truncated
+        outcome = np.where(done, result.outcome, 0)
+        infos: dict[str, Any] = {
+            "reward_terms": {k: np.where(pending, 0.0, v) for k, v in result.reward_terms.items()},
+            "reward_vector": np.where(pending[:, None], 0.0, result.reward_vector),
+            "outcome": self.sim.outcome_names(outcome),
+        }
+        if done.any():
+            infos["episode"] = {
+                "r": np.where(done, self._return, 0.0),
+                "l": np.where(done, self._length, 0),
+                "success": done & (outcome == _SUCCESS),
+                "outcome": self.sim.outcome_names(outcome),
+            }
+            infos["_episode"] = done
+            self._return[done], self._length[done] = 0.0, 0
+        if self.autoreset_mode == AutoresetMode.SAME_STEP:
+            if done.any():
+                infos["final_obs"] = obs.copy()
+                infos["_final_obs"] = done
+                obs = obs.copy()
+                obs[done] = self.sim.reset(done)[done]
+            self._needs_reset[:] = False
+        else:
+            self._needs_reset = done
+        return obs, reward, terminated, truncated, infos
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        if self.render_mode != "rgb_array" or self.sim.frame is None:
+            return None
+        from uavspec.envs.render import render_scene
+
+        return render_scene(self.sim.scene, self.sim.frame, env_index=0)

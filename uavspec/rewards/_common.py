@@ -1,0 +1,45 @@
+"""Geometry shared by reward terms: target distances, height offsets, action channels, yaw."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uavspec.errors import CompatibilityError, did_you_mean
+from uavspec.sim.rotation import quat_to_euler
+from uavspec.sim.types import Frame, SceneInfo
+
+
+def target_distance(frame: Frame) -> np.ndarray:
+    """(N,) Euclidean distance ``d = |p - target|`` [m] of each env's body to its target."""
+    return np.linalg.norm(frame.body.position - frame.target, axis=1)
+
+
+def height_offset(frame: Frame) -> np.ndarray:
+    """(N,) signed height above the target ``dz = z - z_target`` [m]."""
+    return frame.body.position[:, 2] - frame.target[:, 2]
+
+
+def yaw(frame: Frame) -> np.ndarray:
+    """(N,) heading [rad] in (-pi, pi] from the body attitude (ZYX Euler yaw)."""
+    return quat_to_euler(frame.body.attitude)[:, 2]
+
+
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
+    """Wrap angles [rad] into [-pi, pi)."""
+    return np.mod(angle + np.pi, 2.0 * np.pi) - np.pi
+
+
+def channel_index(scene: SceneInfo, channel: str, term: str) -> int:
+    """Index of action ``channel`` in ``scene.action_names``; a missing one is an error."""
+    if channel not in scene.action_names:
+        raise CompatibilityError(
+            f"reward term {term!r}: channel must be one of the dynamics' action channels "
+            f"{list(scene.action_names)}, but got channel={channel!r}"
+            f"{did_you_mean(channel, scene.action_names)}"
+        )
+    return scene.action_names.index(channel)
+
+
+def event_penalty(event: np.ndarray) -> np.ndarray:
+    """(N,) float64: ``-1`` where the (N,) bool ``event`` holds, else ``0``."""
+    return np.where(event, -1.0, 0.0)

@@ -1,0 +1,48 @@
+"""Inertial and attitude readings: body velocity, roll and pitch, heading, body rates."""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.registry import SENSORS
+from uavspec.sim.rotation import quat_to_euler, world_to_body
+from uavspec.sim.types import Frame
+from uavspec.spec.base import PositiveFloat
+
+
+class ImuConfig(SensorConfig):
+    kind: Literal["imu"] = "imu"
+    velocity_scale: PositiveFloat = Field(10.0, description="Speed that maps to 1 [m/s].")
+    rate_scale: PositiveFloat = Field(math.pi, description="Body rate that maps to 1 [rad/s].")
+    include_yaw: bool = Field(True, description="Add sin and cos of the heading.")
+
+
+@SENSORS.register("imu")
+class Imu(Sensor):
+    """``[R^T v / velocity_scale, roll / pi, pitch / pi, sin yaw, cos yaw, omega / rate_scale]``
+    (``R`` body -> world, ``omega`` body rates); the yaw pair is left out with
+    ``include_yaw: false``. Not clipped: fast flight reads beyond 1."""
+
+    Config = ImuConfig
+    config: ImuConfig
+
+    def components(self) -> list[tuple[str, int]]:
+        yaw = [("yaw_sin_cos", 2)] if self.config.include_yaw else []
+        return [("velocity", 3), ("roll_pitch", 2), *yaw, ("angular_velocity", 3)]
+
+    def read(self, frame: Frame) -> np.ndarray:
+        body, cfg = frame.body, self.config
+        euler = quat_to_euler(body.attitude)
+        parts = [
+            world_to_body(body.velocity, body.attitude) / cfg.velocity_scale,
+            euler[:, :2] / np.pi,
+        ]
+        if cfg.include_yaw:
+            parts.append(np.stack([np.sin(euler[:, 2]), np.cos(euler[:, 2])], axis=1))
+        parts.append(body.angular_velocity / cfg.rate_scale)
+        return np.concatenate(parts, axis=1).astype(np.float32)

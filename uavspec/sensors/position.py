@@ -1,0 +1,38 @@
+"""Absolute world position. Privileged: a GNSS fix the studies may not allow; it is part of an
+observation only when a spec lists it."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.registry import SENSORS
+from uavspec.sim.types import Frame
+
+
+class PositionConfig(SensorConfig):
+    kind: Literal["position"] = "position"
+
+
+@SENSORS.register("position")
+class Position(Sensor):
+    """Position mapped to [-1, 1] over the world: box ``2 (x - x0) / (x1 - x0) - 1`` (and y),
+    cylinder ``(x - cx) / radius`` (and y); height ``2 (z - ground) / ceiling - 1``."""
+
+    Config = PositionConfig
+
+    def components(self) -> list[tuple[str, int]]:
+        return [("x", 1), ("y", 1), ("z", 1)]
+
+    def read(self, frame: Frame) -> np.ndarray:
+        p, s = frame.body.position, self.scene
+        if s.world_shape == "box":
+            lo = np.array([s.world_x[0], s.world_y[0]])
+            span = np.array([s.world_x[1] - s.world_x[0], s.world_y[1] - s.world_y[0]])
+            xy = 2.0 * (p[:, :2] - lo) / span - 1.0
+        else:
+            xy = (p[:, :2] - np.asarray(s.world_center)) / s.world_radius
+        z = 2.0 * (p[:, 2:3] - s.ground) / s.ceiling - 1.0
+        return np.concatenate([xy, z], axis=1).astype(np.float32)

@@ -1,0 +1,157 @@
+"""Ray perception in the style of ML-Agents' RayPerceptionSensor, for N envs at once.
+
+Rays fan out in azimuth (0 = forward, positive = left) on one or more elevation layers
+(0 = horizontal, negative = down). Per ray the reading is ``len(tags) + 2`` numbers::
+
+    [one-hot of the detected tag ..., miss, distance / max_length]
+
+``miss`` is 1 when nothing detectable was hit, and the distance is then 1. A hit on something
+whose tag is not listed blocks the ray and reads as a miss (ML-Agents would report the hit
+fraction with no tag). The world boundary (ceiling and walls) is virtual: it is cast, and
+blocks rays, only when ``"boundary"`` is listed in ``tags``.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from uavspec.sensors._frames import yaw_of
+from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.registry import SENSORS
+from uavspec.sim.geometry import TAG_NAMES, Walls, cast_rays
+from uavspec.sim.rotation import quat_to_matrix
+from uavspec.sim.types import Frame, SceneInfo
+from uavspec.spec.base import PositiveFloat
+
+RayTag = Literal["ground", "obstacle", "target", "boundary"]
+
+
+def _default_tags() -> list[RayTag]:
+    return ["ground", "obstacle", "target"]
+
+
+class RaysConfig(SensorConfig):
+    kind: Literal["rays"] = "rays"
+    rays_per_direction: int = Field(
+        3, ge=0, le=64, description="Rays on each side of the centre ray (fan mode)."
+    )
+    max_ray_degrees: float = Field(
+        70.0, gt=0, le=180, description="Half angle of the fan [deg]: the outermost azimuth."
+    )
+    angles_deg: list[float] | None = Field(
+        None, description="Explicit azimuths [deg] (0 = forward, + = left); replaces the fan."
+    )
+    elevations_deg: list[float] = Field(
+        default_factory=lambda: [0.0],
+        min_length=1,
+        description="Elevation of each layer [deg] (0 = horizontal, negative = down).",
+    )
+    max_length: PositiveFloat = Field(20.0, description="Ray length [m].")
+    tags: list[RayTag] = Field(
+        default_factory=_default_tags,
+        min_length=1,
+        description="What the rays detect, in one-hot order.",
+    )
+    frame: Literal["heading", "body"] = Field(
+        "heading", description="Rays turn with the heading only (level) or the full attitude."
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> RaysConfig:
+        fan = {"rays_per_direction", "max_ray_degrees"} & self.model_fields_set
+        if self.angles_deg is not None and fan:
+            raise ValueError(f"give angles_deg or a fan ({', '.join(sorted(fan))}), not both")
+        if self.angles_deg is not None and not self.angles_deg:
+            raise ValueError("angles_deg must list at least one azimuth, but got []")
+        if len(set(self.tags)) != len(self.tags):
+            raise ValueError(f"tags must be unique, but got tags={self.tags}")
+        if any(abs(e) > 90 for e in self.elevations_deg):
+            raise ValueError(f"elevations_deg must be in [-90, 90], but got {self.elevations_deg}")
+        return self
+
+    @property
+    def azimuths_deg(self) -> list[float]:
+        """Azimuths [deg]; the fan is ordered as ML-Agents: centre, then right/left outwards."""
+        if self.angles_deg is not None:
+            return list(self.angles_deg)
+        n = self.rays_per_direction
+        step = self.max_ray_degrees / n if n else 0.0
+        out = [0.0]
+        for i in range(1, n + 1):
+            out += [-i * step, i * step]
+        return out
+
+
+def ray_directions(azimuths_deg: list[float], elevations_deg: list[float]) -> np.ndarray:
+    """(R, 3) unit vectors in the sensor frame, layer by layer: ``(cos e cos a, cos e sin a,
+    sin e)`` for each elevation ``e`` (outer) and azimuth ``a`` (inner)."""
+    el = np.radians(np.repeat(elevations_deg, len(azimuths_deg)))
+    az = np.radians(np.tile(azimuths_deg, len(elevations_deg)))
+    return np.stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)], axis=1)
+
+
+@SENSORS.register("rays")
+class Rays(Sensor):
+    """Ray casts from the body position; see the module docstring for the per-ray layout."""
+
+    Config = RaysConfig
+    config: RaysConfig
+
+    def __init__(self, config: SensorConfig, scene: SceneInfo) -> None:
+        super().__init__(config, scene)
+        cfg = self.config
+        self.local = ray_directions(cfg.azimuths_deg, cfg.elevations_deg)
+        self.codes = np.array([TAG_NAMES.index(t) for t in cfg.tags], dtype=np.int8)
+        boundary = "boundary" in cfg.tags
+        self.ceiling = scene.ground + scene.ceiling if boundary else None
+        self.walls = Walls.from_scene(scene) if boundary else None
+
+    def components(self) -> list[tuple[str, int]]:
+        per_ray = len(self.config.tags) + 2
+        return [
+            (f"el{e:+g}.az{a:+g}", per_ray)
+            for e in self.config.elevations_deg
+            for a in self.config.azimuths_deg
+        ]
+
+    def directions(self, frame: Frame) -> np.ndarray:
+        """(N, R, 3) world ray directions."""
+        q = frame.body.attitude
+        if self.config.frame == "body":
+            return np.einsum("nij,rj->nri", quat_to_matrix(q), self.local)
+        yaw = yaw_of(q)
+        c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+        lx, ly, lz = self.local[:, 0], self.local[:, 1], self.local[:, 2]
+        return np.stack(
+            [c * lx - s * ly, s * lx + c * ly, np.broadcast_to(lz, c.shape[:1] + lz.shape)], 2
+        )
+
+    def read(self, frame: Frame) -> np.ndarray:
+        cfg = self.config
+        dist, tag = cast_rays(
+            frame.body.position,
+            self.directions(frame),
+            cfg.max_length,
+            self.scene.ground,
+            frame.obstacles,
+            frame.target,
+            self.scene.target_radius,
+            ceiling=self.ceiling,
+            walls=self.walls,
+        )
+        t = len(self.codes)
+        out = np.empty((*tag.shape, t + 2), dtype=np.float32)
+        for i, code in enumerate(self.codes):
+            out[..., i] = tag == code
+        seen = out[..., :t].any(axis=2)
+        out[..., t] = ~seen
+        out[..., t + 1] = np.where(seen, dist / cfg.max_length, 1.0)
+        return out.reshape(tag.shape[0], -1)
+
+    def null_value(self) -> np.ndarray:
+        per_ray = np.zeros(len(self.config.tags) + 2, dtype=np.float32)
+        per_ray[-2:] = 1.0
+        return np.tile(per_ray, len(self.local))

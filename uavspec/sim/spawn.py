@@ -1,0 +1,69 @@
+"""Batched sampling of start and target positions from the spec's spawn distributions."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uavspec.spec.scenario import (
+    AnnulusSpawn,
+    FixedSpawn,
+    PerimeterSpawn,
+    SpawnDistribution,
+    UniformBoxSpawn,
+    World,
+)
+
+
+def _annulus(dist: AnnulusSpawn, world: World, n: int, rng: np.random.Generator) -> np.ndarray:
+    """Area-uniform in the annulus: ``rho = sqrt(U(r0^2, r1^2))``, ``phi = U(0, 2 pi)``."""
+    r0, r1 = dist.radius
+    rho = np.sqrt(rng.uniform(r0 * r0, r1 * r1, n))
+    phi = rng.uniform(0.0, 2.0 * np.pi, n)
+    z = world.ground + rng.uniform(dist.height[0], dist.height[1], n)
+    return np.stack([dist.center[0] + rho * np.cos(phi), dist.center[1] + rho * np.sin(phi), z], 1)
+
+
+def _perimeter(dist: PerimeterSpawn, world: World, n: int, rng: np.random.Generator) -> np.ndarray:
+    """Uniform by arc length along the wall moved ``margin`` inwards (a rectangle or circle)."""
+    m = dist.margin
+    u = rng.random(n)
+    z = world.ground + rng.uniform(dist.height[0], dist.height[1], n)
+    if world.shape == "cylinder":
+        rad = world.radius - m
+        if rad < 0:
+            raise ValueError(f"perimeter margin must be <= world.radius, but got margin={m}")
+        phi = 2.0 * np.pi * u
+        return np.stack(
+            [world.center[0] + rad * np.cos(phi), world.center[1] + rad * np.sin(phi), z], 1
+        )
+    x0, x1, y0, y1 = world.x[0] + m, world.x[1] - m, world.y[0] + m, world.y[1] - m
+    w, h = x1 - x0, y1 - y0
+    if w < 0 or h < 0:
+        raise ValueError(f"perimeter margin must be <= half the world's width, but got margin={m}")
+    s = u * 2.0 * (w + h)  # arc length from (x0, y0), anticlockwise
+    x = np.select([s < w, s < w + h, s < 2 * w + h], [x0 + s, x1, x1 - (s - w - h)], x0)
+    y = np.select([s < w, s < w + h, s < 2 * w + h], [y0, y0 + (s - w), y1], y1 - (s - 2 * w - h))
+    return np.stack([x, y, z], axis=1)
+
+
+def sample_spawn(
+    dist: SpawnDistribution, world: World, n: int, rng: np.random.Generator
+) -> np.ndarray:
+    """(n, 3) positions [m] drawn from ``dist``.
+
+    ``fixed`` and ``uniform_box`` are absolute world coordinates; the heights of ``annulus`` and
+    ``perimeter`` are above ``world.ground``. ``perimeter`` lies on the world's boundary moved
+    ``margin`` inwards, uniform along its length (box: the rectangle, cylinder: the circle).
+    """
+    if isinstance(dist, FixedSpawn):
+        return np.tile(np.asarray(dist.position, dtype=np.float64), (n, 1))
+    if isinstance(dist, UniformBoxSpawn):
+        return rng.uniform(np.asarray(dist.low), np.asarray(dist.high), (n, 3))
+    if isinstance(dist, AnnulusSpawn):
+        return _annulus(dist, world, n, rng)
+    if isinstance(dist, PerimeterSpawn):
+        return _perimeter(dist, world, n, rng)
+    raise TypeError(f"unknown spawn distribution {type(dist).__name__}")
+
+
+__all__ = ["sample_spawn"]

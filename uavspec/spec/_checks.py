@@ -1,0 +1,239 @@
+"""Cross-field checks of a validated spec: what one model cannot see on its own.
+
+Each check returns located problems; the spec's lists and the data's lists share indexes, so
+a problem's key path is the data path of the offending entry.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from pydantic import ValidationError
+
+from uavspec.algos import ALGORITHM_CONFIGS
+from uavspec.errors import Problem, did_you_mean
+from uavspec.sim.dynamics import DYNAMICS
+from uavspec.spec._problems import problems_from, show
+from uavspec.spec._yaml import KeyPath, SourceMap
+from uavspec.spec.models import Spec
+from uavspec.spec.scenario import FixedSpawn, UniformBoxSpawn, World
+from uavspec.spec.task import Rewards
+
+
+def _kind(config: Any) -> str:
+    return str(config.kind)
+
+
+def _label(item: Any) -> str:
+    return str(item.name or item.kind)
+
+
+def _label_path(data: Any, path: KeyPath) -> KeyPath:
+    """The entry's ``name`` key where it is written, else its ``kind`` key."""
+    return (*path, "name") if isinstance(data, dict) and "name" in data else (*path, "kind")
+
+
+def _unique(
+    items: Sequence[Any], path: KeyPath, data: Any, sources: SourceMap, what: str
+) -> list[Problem]:
+    problems: list[Problem] = []
+    first: dict[str, KeyPath] = {}
+    for i, item in enumerate(items):
+        label = _label(item)
+        entry = data[i] if isinstance(data, list) and i < len(data) else None
+        if label in first:
+            earlier = sources.problem(first[label], "")
+            path_here = _label_path(entry, (*path, i))
+            here = sources.problem(path_here, "")
+            where = f"line {earlier.line}"
+            if earlier.file != here.file:
+                where = f"{earlier.file}:{earlier.line}"
+            message = (
+                f"duplicate {what} name {label!r} (also at {where});"
+                f" give each {what} a unique 'name'"
+            )
+            problems.append(sources.problem(path_here, message))
+        else:
+            first[label] = _label_path(entry, (*path, i))
+    return problems
+
+
+def _get(data: Any, *path: str | int) -> Any:
+    for segment in path:
+        if isinstance(data, dict):
+            data = data.get(str(segment))
+        elif isinstance(data, list) and isinstance(segment, int) and segment < len(data):
+            data = data[segment]
+        else:
+            return None
+    return data
+
+
+def unique_names(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
+    """Sensor names per agent, reward term names per reward set, algorithm labels."""
+    problems = _unique(spec.sensors, ("sensors",), data.get("sensors"), sources, "sensor")
+    problems += _unique(
+        spec.rewards.terms,
+        ("rewards", "terms"),
+        _get(data, "rewards", "terms"),
+        sources,
+        "reward term",
+    )
+    for j, agent in enumerate(spec.scenario.agents):
+        base: KeyPath = ("scenario", "agents", j)
+        if agent.sensors is not None:
+            written = _get(data, *base, "sensors")
+            problems += _unique(agent.sensors, (*base, "sensors"), written, sources, "sensor")
+        if agent.rewards is not None:
+            written = _get(data, *base, "rewards", "terms")
+            path = (*base, "rewards", "terms")
+            problems += _unique(agent.rewards.terms, path, written, sources, "reward term")
+    algorithms = data.get("algorithms")
+    problems += _unique(spec.algorithms, ("algorithms",), algorithms, sources, "algorithm")
+    return problems
+
+
+def locked_actions(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """Every ``actions.locked`` entry is an action channel of every agent's dynamics."""
+    channels = {
+        agent.name: DYNAMICS.get(_kind(agent.dynamics))(agent.dynamics).action_names
+        for agent in spec.scenario.agents
+    }
+    problems, seen = [], set()
+    for i, name in enumerate(spec.actions.locked):
+        path = ("actions", "locked", i)
+        if name in seen:
+            problems.append(sources.problem(path, f"action channel {name!r} is locked twice"))
+        seen.add(name)
+        for agent, names in channels.items():
+            if name not in names:
+                message = (
+                    f"unknown action channel {name!r}{did_you_mean(name, names)}"
+                    f" (agent {agent!r} has: {', '.join(names)})"
+                )
+                problems.append(sources.problem(path, message, at_value=True))
+                break
+    return problems
+
+
+def _describe(world: World) -> str:
+    z = f"z in [{world.ground:g}, {world.ground + world.ceiling:g}]"
+    if world.shape == "box":
+        return f"x in [{world.x[0]:g}, {world.x[1]:g}], y in [{world.y[0]:g}, {world.y[1]:g}], {z}"
+    cx, cy = world.center
+    return f"within {world.radius:g} m of ({cx:g}, {cy:g}), {z}"
+
+
+def _spawn_points(spawn: Any) -> list[tuple[str | None, tuple[float, float, float]]]:
+    """(key, point) pairs to check; key ``None`` is a box corner that is neither low nor high."""
+    if isinstance(spawn, FixedSpawn):
+        return [("position", spawn.position)]
+    if not isinstance(spawn, UniformBoxSpawn):
+        return []
+    lo, hi = spawn.low, spawn.high
+    corners = {(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])}
+    return [("low", lo), ("high", hi), *((None, c) for c in sorted(corners - {lo, hi}))]
+
+
+def _spawn_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
+    problems: list[Problem] = []
+    for key, point in _spawn_points(spawn):
+        if world.contains(point):
+            continue
+        what = {"position": "position", "low": "low corner", "high": "high corner"}.get(
+            str(key), "spawn box corner"
+        )
+        message = f"{what} {show(list(point))} is outside the world ({_describe(world)})"
+        if key is None and problems:
+            break  # low or high already shown to be outside; other corners add nothing
+        problems.append(sources.problem((*path, key) if key else path, message, at_value=True))
+        if key is None:
+            break
+    return problems
+
+
+def positions_in_world(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """Fixed target and spawn positions, and spawn boxes, lie inside ``scenario.world``."""
+    world = spec.scenario.world
+    problems = _spawn_problems(
+        spec.scenario.target.spawn, world, ("scenario", "target", "spawn"), sources
+    )
+    for j, agent in enumerate(spec.scenario.agents):
+        problems += _spawn_problems(agent.spawn, world, ("scenario", "agents", j, "spawn"), sources)
+    return problems
+
+
+def _objectives(rewards: Rewards, path: KeyPath, data: Any, sources: SourceMap) -> list[Problem]:
+    if rewards.scalarisation is None:
+        return []
+    objectives = rewards.scalarisation.objectives
+    which = "weights" if rewards.scalarisation.weights is not None else "sample"
+    problems, used = [], set()
+    for i, term in enumerate(rewards.terms):
+        objective = term.objective or "main"
+        used.add(objective)
+        if objective not in objectives:
+            written = isinstance(_get(data, "terms", i), dict) and "objective" in data["terms"][i]
+            key: KeyPath = (*path, "terms", i, *(("objective",) if written else ()))
+            message = (
+                f"objective {objective!r} is not in scalarisation.{which}"
+                f"{did_you_mean(objective, objectives)} (objectives: {', '.join(objectives)})"
+            )
+            problems.append(sources.problem(key, message, at_value=written))
+    for objective in objectives:
+        if objective not in used:
+            message = f"objective {objective!r} has no reward term (set 'objective: {objective}')"
+            problems.append(sources.problem((*path, "scalarisation", which, objective), message))
+    return problems
+
+
+def scalarisation_objectives(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
+    """With a scalarisation, term objectives and the scalarised objectives match both ways."""
+    problems = _objectives(spec.rewards, ("rewards",), data.get("rewards"), sources)
+    for j, agent in enumerate(spec.scenario.agents):
+        if agent.rewards is not None:
+            path = ("scenario", "agents", j, "rewards")
+            problems += _objectives(agent.rewards, path, _get(data, *path), sources)
+    return problems
+
+
+def algorithm_configs(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
+    """Each algorithm's kind is registered and its mapping validates against its config model.
+
+    Skipped while no algorithm config is registered. ``kind`` and ``name`` are passed to the
+    config model only if it declares them (they belong to the study, not the algorithm).
+    """
+    if len(ALGORITHM_CONFIGS) == 0:
+        return []
+    problems = []
+    for i, algorithm in enumerate(spec.algorithms):
+        if algorithm.kind not in ALGORITHM_CONFIGS:
+            known = ALGORITHM_CONFIGS.names()
+            message = (
+                f"unknown algorithm kind {algorithm.kind!r}{did_you_mean(algorithm.kind, known)}"
+                f" (known: {', '.join(known)})"
+            )
+            problems.append(sources.problem(("algorithms", i, "kind"), message, at_value=True))
+            continue
+        config = ALGORITHM_CONFIGS.get(algorithm.kind)
+        entry = dict(_get(data, "algorithms", i) or {})
+        for key in ("kind", "name"):
+            if key not in config.model_fields:
+                entry.pop(key, None)
+        try:
+            config.model_validate(entry)
+        except ValidationError as error:
+            problems += problems_from(error, config, entry, sources, prefix=("algorithms", i))
+    return problems
+
+
+def cross_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
+    """Every cross-field check of a validated ``spec`` (``data`` is what was validated)."""
+    return [
+        *unique_names(spec, data, sources),
+        *locked_actions(spec, sources),
+        *positions_in_world(spec, sources),
+        *scalarisation_objectives(spec, data, sources),
+        *algorithm_configs(spec, data, sources),
+    ]

@@ -1,0 +1,1 @@
+"""Studies: curriculum stages, Optuna search, carry-over, evaluation."""

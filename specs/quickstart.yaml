@@ -1,5 +1,6 @@
 # Quickstart: a quadrotor in an open field flies to a target 8-14 m away.
 # Validate:  uavspec validate specs/quickstart.yaml      Train: uavspec train specs/quickstart.yaml --algo ppo
+# Study:     uavspec run specs/quickstart.yaml   (two stages, 2 PPO trials each, about 1-2 min on 2 cores)
 name: quickstart
 seed: 0
 description: Open-field target reach with a quadrotor on velocity set-points (no obstacles).
@@ -34,8 +35,46 @@ termination: {max_steps: 200}
 
 algorithms:
   - kind: ppo
-    num_envs: 32
-    num_steps: 64
-    total_timesteps: 150000
-  - kind: reinforce
-    total_timesteps: 150000
+    num_envs: 64
+    num_steps: 32
+    num_minibatches: 4
+    update_epochs: 4
+    total_timesteps: 40000
+
+# Stage 1 is easier (closer targets, no yaw), stage 2 is the full scenario above. Every trial of
+# stage 2 starts from the selected (best) trial of stage 1. REINFORCE is compared with PPO in
+# specs/quickstart_compare.yaml (it needs a larger budget than this 3-minute study allows).
+curriculum:
+  stages:
+    - name: near
+      overrides:
+        scenario.target.spawn.radius: [4, 8]
+        actions.locked: [yaw_rate]
+      trials: 2
+      budget: {total_timesteps: 40000}
+      search:
+        ppo:
+          learning_rate: {kind: log_uniform, low: 5.0e-4, high: 2.0e-3}
+      eval_every: 8192
+      eval_episodes: 32
+      select: {metric: eval/success_rate, mode: max, last_k: 2}
+      carry: best
+    - name: full
+      trials: 2
+      budget: {total_timesteps: 40000}
+      search:
+        ppo:
+          learning_rate: {kind: log_uniform, low: 3.0e-4, high: 1.0e-3}
+      eval_every: 8192
+      eval_episodes: 32
+      select: {metric: eval/success_rate, mode: max, last_k: 2}
+
+# The final test: 100 episodes with targets further out than in training (12-16 m).
+evaluation:
+  overrides:
+    scenario.target.spawn.radius: [12, 16]
+  episodes: 100
+  deterministic: true
+
+report:
+  title: Quickstart study (open-field target reach)

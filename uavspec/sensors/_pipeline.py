@@ -7,7 +7,8 @@ reading ``k`` steps old (``@t-0`` the newest).
 Each reading is corrupted once, when it is taken: ``x + N(0, noise_std^2)`` per element, then
 each element is replaced by the sensor's null value with probability ``dropout``. The history
 stores corrupted readings. Every random draw comes from the pipeline's own generator and is
-taken for all N envs, so a run is reproducible from the seed alone.
+taken for all N envs, so a run is reproducible from the seed alone. A reset of some envs reads
+only those envs (sensors read every env on its own), with the same draws as a full read.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
-from uavspec.sim.types import Frame, SceneInfo
+from uavspec.sim.types import BodyState, Frame, SceneInfo
 
 
 def build_sensors(configs: list[SensorConfig], scene: SceneInfo) -> list[Sensor]:
@@ -55,19 +56,27 @@ class ObservationPipeline:
                     start += width
         return out
 
-    def _reading(self, sensor: Sensor, frame: Frame) -> np.ndarray:
-        """(N, width) corrupted reading of one sensor."""
-        x = np.asarray(sensor.read(frame), dtype=np.float32)
-        if x.shape != (self.num_envs, sensor.width):
+    def _reading(self, sensor: Sensor, frame: Frame, rows: np.ndarray | None = None) -> np.ndarray:
+        """(N, width) corrupted reading of one sensor; (M, width) of the envs ``rows`` (M,).
+
+        For a subset only those envs are read, but the noise and dropout draws are still taken
+        for all N envs (and the rows kept), so the generator advances exactly as a full read.
+        """
+        sub = frame if rows is None else _take(frame, rows)
+        m = self.num_envs if rows is None else rows.shape[0]
+        x = np.asarray(sensor.read(sub), dtype=np.float32)
+        if x.shape != (m, sensor.width):
             raise ValueError(
-                f"sensor {sensor.name!r} must read shape {(self.num_envs, sensor.width)}, "
-                f"but got {x.shape}"
+                f"sensor {sensor.name!r} must read shape {(m, sensor.width)}, but got {x.shape}"
             )
         cfg = sensor.config
+        full = (self.num_envs, sensor.width)
         if cfg.noise_std > 0:
-            x = x + self.rng.normal(0.0, cfg.noise_std, x.shape).astype(np.float32)
+            noise = self.rng.normal(0.0, cfg.noise_std, full)
+            x = x + (noise if rows is None else noise[rows]).astype(np.float32)
         if cfg.dropout > 0:
-            x = np.where(self.rng.random(x.shape) < cfg.dropout, sensor.null_value(), x)
+            lost = self.rng.random(full) < cfg.dropout
+            x = np.where(lost if rows is None else lost[rows], sensor.null_value(), x)
         return x.astype(np.float32, copy=False)
 
     def _assemble(self) -> np.ndarray:
@@ -77,9 +86,13 @@ class ObservationPipeline:
         """Fill the whole history of the envs where ``mask`` (N,) is true with their current
         reading; return the (N, size) observation (other envs keep their history)."""
         mask = np.asarray(mask, dtype=bool)
+        rows = None if mask.all() else np.flatnonzero(mask)
         for sensor, hist in zip(self.sensors, self._history, strict=True):
-            x = self._reading(sensor, frame)
-            hist[mask] = x[mask, None, :]
+            x = self._reading(sensor, frame, rows)
+            if rows is None:
+                hist[:] = x[:, None, :]
+            else:
+                hist[rows] = x[:, None, :]
         return self._assemble()
 
     def observe(self, frame: Frame) -> np.ndarray:
@@ -89,6 +102,20 @@ class ObservationPipeline:
             hist[:, 1:] = hist[:, :-1].copy()
             hist[:, 0] = x
         return self._assemble()
+
+
+def _take(frame: Frame, rows: np.ndarray) -> Frame:
+    """The frame of the envs ``rows`` (M,) only (sensors read envs independently)."""
+    b = frame.body
+    return Frame(
+        body=BodyState(
+            b.position[rows], b.velocity[rows], b.attitude[rows], b.angular_velocity[rows]
+        ),
+        target=frame.target[rows],
+        obstacles=frame.obstacles.take(rows),
+        action=frame.action[rows],
+        step=np.asarray(frame.step)[rows],
+    )
 
 
 def describe_layout(layout: list[tuple[str, slice]]) -> str:

@@ -7,6 +7,11 @@ A ray ``p(t) = o + t d`` with unit ``d`` hits a solid at the smallest ``t >= 0``
 that starts inside a solid hits it at ``t = 0``. Finite cylinders and boxes use the slab method:
 the ray is inside the solid on the intersection of per-axis intervals (a disc and a height band
 for cylinders, three slabs for boxes), and it hits at the start of that intersection.
+
+Backends (:mod:`uavspec.sim._jit`): :func:`cast_rays` and :func:`obstacle_clearance` run the
+compiled kernels of :mod:`uavspec.sim._geometry_kernel` by default (per env and per ray, the
+same tests to rounding); with the ``numpy`` backend they run the batched numpy code below, the
+readable reference.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from uavspec.sim import _geometry_kernel, _jit
 from uavspec.sim.types import ObstacleArrays, SceneInfo
 
 TAG_NONE = 0
@@ -43,6 +49,19 @@ class Walls:
         return Walls(
             scene.world_shape, scene.world_x, scene.world_y, scene.world_center, scene.world_radius
         )
+
+    def kernel_code(self) -> tuple[int, np.ndarray]:
+        """``(WALLS_* code, parameters)`` as the compiled ray cast reads them."""
+        if self.shape == "box":
+            return _geometry_kernel.WALLS_BOX, np.array([*self.x, *self.y], dtype=np.float64)
+        return _geometry_kernel.WALLS_CYLINDER, np.array(
+            [*self.center, self.radius, 0.0], dtype=np.float64
+        )
+
+
+def _arrays(obstacles: ObstacleArrays) -> tuple[np.ndarray, ...]:
+    o = obstacles
+    return (o.cylinders, o.cylinder_mask, o.boxes, o.box_mask, o.spheres, o.sphere_mask)
 
 
 def _nonzero(d: np.ndarray) -> np.ndarray:
@@ -231,6 +250,18 @@ def cast_rays(
         one of ``TAG_NONE``, ``TAG_GROUND``, ``TAG_OBSTACLE``, ``TAG_TARGET``, ``TAG_BOUNDARY``.
         Ties go to the lower tag code. A ray starting inside a solid hits it at distance 0.
     """
+    if _jit.backend() == "numba":
+        return _geometry_kernel.cast_rays(
+            origins,
+            directions,
+            max_length,
+            ground,
+            _arrays(obstacles),  # type: ignore[arg-type]
+            np.asarray(target, dtype=np.float64),
+            target_radius,
+            ceiling,
+            (_geometry_kernel.WALLS_NONE, np.zeros(4)) if walls is None else walls.kernel_code(),
+        )
     origins = np.asarray(origins, dtype=np.float64)
     directions = np.asarray(directions, dtype=np.float64)
     n, r = directions.shape[:2]
@@ -266,6 +297,8 @@ def obstacle_clearance(
     ``q = (|p_xy - axis| - r, |z - z_mid| - height / 2)``. ``ground`` [m] is the ground height
     the cylinders stand on.
     """
+    if _jit.backend() == "numba":
+        return _geometry_kernel.obstacle_clearance(points, _arrays(obstacles), ground)  # type: ignore[arg-type]
     p = np.asarray(points, dtype=np.float64)[:, None, :]
     best = np.full(p.shape[0], np.inf)
     cyl = obstacles.cylinders

@@ -236,4 +236,12 @@ def cross_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[P
         *positions_in_world(spec, sources),
         *scalarisation_objectives(spec, data, sources),
         *algorithm_configs(spec, data, sources),
+        *_study_checks(spec, data, sources),
     ]
+
+
+def _study_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
+    """``curriculum`` and ``evaluation`` (see :mod:`uavspec.spec._study_checks`)."""
+    from uavspec.spec._study_checks import study_checks
+
+    return study_checks(spec, data, sources)

@@ -1,5 +1,5 @@
-"""The root of a spec file. Sections past ``termination`` are validated by their own issues'
-models and stay loose (extra keys allowed) until then; their place in the schema is fixed."""
+"""The root of a spec file: scenario, sensing, actions, rewards, termination, algorithms and the
+study sections (curriculum, evaluation, report; their models are in :mod:`uavspec.spec.study`)."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from uavspec.spec.base import StrictModel
 from uavspec.spec.plugins import SensorSpec
 from uavspec.spec.scenario import Scenario
+from uavspec.spec.study import Curriculum, Evaluation, Report
 from uavspec.spec.task import Actions, Rewards, Termination
 
 
@@ -49,9 +50,13 @@ class Spec(StrictModel):
     rewards: Rewards
     termination: Termination = Field(default_factory=Termination)
     algorithms: list[AlgorithmSpec] = Field(default_factory=list)
-    curriculum: LooseSection | None = None
-    evaluation: LooseSection | None = None
-    report: LooseSection | None = None
+    curriculum: Curriculum | None = Field(
+        None, description="Stages with search and carry-over; none: one stage 'main'."
+    )
+    evaluation: Evaluation | None = Field(
+        None, description="Final test of the selected policies; none: 100 episodes, last stage."
+    )
+    report: Report | None = Field(None, description="Report title and paper reference numbers.")
 
     def agent_sensors(self, agent_index: int = 0) -> list[Any]:
         agent = self.scenario.agents[agent_index]

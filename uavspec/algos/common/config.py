@@ -41,8 +41,12 @@ class AlgorithmConfig(StrictModel):
     )
     num_envs: int = Field(1, ge=1, description="Parallel envs in the vector env.")
     gamma: float = Field(0.99, gt=0, le=1, description="Discount factor per decision step.")
-    actor: NetConfig = Field(default_factory=lambda: net((64, 64), "tanh"))
-    critic: NetConfig = Field(default_factory=lambda: net((64, 64), "tanh"))
+    actor: NetConfig = Field(
+        default_factory=lambda: net((64, 64), "tanh"), description="Policy network."
+    )
+    critic: NetConfig = Field(
+        default_factory=lambda: net((64, 64), "tanh"), description="Value network."
+    )
     device: Literal["auto", "cpu", "cuda"] = Field(
         "cpu", description="Torch device used by `uavspec train` (auto: cuda if available)."
     )
@@ -86,5 +90,9 @@ class OffPolicyConfig(AlgorithmConfig):
     log_every: int = Field(
         1_000, ge=1, description="Env steps between metric lines (one training iteration)."
     )
-    actor: NetConfig = Field(default_factory=lambda: net((256, 256), "relu"))
-    critic: NetConfig = Field(default_factory=lambda: net((256, 256), "relu"))
+    actor: NetConfig = Field(
+        default_factory=lambda: net((256, 256), "relu"), description="Policy network."
+    )
+    critic: NetConfig = Field(
+        default_factory=lambda: net((256, 256), "relu"), description="Q network (each of them)."
+    )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,7 +39,12 @@ def make_generators(seed: int, device: torch.device) -> Generators:
 
 
 def set_determinism(threads: int) -> None:
-    """Deterministic kernels and a fixed thread count (results depend on both)."""
+    """Deterministic kernels and a fixed thread count (results depend on both).
+
+    On CUDA, deterministic cuBLAS needs ``CUBLAS_WORKSPACE_CONFIG`` set before its first use;
+    it is set to ``:4096:8`` unless already given.
+    """
+    os.environ.setdefault("CUBLAS_WORKSPACE_CONFIG", ":4096:8")
     torch.use_deterministic_algorithms(True)
     torch.set_num_threads(threads)
 

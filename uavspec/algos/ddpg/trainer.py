@@ -14,7 +14,13 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from uavspec.algos.common.nets import DeterministicActor, QCritic, adam, polyak_update
+from uavspec.algos.common.nets import (
+    DeterministicActor,
+    QCritic,
+    adam,
+    frozen,
+    polyak_update,
+)
 from uavspec.algos.common.off_policy import OffPolicyTrainer
 from uavspec.algos.ddpg.config import DDPGConfig
 
@@ -73,7 +79,8 @@ class Trainer(OffPolicyTrainer):
         self.q_optimizer.step()
         metrics = {"losses/value_loss": qf_loss.detach(), "losses/qf_values": q.mean().detach()}
         if self.updates % c.policy_frequency == 0:
-            actor_loss = -self.qf(batch["obs"], self.actor(batch["obs"])).mean()
+            with frozen(self.qf):
+                actor_loss = -self.qf(batch["obs"], self.actor(batch["obs"])).mean()
             self.actor_optimizer.zero_grad()
             actor_loss.backward()
             self.actor_optimizer.step()

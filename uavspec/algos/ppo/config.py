@@ -1,4 +1,11 @@
-"""PPO hyperparameters (torch-free). Defaults: CleanRL ``ppo_continuous_action.py``."""
+"""PPO hyperparameters (torch-free).
+
+Defaults follow CleanRL ``ppo_continuous_action.py`` except the batch shape, which is made for
+natively batched envs: 32 envs x 64 steps = 2,048 samples per iteration (CleanRL: 1 x 2,048),
+4 minibatches of 512 (CleanRL: 32 of 64) and 4 epochs (CleanRL: 10), i.e. 16 gradient steps per
+iteration instead of 320. On ``specs/quickstart.yaml`` this reaches 80 % success about as fast
+in samples and several times faster in wall-clock time (``runners/bench_train.py``).
+"""
 
 from __future__ import annotations
 
@@ -19,12 +26,13 @@ class PPOConfig(AlgorithmConfig):
     """
 
     kind: Literal["ppo"] = "ppo"
+    num_envs: int = Field(32, ge=1, description="Parallel envs in the vector env (CleanRL: 1).")
     learning_rate: float = Field(3e-4, gt=0, description="Adam learning rate (actor and critic).")
-    num_steps: int = Field(2048, ge=1, description="Steps per env per rollout.")
+    num_steps: int = Field(64, ge=1, description="Steps per env per rollout (CleanRL: 2048).")
     anneal_lr: bool = Field(True, description="Decay the learning rate linearly to 0.")
     gae_lambda: float = Field(0.95, ge=0, le=1, description="GAE λ.")
-    num_minibatches: int = Field(32, ge=1, description="Minibatches per epoch.")
-    update_epochs: int = Field(10, ge=1, description="Passes over each batch.")
+    num_minibatches: int = Field(4, ge=1, description="Minibatches per epoch (CleanRL: 32).")
+    update_epochs: int = Field(4, ge=1, description="Passes over each batch (CleanRL: 10).")
     norm_adv: bool = Field(True, description="Normalise advantages per minibatch.")
     clip_coef: float = Field(0.2, gt=0, description="Surrogate clip ε: ratio kept in [1-ε, 1+ε].")
     dual_clip: float | None = Field(

@@ -16,7 +16,13 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from uavspec.algos.common.nets import QCritic, SquashedGaussianActor, adam, polyak_update
+from uavspec.algos.common.nets import (
+    QCritic,
+    SquashedGaussianActor,
+    adam,
+    frozen,
+    polyak_update,
+)
 from uavspec.algos.common.off_policy import OffPolicyTrainer
 from uavspec.algos.sac.config import SACConfig
 
@@ -104,7 +110,8 @@ class Trainer(OffPolicyTrainer):
     def update_actor(self, obs: torch.Tensor) -> dict[str, torch.Tensor]:
         alpha = self.log_alpha.detach().exp()
         action, logp = self.actor.sample(obs, self.gens.actions)
-        q = torch.minimum(self.qf1(obs, action), self.qf2(obs, action))
+        with frozen(self.qf1, self.qf2):
+            q = torch.minimum(self.qf1(obs, action), self.qf2(obs, action))
         actor_loss = (alpha * logp - q).mean()
         self.actor_optimizer.zero_grad()
         actor_loss.backward()

@@ -14,6 +14,11 @@ the body frame, products of 3-vectors element-wise)::
 ``step(dt)`` runs ``n = ceil(dt / inner_dt)`` equal inner steps of ``h = dt / n``; each runs the
 controller on the current state, the motor lag, then one semi-implicit Euler step.
 
+Backends (:mod:`uavspec.sim._jit`): by default ``step`` runs the compiled kernel
+:mod:`uavspec.sim.dynamics._quadrotor_kernel` (all inner steps of each env in one loop, the
+same equations to ~1e-12); with the ``numpy`` backend it runs the batched numpy code below,
+the readable reference.
+
 Control modes (``control``), every channel in [-1, 1] (``u`` below), ``T_h = m g`` the hover
 thrust, ``c = max(R_zz, 0.5)`` the cosine of the tilt (compensation capped at 60°)::
 
@@ -50,7 +55,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from uavspec.sim import _jit
+from uavspec.sim.dynamics import _quadrotor_kernel
 from uavspec.sim.dynamics._pid import (
+    MIN_LIFT_FRACTION,
     QuadrotorGains,
     pi_step,
     rate_loop,
@@ -182,6 +190,48 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
         self._kappa = c.torque_coefficient / c.thrust_coefficient
         self._max_tilt = math.radians(c.max_tilt_deg)
         self._rate_scale = np.radians([c.max_rate_deg, c.max_rate_deg, c.max_yaw_rate_deg])
+        self._kernel_params = self._kernel_parameters()
+
+    def _kernel_parameters(self) -> np.ndarray:
+        """The compiled kernel's parameter vector, each value computed as the reference does."""
+        c, g = self.config, self.config.gains
+        scalars = {
+            "MASS": c.mass,
+            "GRAVITY": c.gravity,
+            "HOVER_THRUST": c.mass * c.gravity,
+            "K_F": c.thrust_coefficient,
+            "KAPPA": self._kappa,
+            "HALF_ARM": c.arm_length / math.sqrt(2.0),
+            "MAX_THRUST": c.max_rotor_thrust,
+            "MAX_ROTOR_SPEED": c.max_rotor_speed,
+            "THROTTLE_RANGE": c.throttle_range,
+            "MAX_TILT": self._max_tilt,
+            "TAN_MAX_TILT": float(np.tan(self._max_tilt)),
+            "YAW_RATE_SCALE": math.radians(c.max_yaw_rate_deg),
+            "MAX_SPEED_XY": c.max_speed_xy,
+            "MAX_SPEED_Z": c.max_speed_z,
+            "MIN_LIFT": MIN_LIFT_FRACTION * c.gravity,
+            "REFERENCE_TAU": g.reference_tau,
+            "REFERENCE_ACCEL": g.reference_accel,
+            "VELOCITY_I_LIMIT": g.velocity_i_limit,
+            "DRAG_FF_PER_MASS": g.drag_feedforward / c.mass,
+            "ATTITUDE_P": g.attitude_p,
+            "RATE_I_LIMIT": g.rate_i_limit,
+            "MIN_TILT_COS": MIN_TILT_COSINE,
+        }
+        triples = {
+            "INERTIA": self._inertia,
+            "DRAG_LINEAR": self._drag_linear,
+            "DRAG_QUADRATIC": self._drag_quadratic,
+            "DRAG_ROTATIONAL": self._drag_rotational,
+            "RATE_SCALE": self._rate_scale,
+            "VELOCITY_P": g.velocity_p,
+            "VELOCITY_I": g.velocity_i,
+            "RATE_P": g.rate_p,
+            "RATE_I": g.rate_i,
+            "RATE_D": g.rate_d,
+        }
+        return _quadrotor_kernel.parameters(scalars, triples)
 
     @property
     def action_names(self) -> tuple[str, ...]:
@@ -215,6 +265,11 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
         """Advance ``dt`` s in ``ceil(dt / inner_dt)`` inner steps under a held ``action``."""
         n_inner = max(1, math.ceil(dt / self.config.inner_dt - 1e-9))
         h = dt / n_inner
+        if _jit.backend() == "numba":
+            decay = math.exp(-h / self.config.motor_time_constant)
+            return _quadrotor_kernel.quadrotor_step(
+                self._kernel_params, self.config.control, state, action, wind, n_inner, h, decay
+            )
         u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
         wind = np.asarray(wind, dtype=np.float64)
         for _ in range(n_inner):

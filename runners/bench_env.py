@@ -1,0 +1,505 @@
+"""Env-step throughput of the batched simulator, side by side with a peer UAV simulator.
+
+Measures, in one run, ``uavspec.make_vec_env(spec, N, seed=0)`` stepped with random actions
+(resets included, by the vector env's autoreset) for the quadrotor with rays, the quadrotor
+without rays and the point mass at each N, and PyFlyt's ``QuadX-Waypoints`` (one env, pip
+``pyflyt``) before and after them; then a time breakdown of one step at N = 1024, the numpy
+reference backend for comparison and the JIT compile time. Writes a Markdown report.
+
+Usage::
+
+    python runners/bench_env.py --out reports/bench/env.md [--seconds 2] [--sizes 1 64 1024 8192]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.metadata
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+import uavspec  # noqa: E402
+from uavspec.envs import core  # noqa: E402
+from uavspec.rewards._compose import RewardFunction  # noqa: E402
+from uavspec.sim import _jit  # noqa: E402
+
+CASES = {
+    "quadrotor + rays": ROOT / "specs/bench/quadrotor_rays.yaml",
+    "quadrotor, no rays (quickstart)": ROOT / "specs/quickstart.yaml",
+    "point mass": ROOT / "specs/bench/point_mass.yaml",
+}
+RAYS, QUICK, POINT = CASES
+PEER = "PyFlyt QuadX-Waypoints-v4 (1 env)"
+PROFILE_N = 1024
+TARGET_RAYS = 200_000  # env-steps/s, quadrotor + rays at N = 1024
+TARGET_RATIO = 500  # x the peer's single-env rate
+TARGET_POINT = 500_000  # env-steps/s, point mass
+ACTION_POOL = 16  # pre-drawn random action batches, cycled
+
+
+@dataclass
+class Rate:
+    steps: int  # env steps (N per call)
+    calls: int
+    seconds: float
+    episodes: int
+
+    @property
+    def per_second(self) -> float:
+        return self.steps / self.seconds
+
+
+def _actions(n: int, size: int, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return rng.uniform(-1.0, 1.0, (ACTION_POOL, n, size)).astype(np.float32)
+
+
+def run_uavspec(spec: Path, n: int, seconds: float, warmup: int = 5) -> Rate:
+    """Step ``n`` envs with random actions for about ``seconds`` s (after ``warmup`` calls)."""
+    env = uavspec.make_vec_env(spec, n, seed=0)
+    env.reset(seed=0)
+    actions = _actions(n, env.sim.action_size)
+    for i in range(warmup):
+        env.step(actions[i % ACTION_POOL])
+    calls = episodes = 0
+    start = time.perf_counter()
+    while True:
+        _, _, terminated, truncated, _ = env.step(actions[calls % ACTION_POOL])
+        episodes += int(np.count_nonzero(terminated | truncated))
+        calls += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= seconds and calls >= 3:
+            return Rate(calls * n, calls, elapsed, episodes)
+
+
+def run_peer(seconds: float) -> tuple[Rate, dict[str, Any]]:
+    """PyFlyt QuadX-Waypoints, one env, random actions, reset at the end of each episode."""
+    import gymnasium
+    import PyFlyt.gym_envs  # noqa: F401  (registers the envs)
+
+    env = gymnasium.make("PyFlyt/QuadX-Waypoints-v4")
+    env.action_space.seed(0)
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(env.action_space.sample())
+    env.reset(seed=1)
+    calls = episodes = 0
+    start = time.perf_counter()
+    while True:
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        calls += 1
+        if terminated or truncated:
+            episodes += 1
+            env.reset()
+        elapsed = time.perf_counter() - start
+        if elapsed >= seconds:
+            break
+    base = env.unwrapped
+    facts = {
+        "agent_hz": getattr(base, "agent_hz", 30),
+        "physics steps per env step": getattr(base, "env_step_ratio", "?"),
+        "observation": str(env.observation_space),
+    }
+    env.close()
+    return Rate(calls, calls, elapsed, episodes), facts
+
+
+# --- time breakdown ----------------------------------------------------------------------
+
+
+class Timers:
+    """Accumulated wall time per category (perf_counter around wrapped calls)."""
+
+    def __init__(self) -> None:
+        self.total: dict[str, float] = defaultdict(float)
+
+    def wrap(self, name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            t = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                self.total[name] += time.perf_counter() - t
+
+        return timed
+
+
+@contextmanager
+def _patched(obj: Any, name: str, value: Any) -> Iterator[None]:
+    old = getattr(obj, name)
+    setattr(obj, name, value)
+    try:
+        yield
+    finally:
+        setattr(obj, name, old)
+
+
+def breakdown(spec: Path, n: int, seconds: float) -> tuple[dict[str, float], Rate, Any]:
+    """Seconds per env step (N envs) by part: dynamics, wind, rays, other sensors, events,
+    rewards, reset sampling (layout, the rest) and env overhead (the remainder)."""
+    env = uavspec.make_vec_env(spec, n, seed=0)
+    env.reset(seed=0)
+    sim, timers = env.sim, Timers()
+    sim.dynamics.step = timers.wrap("dynamics", sim.dynamics.step)
+    for sensor in sim.pipeline.sensors:
+        part = "rays" if sensor.config.kind == "rays" else "other sensors"
+        sensor.read = timers.wrap(part, sensor.read)  # type: ignore[method-assign]
+    sim._reset_rows = timers.wrap("reset: spawns, state", sim._reset_rows)  # type: ignore[method-assign]
+    actions = _actions(n, sim.action_size)
+    with (
+        _patched(core, "detect_events", timers.wrap("events", core.detect_events)),
+        _patched(RewardFunction, "__call__", timers.wrap("rewards", RewardFunction.__call__)),
+        _patched(core, "sample_obstacles", timers.wrap("reset: layout", core.sample_obstacles)),
+        _patched(core, "wind_step", timers.wrap("wind", core.wind_step)),
+    ):
+        for i in range(3):
+            env.step(actions[i])
+        timers.total.clear()
+        calls, start = 0, time.perf_counter()
+        while time.perf_counter() - start < seconds or calls < 3:
+            env.step(actions[calls % ACTION_POOL])
+            calls += 1
+        elapsed = time.perf_counter() - start
+    parts = dict(timers.total)
+    parts["reset: spawns, state"] -= parts.get("reset: layout", 0.0)
+    parts["env overhead (python, arrays, autoreset, infos)"] = elapsed - sum(parts.values())
+    per_step = {k: v / calls for k, v in parts.items()}
+    return per_step, Rate(calls * n, calls, elapsed, 0), sim
+
+
+def numpy_reference(spec: Path, n: int, seconds: float) -> Rate:
+    with _jit.use_backend("numpy"):
+        return run_uavspec(spec, n, seconds, warmup=2)
+
+
+_COMPILE_SNIPPET = """
+import json, sys, time
+t0 = time.perf_counter()
+import numpy as np, uavspec
+t1 = time.perf_counter()
+env = uavspec.make_vec_env(sys.argv[1], 8, seed=0)
+env.reset(seed=0)
+env.step(np.zeros((8, env.sim.action_size), dtype=np.float32))
+t2 = time.perf_counter()
+print(json.dumps({"import": t1 - t0, "first_step": t2 - t1}))
+"""
+
+
+def compile_time(spec: Path, cold: bool) -> dict[str, float]:
+    """Import time and first reset + step time in a fresh process; ``cold`` uses an empty
+    numba cache (a full compile), otherwise the on-disk cache of this checkout."""
+    env = dict(os.environ)
+    with tempfile.TemporaryDirectory() as cache:
+        if cold:
+            env["NUMBA_CACHE_DIR"] = cache  # replaces the in-tree cache
+        out = subprocess.run(
+            [sys.executable, "-c", _COMPILE_SNIPPET, str(spec)],
+            env=env,
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=ROOT,
+        )
+    result: dict[str, float] = json.loads(out.stdout.strip().splitlines()[-1])
+    return result
+
+
+# --- machine facts -----------------------------------------------------------------------
+
+
+def _version(name: str) -> str:
+    try:
+        return importlib.metadata.version(name)
+    except importlib.metadata.PackageNotFoundError:
+        return "not installed"
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine_busy() -> float:
+    """System-wide CPU use [%] over 0.5 s while this process idles (other load)."""
+    import psutil
+
+    return float(psutil.cpu_percent(interval=0.5))
+
+
+def machine_facts() -> dict[str, str]:
+    import numba
+    import psutil
+
+    return {
+        "CPU": _cpu_model(),
+        "cores": f"{psutil.cpu_count(logical=False)} physical, {os.cpu_count()} logical",
+        "memory": f"{psutil.virtual_memory().total / 2**30:.1f} GiB",
+        "OS": platform.platform(),
+        "Python": platform.python_version(),
+        "numpy": np.__version__,
+        "numba": f"{numba.__version__} (threading layer {numba.threading_layer()}, "
+        f"{numba.get_num_threads()} threads, parallel from N >= {_jit.PARALLEL_MIN_ENVS})",
+        "llvmlite": _version("llvmlite"),
+        "gymnasium": _version("gymnasium"),
+        "uavspec backend": _jit.backend(),
+        "PyFlyt": _version("PyFlyt"),
+        "pybullet": _version("pybullet"),
+    }
+
+
+# --- report ------------------------------------------------------------------------------
+
+
+def _fmt(x: float) -> str:
+    return f"{x:,.0f}"
+
+
+def _inner_steps(sim: Any) -> int:
+    physics = sim.spec.scenario.physics
+    inner_dt = getattr(sim.dynamics.config, "inner_dt", None)
+    per_call = 1 if inner_dt is None else max(1, int(np.ceil(physics.dt / inner_dt - 1e-9)))
+    return int(physics.action_repeat * per_call)
+
+
+def _rays_per_env(sim: Any) -> int:
+    return sum(len(s.local) for s in sim.pipeline.sensors if s.config.kind == "rays")
+
+
+def report(results: dict[str, Any]) -> str:
+    sizes: list[int] = results["sizes"]
+    peer = results["peer"]
+    peer_rate = float(np.mean([r.per_second for r in peer]))
+    lines = ["# Env-step throughput: uavspec batched simulator vs PyFlyt", ""]
+    lines += [
+        f"Generated by `runners/bench_env.py` on {results['date']} in {results['wall']:.0f} s "
+        f"(`--seconds {results['seconds']}` per measurement). Random actions in [-1, 1], "
+        "resets included (the vector env's autoreset), one process, wall-clock time. "
+        f"Other load on the machine (system CPU use while the benchmark idled): "
+        f"{results['busy'][0]:.0f} % before, {results['busy'][1]:.0f} % after; the machine is "
+        "shared, so compare ratios within this run, not across runs.",
+        "",
+        "## Machine",
+        "",
+    ]
+    lines += [f"- {k}: {v}" for k, v in results["facts"].items()]
+    lines += ["", "## Env-steps per second", ""]
+    lines += [
+        f"PyFlyt QuadX-Waypoints-v4, one env (agent_hz {results['peer_facts']['agent_hz']} Hz, "
+        f"{results['peer_facts']['physics steps per env step']} physics steps per env step): "
+        + ", ".join(f"{r.per_second:,.0f}" for r in peer)
+        + f" env-steps/s (before, after the uavspec runs); mean {peer_rate:,.0f} is the "
+        "reference of the ratios. uavspec decides at 10 Hz (0.1 s simulated per env step).",
+        "",
+        "| case | observations | " + " | ".join(f"N = {n}" for n in sizes) + " |",
+        "|---|---:|" + "---:|" * len(sizes),
+    ]
+    for case in CASES:
+        row = results["rates"][case]
+        cells = [f"{_fmt(row[n].per_second)} ({row[n].per_second / peer_rate:,.0f}x)" for n in sizes]
+        lines.append(f"| {case} | {results['obs_size'][case]} | " + " | ".join(cells) + " |")
+    ref = results["numpy_ref"]
+    lines.append(
+        f"| {RAYS}, numpy reference backend | {results['obs_size'][RAYS]} | "
+        + " | ".join(
+            f"{_fmt(ref.per_second)} ({ref.per_second / peer_rate:,.0f}x)" if n == PROFILE_N else "-"
+            for n in sizes
+        )
+        + " |"
+    )
+    lines += ["", "Cells: env-steps/s (ratio to PyFlyt's single-env rate in this run).", ""]
+    lines += ["## Targets", ""]
+    rays_rate = results["rates"][RAYS][PROFILE_N].per_second
+    point_rate = results["rates"][POINT][PROFILE_N].per_second
+    point_best = max(r.per_second for r in results["rates"][POINT].values())
+    checks = [
+        (f"quadrotor + rays at N = {PROFILE_N} >= {_fmt(TARGET_RAYS)} env-steps/s", rays_rate,
+         rays_rate >= TARGET_RAYS),
+        (f"quadrotor + rays at N = {PROFILE_N} >= {TARGET_RATIO}x PyFlyt",
+         rays_rate / peer_rate, rays_rate / peer_rate >= TARGET_RATIO),
+        (f"point mass at N = {PROFILE_N} >= {_fmt(TARGET_POINT)} env-steps/s", point_rate,
+         point_rate >= TARGET_POINT),
+    ]  # fmt: skip
+    lines += ["| target | measured | met |", "|---|---:|:---:|"]
+    for text, value, ok in checks:
+        lines.append(f"| {text} | {value:,.0f} | {'yes' if ok else 'no'} |")
+    lines.append(f"\nPoint mass, best N: {_fmt(point_best)} env-steps/s.")
+    lines += _breakdown_section(results)
+    lines += _compile_section(results)
+    lines += _analysis(results, peer_rate)
+    return "\n".join(lines) + "\n"
+
+
+def _breakdown_section(results: dict[str, Any]) -> list[str]:
+    out = ["", f"## Where the time goes (N = {PROFILE_N}, per env step)", ""]
+    out += [
+        "Wall time inside each part, measured with `time.perf_counter` around the calls "
+        "(the env overhead is the rest of the step: the Python of `BatchedSim.step` and the "
+        "vector env, array copies, autoreset bookkeeping and the `infos` dicts).",
+        "",
+    ]
+    cases = list(results["profile"])
+    out += ["| part | " + " | ".join(cases) + " |", "|---|" + "---:|" * len(cases)]
+    names: list[str] = []
+    for case in cases:
+        names += [k for k in results["profile"][case][0] if k not in names]
+    for name in names:
+        cells = []
+        for case in cases:
+            parts, rate, _ = results["profile"][case]
+            per_step = 1.0 / (rate.calls / rate.seconds)
+            v = parts.get(name, 0.0)
+            cells.append(f"{v * 1e3:.2f} ms ({100 * v / per_step:.0f} %)")
+        out.append(f"| {name} | " + " | ".join(cells) + " |")
+    totals = []
+    for case in cases:
+        _, rate, _ = results["profile"][case]
+        totals.append(f"{rate.seconds / rate.calls * 1e3:.2f} ms")
+    out.append("| **step** | " + " | ".join(totals) + " |")
+    return out
+
+
+def _compile_section(results: dict[str, Any]) -> list[str]:
+    cold, warm = results["compile"]
+    return [
+        "",
+        "## JIT compile time",
+        "",
+        f"Fresh process, quadrotor + rays spec, N = 8: import {cold['import']:.1f} s; first "
+        f"reset + step {cold['first_step']:.1f} s with an empty numba cache (everything "
+        f"compiled), {warm['first_step']:.1f} s with the on-disk cache (`cache=True`, written "
+        "next to the modules on the first run).",
+    ]
+
+
+def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
+    parts, rate, sim = results["profile"][RAYS]
+    step = rate.seconds / rate.calls
+    n = PROFILE_N
+    inner = _inner_steps(sim)
+    rays = _rays_per_env(sim)
+    dyn, ray = parts.get("dynamics", 0.0), parts.get("rays", 0.0)
+    rest = step - dyn - ray
+    obstacles = int(sim.obstacles.cylinder_mask.sum(axis=1).mean())
+    q_parts = results["profile"][QUICK][0]
+    overhead = parts.get("env overhead (python, arrays, autoreset, infos)", 0.0)
+    small = results["rates"][RAYS][min(results["sizes"])]
+    per_call_small = small.seconds / small.calls
+    out = ["", "## What it means and what would close the distance", ""]
+    out += [
+        f"- One quadrotor + rays step at N = {n} takes {step * 1e3:.2f} ms: the dynamics "
+        f"{100 * dyn / step:.0f} % ({dyn / (n * inner) * 1e9:.0f} ns per env and inner step, "
+        f"{inner} inner steps of cascaded PID, rotor lag and rigid body per env step), the "
+        f"{rays} rays {100 * ray / step:.0f} % ({ray / (n * rays) * 1e9:.0f} ns per ray against "
+        f"~{obstacles} trees, ground, target), everything else {100 * rest / step:.0f} % "
+        f"({rest * 1e3:.2f} ms, of which env overhead {overhead * 1e3:.2f} ms).",
+        f"- The numpy reference backend runs the same step at "
+        f"{_fmt(results['numpy_ref'].per_second)} env-steps/s: the compiled kernels make the "
+        f"env {results['rates'][RAYS][n].per_second / results['numpy_ref'].per_second:.1f}x "
+        "faster, because the reference pays a numpy call per operation and per inner step "
+        "(hundreds of passes over (N, 3) arrays) where the kernel keeps each env in registers.",
+        f"- Without rays (quickstart) the dynamics take {q_parts.get('dynamics', 0.0) * 1e3:.2f} "
+        "ms of the step; velocity control runs the whole cascade (velocity, tilt, rate loops).",
+        f"- At N = {min(results['sizes'])} a call costs {per_call_small * 1e6:.0f} us, almost all "
+        "fixed Python cost (dozens of small numpy calls in the step, the sensors, the reward "
+        "terms and the vector env): throughput there is set by the interpreter, not the physics.",
+        f"- PyFlyt steps {peer_rate:,.0f} times a second: one pybullet world, 30 Hz decisions "
+        "with several physics steps each, full contact physics, Python per step. The batched "
+        f"simulator's lead ({rate.calls * n / rate.seconds / peer_rate:,.0f}x at N = {n}) comes "
+        "from batching and compiled kernels, and from a simpler world (analytic shapes, no "
+        "contact dynamics).",
+        "",
+        "What would close the distance to the practical limit (millions of env-steps/s here):",
+        "",
+        "1. Dynamics: the kernel is scalar per env and latency bound (a chain of divisions, "
+        "square roots and trigonometric calls per inner step). Laying the state out as "
+        "structure-of-arrays and stepping 8 envs per AVX-512 lane group would give several x; "
+        "a coarser `inner_dt` (0.01 s: half the inner steps) halves it at some loss of "
+        "controller fidelity; float32 doubles the lanes.",
+        "2. Rays: every ray tests every live tree (after a distance cull). A per-env uniform "
+        "grid or a sort of trees by bearing would test only the few trees near each ray; the "
+        "cost would then scale with hits, not with trees x rays.",
+        "3. Python overhead: the rest of the step is many small numpy calls over (N, k) arrays "
+        "(sensors, events, the reward terms, autoreset and `infos`). Fusing sensors, events "
+        "and rewards of a compiled spec into one kernel, and building `infos` lazily, would "
+        "remove most of it; it also dominates at small N.",
+        "4. Resets: a reset samples spawns and a tree layout for the finished envs (batched "
+        "rejection sampling, a fixed number of numpy calls per tree slot); a compiled sampler "
+        "that draws the same numbers would make resets nearly free.",
+        "5. Cores: the kernels split envs over threads (`prange`); this machine has 2 cores "
+        "shared with other work, so the parallel share is small and noisy here and grows with "
+        "cores elsewhere.",
+    ]
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "reports/bench/env.md",
+                        help="Markdown report to write.")
+    parser.add_argument("--seconds", type=float, default=2.0,
+                        help="Wall time per measurement [s].")
+    parser.add_argument("--sizes", type=int, nargs="+", default=[1, 64, 1024, 8192],
+                        help="Numbers of envs N to measure.")
+    parser.add_argument("--skip-compile", action="store_true",
+                        help="Do not measure the cold JIT compile time (saves ~20 s).")
+    args = parser.parse_args(argv)  # fmt: skip
+    if PROFILE_N not in args.sizes:
+        args.sizes = sorted({*args.sizes, PROFILE_N})
+    t0 = time.perf_counter()
+    results: dict[str, Any] = {"sizes": args.sizes, "seconds": args.seconds}
+    results["date"] = time.strftime("%Y-%m-%d %H:%M %Z")
+    results["busy"] = [machine_busy()]
+    print("compile time ...", flush=True)
+    skipped = {"import": float("nan"), "first_step": float("nan")}
+    cold = skipped if args.skip_compile else compile_time(CASES[RAYS], cold=True)
+    results["compile"] = (cold, compile_time(CASES[RAYS], cold=False))
+    print("peer ...", flush=True)
+    peer_before, results["peer_facts"] = run_peer(args.seconds)
+    results["rates"], results["obs_size"] = {}, {}
+    for case, spec in CASES.items():
+        results["rates"][case] = {}
+        for n in args.sizes:
+            rate = run_uavspec(spec, n, args.seconds)
+            results["rates"][case][n] = rate
+            print(f"{case:34s} N={n:5d} {rate.per_second:12,.0f} env-steps/s", flush=True)
+        results["obs_size"][case] = uavspec.make_vec_env(spec, 1, seed=0).sim.observation_size
+    results["profile"] = {
+        case: breakdown(CASES[case], PROFILE_N, args.seconds) for case in (RAYS, QUICK, POINT)
+    }
+    results["numpy_ref"] = numpy_reference(CASES[RAYS], PROFILE_N, args.seconds)
+    print("peer again ...", flush=True)
+    peer_after, _ = run_peer(args.seconds)
+    results["peer"] = [peer_before, peer_after]
+    results["facts"] = machine_facts()
+    results["busy"].append(machine_busy())
+    results["wall"] = time.perf_counter() - t0
+    text = report(results)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,159 @@
+"""The report's figures as PNG files, drawn on Agg canvases (no pyplot, no global state).
+
+- :func:`plot_learning_curves`: per stage, reward and episode length vs env step, one line per
+  trial and the selected trial highlighted (the quadrotor paper's Figures 5-7);
+- :func:`plot_trajectories`: evaluation episodes from above (x-y) and from the side (x-z) with
+  the obstacles and the targets;
+- :func:`plot_outcomes`: episodes by outcome, one bar per algorithm.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Rectangle
+
+from uavspec.report.results import Results, stage_of, trial_curves
+
+CURVES: tuple[tuple[str, str], ...] = (
+    ("charts/episodic_return", "episodic return"),
+    ("charts/episode_length", "episode length (steps)"),
+)
+OUTCOME_COLOURS = {
+    "success": "tab:green",
+    "crash_ground": "tab:brown",
+    "crash_obstacle": "tab:red",
+    "out_of_bounds": "tab:purple",
+    "timeout": "tab:gray",
+}
+DPI = 100
+
+
+def _save(figure: Figure, out: Path) -> Path:
+    out.parent.mkdir(parents=True, exist_ok=True)
+    FigureCanvasAgg(figure)
+    figure.savefig(out, dpi=DPI, format="png")
+    return out
+
+
+def _empty(ax: Axes, text: str) -> None:
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="gray")
+
+
+def plot_learning_curves(run_dir: Path, results: Results, stage_name: str, out: Path) -> Path:
+    """One row per algorithm, columns :data:`CURVES`; the selected trial is drawn bold."""
+    labels = [a for a, r in results["algorithms"].items() if stage_of(r, stage_name)]
+    figure = Figure(figsize=(11, 3.2 * max(len(labels), 1)), layout="constrained")
+    axes = figure.subplots(max(len(labels), 1), len(CURVES), squeeze=False)
+    figure.suptitle(f"Learning curves, stage {stage_name}")
+    for row, label in enumerate(labels):
+        stage = stage_of(results["algorithms"][label], stage_name) or {}
+        selected = stage.get("selected_slot")
+        for trial in sorted(stage.get("trials", []), key=lambda t: t["slot"]):
+            curves = trial_curves(run_dir, trial)
+            chosen = trial["slot"] == selected
+            for col, (metric, _) in enumerate(CURVES):
+                points = curves.get(metric, [])
+                if not points:
+                    continue
+                steps, values = zip(*points, strict=True)
+                axes[row][col].plot(
+                    steps,
+                    values,
+                    lw=2.4 if chosen else 1.0,
+                    alpha=1.0 if chosen else 0.55,
+                    zorder=3 if chosen else 2,
+                    label=f"slot {trial['slot']}{' (selected)' if chosen else ''}",
+                )
+        for col, (_, name) in enumerate(CURVES):
+            ax = axes[row][col]
+            ax.set_title(f"{label}: {name}")
+            ax.set_xlabel("env step")
+            ax.grid(alpha=0.3)
+            if ax.lines:
+                ax.legend(fontsize="small")
+            else:
+                _empty(ax, "no curve recorded")
+    if not labels:
+        _empty(axes[0][0], "no algorithm ran this stage")
+    return _save(figure, out)
+
+
+def _draw_obstacles(top: Axes, side: Axes, obstacles: Mapping[str, Sequence[Any]]) -> None:
+    """Cylinders ``[x, y, r, h]``, boxes ``[cx, cy, cz, hx, hy, hz]`` (half sizes), spheres
+    ``[x, y, z, r]``, all in metres."""
+    style: dict[str, Any] = {"facecolor": "tab:olive", "edgecolor": "darkolivegreen", "alpha": 0.45}
+    for x, y, r, h in obstacles.get("cylinders", []):
+        top.add_patch(Circle((x, y), r, **style))
+        side.add_patch(Rectangle((x - r, 0.0), 2 * r, h, **style))
+    for cx, cy, cz, hx, hy, hz in obstacles.get("boxes", []):
+        top.add_patch(Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, **style))
+        side.add_patch(Rectangle((cx - hx, cz - hz), 2 * hx, 2 * hz, **style))
+    for x, y, z, r in obstacles.get("spheres", []):
+        top.add_patch(Circle((x, y), r, **style))
+        side.add_patch(Circle((x, z), r, **style))
+
+
+def plot_trajectories(evaluation: Mapping[str, Any], label: str, out: Path) -> Path:
+    """Top-down and side views of the recorded evaluation episodes, coloured by outcome."""
+    figure = Figure(figsize=(11, 4.8), layout="constrained")
+    top, side = figure.subplots(1, 2)
+    figure.suptitle(f"Evaluation trajectories: {label} ({evaluation.get('scenario', '?')})")
+    _draw_obstacles(top, side, evaluation.get("obstacles") or {})
+    seen: set[str] = set()
+    for episode in evaluation.get("trajectories") or []:
+        positions = episode.get("positions") or []
+        if not positions:
+            continue
+        outcome = str(episode.get("outcome", "?"))
+        colour = OUTCOME_COLOURS.get(outcome, "black")
+        name = None if outcome in seen else outcome
+        seen.add(outcome)
+        xs, ys, zs = zip(*positions, strict=True)
+        top.plot(xs, ys, color=colour, lw=1.4, label=name)
+        side.plot(xs, zs, color=colour, lw=1.4)
+        top.plot(xs[0], ys[0], "o", color=colour, ms=4)
+        side.plot(xs[0], zs[0], "o", color=colour, ms=4)
+        tx, ty, tz = episode.get("target", (xs[-1], ys[-1], zs[-1]))
+        top.plot(tx, ty, "*", color="gold", mec="black", ms=12, zorder=4)
+        side.plot(tx, tz, "*", color="gold", mec="black", ms=12, zorder=4)
+    top.set(title="top view (obstacles of episode 0)", xlabel="x (m)", ylabel="y (m)")
+    side.set(title="side view", xlabel="x (m)", ylabel="z (m)")
+    top.set_aspect("equal", adjustable="datalim")
+    for ax in (top, side):
+        ax.grid(alpha=0.3)
+    if seen:
+        top.legend(fontsize="small")
+    else:
+        _empty(top, "no trajectory recorded")
+    return _save(figure, out)
+
+
+def plot_outcomes(results: Results, out: Path) -> Path:
+    """Grouped bars: episodes per outcome (x) for each algorithm (one colour each)."""
+    evaluated = {
+        a: r["evaluation"] for a, r in results["algorithms"].items() if r.get("evaluation")
+    }
+    names = list(OUTCOME_COLOURS)
+    for evaluation in evaluated.values():
+        names += [k for k in evaluation.get("outcomes", {}) if k not in names]
+    figure = Figure(figsize=(8, 4), layout="constrained")
+    ax = figure.subplots()
+    width = 0.8 / max(len(evaluated), 1)
+    for i, (label, evaluation) in enumerate(evaluated.items()):
+        counts = [evaluation.get("outcomes", {}).get(n, 0) for n in names]
+        xs = [j + (i - (len(evaluated) - 1) / 2) * width for j in range(len(names))]
+        bars = ax.bar(xs, counts, width, label=label)
+        ax.bar_label(bars, fontsize="small")
+    ax.set_xticks(range(len(names)), names)
+    ax.set(title="Evaluation episodes by outcome", ylabel="episodes")
+    if evaluated:
+        ax.legend()
+    else:
+        _empty(ax, "no evaluation recorded")
+    return _save(figure, out)

@@ -1,0 +1,122 @@
+"""Render a run directory's report: ``report.md``, ``tables/*.tex|csv`` and ``plots/*.png``.
+
+Every number is read from ``results.json`` and the trials' ``metrics.jsonl`` files; nothing is
+typed in. Timing and resource fields, which differ between identical runs, carry a dagger.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from uavspec.report.paper import paper_table
+from uavspec.report.plots import plot_learning_curves, plot_outcomes, plot_trajectories
+from uavspec.report.results import (
+    Results,
+    load_results,
+    paper_values,
+    report_settings,
+    stage_names,
+)
+from uavspec.report.table import TIMING_MARK, Table, to_csv, to_latex, to_markdown
+from uavspec.report.tables import (
+    effectiveness_table,
+    seed_repeats_table,
+    stage_tables,
+    table_key,
+)
+
+REPORT_DIR = "report"
+REPORT_FILE = "report.md"
+
+
+def _write_table(table: Table, out: Path) -> str:
+    """Write the LaTeX and CSV files of ``table``; return its Markdown with links to them."""
+    tables = out / "tables"
+    tables.mkdir(parents=True, exist_ok=True)
+    (tables / f"{table.key}.tex").write_text(to_latex(table), encoding="utf-8")
+    (tables / f"{table.key}.csv").write_text(to_csv(table), encoding="utf-8")
+    links = f"[csv](tables/{table.key}.csv) · [tex](tables/{table.key}.tex)"
+    return f"{to_markdown(table)}\n{links}\n"
+
+
+def _figure(path: Path, out: Path, caption: str) -> str:
+    return f"![{caption}]({path.relative_to(out).as_posix()})\n"
+
+
+def _header(results: Results, title: str) -> list[str]:
+    spec: dict[str, Any] = results.get("spec", {})
+    timing: dict[str, Any] = results.get("timing", {})
+    heading = title or f"Study report: {spec.get('name')}"
+    lines = [
+        f"# {heading}",
+        "",
+        f"- spec hash: `{spec.get('hash', '?')}`, seed {spec.get('seed', '?')}",
+        f"- algorithms: {', '.join(results['algorithms'])}",
+        f"- stages: {', '.join(stage_names(results))}",
+    ]
+    if timing:
+        lines.append(
+            f"- started {timing.get('started')}, finished {timing.get('finished')}, "
+            f"wall time {timing.get('wall_time_s', float('nan')):.1f} s {TIMING_MARK}"
+        )
+    lines += [
+        "",
+        "Every number is read from `results.json` and the trials' `metrics.jsonl`; "
+        f"{TIMING_MARK} marks timing/resource fields, which differ between identical runs.",
+        "",
+    ]
+    return lines
+
+
+def _stage_sections(run_dir: Path, results: Results, out: Path) -> list[str]:
+    lines: list[str] = []
+    for index, name in enumerate(stage_names(results)):
+        lines += [f"## Stage {index + 1}: {name}", ""]
+        figure = out / "plots" / f"{table_key('curves', f's{index + 1}', name)}.png"
+        plot_learning_curves(run_dir, results, name, figure)
+        lines += [_figure(figure, out, f"learning curves, stage {name}"), ""]
+        for table in stage_tables(run_dir, results, name):
+            lines += [_write_table(table, out), ""]
+    return lines
+
+
+def _evaluation_sections(run_dir: Path, results: Results, out: Path) -> list[str]:
+    lines: list[str] = []
+    table = effectiveness_table(results)
+    if table is not None:
+        lines += ["## Evaluation", "", _write_table(table, out), ""]
+        figure = plot_outcomes(results, out / "plots" / "outcomes.png")
+        lines += [_figure(figure, out, "episodes by outcome"), ""]
+        for label, algo in results["algorithms"].items():
+            if algo.get("evaluation"):
+                path = out / "plots" / f"{table_key('trajectories', label)}.png"
+                plot_trajectories(algo["evaluation"], label, path)
+                lines += [_figure(path, out, f"evaluation trajectories, {label}"), ""]
+    repeats = seed_repeats_table(results)
+    if repeats is not None:
+        lines += ["## Repeated seeds", "", _write_table(repeats, out), ""]
+    paper = paper_values(run_dir)
+    reference = paper_table(run_dir, results, paper) if paper else None
+    if reference is not None:
+        lines += ["## Paper reference", "", _write_table(reference, out), ""]
+    return lines
+
+
+def render_report(run_dir: Path, out: Path | None = None) -> Path:
+    """Render the report of ``run_dir`` into ``out`` (default ``run_dir/report``).
+
+    Writes ``report.md``, ``tables/<key>.tex`` and ``tables/<key>.csv`` for every table and
+    ``plots/*.png``; returns the path of ``report.md``. Raises
+    :class:`~uavspec.errors.UavspecError` if ``results.json`` is missing or malformed.
+    """
+    run_dir = Path(run_dir)
+    results = load_results(run_dir)
+    out = Path(out) if out is not None else run_dir / REPORT_DIR
+    out.mkdir(parents=True, exist_ok=True)
+    lines = _header(results, str(report_settings(run_dir).get("title") or ""))
+    lines += _stage_sections(run_dir, results, out)
+    lines += _evaluation_sections(run_dir, results, out)
+    report = out / REPORT_FILE
+    report.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
+    return report

@@ -1,0 +1,294 @@
+"""The study's tables, built from ``results.json`` and the trials' ``metrics.jsonl`` files.
+
+Per stage and algorithm: the hyperparameters of every trial and the mean results of every trial
+(as the quadrotor paper's Tables 2-5); per stage: the selected trials side by side (Tables 6,
+11, 16); then the final effectiveness table (Table 17), the repeated-seed table and, when the
+spec gives them, the paper's reference numbers beside this run's. "Mean" is the mean over the
+logged training steps of a trial's curve; every number comes from the run's files.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from uavspec.report.results import (
+    Results,
+    curve_means,
+    selected_trial,
+    stage_names,
+    stage_of,
+    trial_curves,
+)
+from uavspec.report.table import TIMING_MARK, TIMING_NOTE, Cell, Seconds, Table
+
+METRIC_ROWS: tuple[tuple[str, str], ...] = (
+    ("losses/policy_loss", "Policy loss"),
+    ("charts/episodic_return", "Cumulative reward (mean episodic return)"),
+    ("charts/success_rate", "Success rate"),
+    ("losses/entropy", "Entropy (exploration)"),
+    ("losses/std", "Action std (exploration)"),
+    ("losses/explained_variance", "Explained variance"),
+    ("losses/value_loss", "Value loss"),
+    ("charts/episode_length", "Episode length (steps)"),
+)
+"""(metric name in metrics.jsonl, row label) of the mean-results tables, in the paper's order."""
+
+TIMING_ROWS: tuple[tuple[str, str], ...] = (
+    ("cpu_percent_mean", f"CPU utilisation (%) {TIMING_MARK}"),
+    ("ram_percent_mean", f"RAM usage (%) {TIMING_MARK}"),
+    ("gpu_percent_mean", f"GPU utilisation (%) {TIMING_MARK}"),
+    ("sps_mean", f"Throughput (steps/s) {TIMING_MARK}"),
+    ("wall_time_s", f"Compute time (min:s) {TIMING_MARK}"),
+)
+"""(key in a trial's ``timing``, row label)."""
+
+MEANS_NOTE = "Means over the logged training steps of each trial's metrics.jsonl."
+SEARCHED_MARK = "*"
+
+
+def table_key(*parts: str) -> str:
+    """A file-name-safe key: ``("s1", "open field", "PPO")`` -> ``"s1_open-field_PPO"``."""
+    return "_".join(re.sub(r"[^A-Za-z0-9.-]+", "-", p).strip("-") for p in parts)
+
+
+def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, Cell]:
+    """Nested hyperparameters -> ``{"actor.hidden": "[64, 64]", ...}`` of table cells."""
+    flat: dict[str, Cell] = {}
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            flat.update(flatten(value, f"{name}."))
+        elif value is None:
+            flat[name] = "none"
+        elif isinstance(value, bool | int | float | str):
+            flat[name] = value
+        else:
+            flat[name] = str(list(value)) if isinstance(value, tuple) else str(value)
+    return flat
+
+
+def _trials(stage: Mapping[str, Any]) -> list[dict[str, Any]]:
+    return sorted((dict(t) for t in stage["trials"]), key=lambda t: t["slot"])
+
+
+def _slot_header(trial: Mapping[str, Any], selected: int | None) -> str:
+    mark = " (selected)" if trial["slot"] == selected else ""
+    return f"Slot {trial['slot']}{mark}"
+
+
+def _stage_title(stage: Mapping[str, Any]) -> str:
+    return f"Stage {int(stage.get('index', 0)) + 1} ({stage['name']})"
+
+
+def trial_means(run_dir: Path, trial: Mapping[str, Any]) -> dict[str, float]:
+    """Curve means of ``trial``; its ``final_metrics`` when it has no curve (see
+    :func:`has_curves`)."""
+    means = curve_means(trial_curves(run_dir, trial))
+    if not means:
+        means = dict(trial.get("final_metrics") or {})
+    return {k: float(v) for k, v in means.items() if isinstance(v, int | float)}
+
+
+def has_curves(run_dir: Path, trial: Mapping[str, Any]) -> bool:
+    """True if the trial's ``metrics.jsonl`` holds at least one finite value."""
+    return bool(trial_curves(run_dir, trial))
+
+
+def hyperparameter_table(label: str, stage: Mapping[str, Any]) -> Table:
+    """Rows: seed, initial checkpoint, searched parameters (marked), every other hyperparameter."""
+    trials = _trials(stage)
+    selected = stage.get("selected_slot")
+    flats = [flatten(t.get("hyperparameters") or {}) for t in trials]
+    searched = sorted({name for t in trials for name in (t.get("params") or {})})
+    others = sorted({name for f in flats for name in f} - set(searched) - {"kind", "name"})
+    rows: list[tuple[Cell, ...]] = [
+        ("seed", *(t.get("seed") for t in trials)),
+        ("init_from", *(t.get("init_from") or "none" for t in trials)),
+    ]
+    for name in searched:
+        values = [
+            f.get(name, (t.get("params") or {}).get(name))
+            for f, t in zip(flats, trials, strict=True)
+        ]
+        rows.append((f"{name} {SEARCHED_MARK}", *values))
+    rows += [(name, *(f.get(name) for f in flats)) for name in others]
+    return Table(
+        key=table_key(
+            f"s{int(stage.get('index', 0)) + 1}", stage["name"], label, "hyperparameters"
+        ),
+        title=f"{_stage_title(stage)}: hyperparameters of each trial of {label}",
+        header=("Parameter", *(_slot_header(t, selected) for t in trials)),
+        rows=tuple(rows),
+        notes=(f"{SEARCHED_MARK} sampled by the stage's search; the rest are fixed.",),
+    )
+
+
+def _objective_label(stage: Mapping[str, Any]) -> str:
+    rule = stage.get("select") or {}
+    if not rule:
+        return "Objective"
+    return f"Objective ({rule.get('metric')}, {rule.get('mode')}, last {rule.get('last_k')})"
+
+
+def _timing_cell(trial: Mapping[str, Any] | None, key: str) -> Cell:
+    value = ((trial or {}).get("timing") or {}).get(key)
+    if value is None:
+        return None
+    return Seconds(value) if key == "wall_time_s" else float(value)
+
+
+def _metric_rows(
+    trials: list[dict[str, Any] | None], means: list[dict[str, float]]
+) -> list[tuple[Cell, ...]]:
+    rows: list[tuple[Cell, ...]] = []
+    for key, label in METRIC_ROWS:
+        values = [m.get(key) for m in means]
+        if any(v is not None for v in values):
+            rows.append((label, *values))
+    for key, label in TIMING_ROWS:
+        rows.append((label, *(_timing_cell(t, key) for t in trials)))
+    return rows
+
+
+def mean_results_table(run_dir: Path, label: str, stage: Mapping[str, Any]) -> Table:
+    """Rows: state, objective, the :data:`METRIC_ROWS` means a trial has, then timing."""
+    trials = _trials(stage)
+    selected = stage.get("selected_slot")
+    means = [trial_means(run_dir, t) for t in trials]
+    rows: list[tuple[Cell, ...]] = [
+        ("State", *(t["state"] for t in trials)),
+        (_objective_label(stage), *(t.get("objective") for t in trials)),
+    ]
+    rows += _metric_rows(list(trials), means)
+    notes = [MEANS_NOTE, TIMING_NOTE]
+    finals = [str(t["slot"]) for t in trials if not has_curves(run_dir, t)]
+    if finals:
+        notes.append(f"No learning curve for slot(s) {', '.join(finals)}: final metrics shown.")
+    failed = [f"slot {t['slot']}: {t['fail_reason']}" for t in trials if t.get("fail_reason")]
+    if failed:
+        notes.append(f"Failed: {'; '.join(failed)}.")
+    return Table(
+        key=table_key(f"s{int(stage.get('index', 0)) + 1}", stage["name"], label, "results"),
+        title=f"{_stage_title(stage)}: mean results of each trial of {label}",
+        header=("Metric", *(_slot_header(t, selected) for t in trials)),
+        rows=tuple(rows),
+        notes=tuple(notes),
+    )
+
+
+def comparison_table(run_dir: Path, results: Results, stage_name: str) -> Table:
+    """The selected trial of every algorithm in one stage, side by side."""
+    labels = list(results["algorithms"])
+    stages = [stage_of(results["algorithms"][a], stage_name) for a in labels]
+    chosen = [selected_trial(s) if s else None for s in stages]
+    means = [trial_means(run_dir, t) if t else {} for t in chosen]
+    first = next((s for s in stages if s), {"name": stage_name})
+    rows: list[tuple[Cell, ...]] = [
+        ("Selected slot", *(s.get("selected_slot") if s else None for s in stages)),
+        (_objective_label(first), *(t.get("objective") if t else None for t in chosen)),
+    ]
+    rows += _metric_rows(chosen, means)
+    return Table(
+        key=table_key(f"s{int(first.get('index', 0)) + 1}", stage_name, "comparison"),
+        title=f"{_stage_title(first)}: comparison of the selected trials",
+        header=("Metric", *labels),
+        rows=tuple(rows),
+        notes=(MEANS_NOTE, TIMING_NOTE),
+    )
+
+
+EVALUATION_ROWS: tuple[tuple[str, str], ...] = (
+    ("scenario", "Scenario"),
+    ("episodes", "Attempts (episodes)"),
+    ("successes", "Successes"),
+    ("failures", "Failures"),
+    ("success_rate", "Success rate"),
+    ("interval_low", "Success rate, Wilson 95 % low"),
+    ("interval_high", "Success rate, Wilson 95 % high"),
+    ("crash_ground", "Failures: ground"),
+    ("crash_obstacle", "Failures: obstacle"),
+    ("out_of_bounds", "Failures: out of bounds"),
+    ("timeout", "Failures: timeout"),
+    ("mean_return", "Mean return"),
+    ("mean_length", "Mean episode length (steps)"),
+    ("mean_time_to_target_s", "Mean time to target (s, simulated)"),
+    ("mean_path_length_m", "Mean path length (m)"),
+    ("mean_action_change", "Control smoothness (mean squared action change)"),
+)
+
+
+def evaluation_values(evaluation: Mapping[str, Any]) -> dict[str, Cell]:
+    """The effectiveness table's cells of one evaluation dict (see :data:`EVALUATION_ROWS`)."""
+    outcomes = evaluation.get("outcomes") or {}
+    lo, hi = (evaluation.get("success_interval") or (None, None))[:2]
+    values: dict[str, Cell] = {k: evaluation.get(k) for k, _ in EVALUATION_ROWS}
+    values.update({k: outcomes.get(k) for k in ("crash_ground", "crash_obstacle")})
+    values.update({k: outcomes.get(k) for k in ("out_of_bounds", "timeout")})
+    episodes, successes = evaluation.get("episodes"), evaluation.get("successes")
+    failures = episodes - successes if episodes is not None and successes is not None else None
+    values.update(failures=failures, interval_low=lo, interval_high=hi)
+    return values
+
+
+def effectiveness_table(results: Results) -> Table | None:
+    """The final test of each algorithm's selected policy (None if nothing was evaluated)."""
+    labels = [a for a, r in results["algorithms"].items() if r.get("evaluation")]
+    if not labels:
+        return None
+    values = [evaluation_values(results["algorithms"][a]["evaluation"]) for a in labels]
+    rows = tuple((label, *(v[key] for v in values)) for key, label in EVALUATION_ROWS)
+    return Table(
+        key="evaluation",
+        title="Effectiveness of the selected policies in the evaluation scenario",
+        header=("Metric", *labels),
+        rows=rows,
+        notes=(
+            "Deterministic policy of the last stage's selected trial; failures by outcome.",
+            "Time to target is simulated time over the successful episodes (not a timing field).",
+        ),
+    )
+
+
+def seed_repeats_table(results: Results) -> Table | None:
+    """The selected chain retrained with other seeds: success rate per seed, mean, interval."""
+    rows: list[tuple[Cell, ...]] = []
+    for label, algo in results["algorithms"].items():
+        repeats = algo.get("seed_repeats")
+        if not repeats:
+            continue
+        for seed, rate in zip(
+            repeats.get("seeds", []), repeats.get("success_rates", []), strict=False
+        ):
+            rows.append((label, str(seed), rate))
+        lo, hi = (repeats.get("interval") or (None, None))[:2]
+        rows += [(label, "mean", repeats.get("mean")), (label, "interval low", lo)]
+        rows.append((label, "interval high", hi))
+    if not rows:
+        return None
+    return Table(
+        key="seed_repeats",
+        title="Repeated-seed evaluation of the selected chain",
+        header=("Algorithm", "Training seed", "Success rate"),
+        rows=tuple(rows),
+        notes=("Each seed retrains every stage with the selected hyperparameters.",),
+    )
+
+
+def stage_tables(run_dir: Path, results: Results, stage_name: str) -> list[Table]:
+    """One stage: hyperparameters and mean results per algorithm, then the comparison."""
+    tables: list[Table] = []
+    for label, algo in results["algorithms"].items():
+        stage = stage_of(algo, stage_name)
+        if stage is not None:
+            tables += [hyperparameter_table(label, stage)]
+            tables += [mean_results_table(run_dir, label, stage)]
+    tables.append(comparison_table(run_dir, results, stage_name))
+    return tables
+
+
+def training_tables(run_dir: Path, results: Results) -> list[Table]:
+    """:func:`stage_tables` of every stage, in curriculum order."""
+    return [t for name in stage_names(results) for t in stage_tables(run_dir, results, name)]

@@ -1,0 +1,300 @@
+"""The study sections of a spec: ``curriculum`` (stages, search, selection, carry-over),
+``evaluation`` (the final test) and ``report`` (title, paper reference numbers).
+
+A spec without a curriculum is one stage ``main`` with one trial and no search.
+
+>>> stage = Stage(name="near", trials=4, budget=Budget(total_timesteps=50_000))
+>>> stage.budget_for("ppo").total_timesteps
+50000
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import ConfigDict, Field, model_validator
+
+from uavspec.spec.base import StrictModel
+
+# --- search spaces ---------------------------------------------------------------------
+
+Scalar = bool | int | float | str | None
+
+
+class UniformParam(StrictModel):
+    """A float uniform in ``[low, high]`` (on a grid of ``step`` when it is set)."""
+
+    kind: Literal["uniform"] = "uniform"
+    low: float = Field(description="Lower bound (inclusive).")
+    high: float = Field(description="Upper bound (inclusive).")
+    step: float | None = Field(None, gt=0, description="Grid spacing; null: continuous.")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> UniformParam:
+        if self.low > self.high:
+            raise ValueError(f"low must be <= high, but got low={self.low}, high={self.high}")
+        return self
+
+
+class LogUniformParam(StrictModel):
+    """A positive float whose logarithm is uniform in ``[ln low, ln high]``."""
+
+    kind: Literal["log_uniform"] = "log_uniform"
+    low: float = Field(gt=0, description="Lower bound (inclusive, > 0).")
+    high: float = Field(gt=0, description="Upper bound (inclusive).")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> LogUniformParam:
+        if self.low > self.high:
+            raise ValueError(f"low must be <= high, but got low={self.low}, high={self.high}")
+        return self
+
+
+class IntParam(StrictModel):
+    """An integer in ``[low, high]`` on a grid of ``step`` (log-uniform with ``log``)."""
+
+    kind: Literal["int"] = "int"
+    low: int = Field(description="Lower bound (inclusive).")
+    high: int = Field(description="Upper bound (inclusive).")
+    step: int = Field(1, ge=1, description="Grid spacing.")
+    log: bool = Field(False, description="Sample the logarithm uniformly (needs step 1).")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> IntParam:
+        if self.low > self.high:
+            raise ValueError(f"low must be <= high, but got low={self.low}, high={self.high}")
+        if self.log and (self.step != 1 or self.low < 1):
+            raise ValueError("log: true needs step 1 and low >= 1")
+        return self
+
+
+class CategoricalParam(StrictModel):
+    """One of ``choices`` (plain values: numbers, strings, booleans, null)."""
+
+    kind: Literal["categorical"] = "categorical"
+    choices: list[Scalar] = Field(min_length=1, description="The values to choose from.")
+
+
+class FixedParam(StrictModel):
+    """A value set for this stage without searching (any YAML value)."""
+
+    kind: Literal["fixed"] = "fixed"
+    value: Any = Field(description="The hyperparameter's value in this stage.")
+
+
+SearchParam = Annotated[
+    UniformParam | LogUniformParam | IntParam | CategoricalParam | FixedParam,
+    Field(discriminator="kind"),
+]
+
+
+# --- one stage ---------------------------------------------------------------------------
+
+
+class Budget(StrictModel):
+    """How long one trial trains; unset fields keep the algorithm config's own budget."""
+
+    total_timesteps: int | None = Field(None, ge=1, description="Env steps per trial.")
+    num_episodes: int | None = Field(
+        None, ge=1, description="Training episodes per trial (algorithms with num_episodes)."
+    )
+
+
+class Sampler(StrictModel):
+    """The Optuna sampler; seeded per trial slot from the spec seed (see the study runner)."""
+
+    kind: Literal["tpe", "random"] = Field("tpe", description="TPE (Bayesian) or random search.")
+    n_startup_trials: int = Field(
+        10, ge=0, description="TPE: random trials before the model is used."
+    )
+
+
+class Pruner(StrictModel):
+    """Stop unpromising trials early from their periodic evaluations (Optuna's median rule)."""
+
+    kind: Literal["median", "none"] = Field("median", description="Median pruner, or none.")
+    n_startup_trials: int = Field(5, ge=0, description="Completed trials before pruning starts.")
+    n_warmup_steps: int = Field(0, ge=0, description="Env steps of a trial before it may be pruned.")
+
+
+class Select(StrictModel):
+    """Which trial of a stage is the best: ``mode`` of the mean of ``metric`` over each
+    trial's last ``last_k`` evaluations (a larger ``last_k`` favours stable learners)."""
+
+    metric: str = Field(
+        "eval/success_rate",
+        pattern=r"^[A-Za-z0-9_]+/[A-Za-z0-9_.]+$",
+        description="Evaluation metric: eval/* (deterministic evaluation episodes) or charts/* "
+        "(the last 100 training episodes), e.g. eval/success_rate, eval/episodic_return.",
+    )
+    mode: Literal["max", "min"] = Field("max", description="Larger or smaller is better.")
+    last_k: int = Field(1, ge=1, description="Evaluations averaged (the stability criterion).")
+
+
+class Advance(StrictModel):
+    """End a trial early once it has mastered the stage: the mean of ``metric`` over the last
+    ``episodes`` training episodes is >= ``threshold`` (checked at every evaluation)."""
+
+    metric: Literal["success_rate", "episodic_return", "episode_length"] = Field(
+        "success_rate", description="Per-episode training metric."
+    )
+    threshold: float = Field(description="Value the mean must reach (success rate in [0, 1]).")
+    episodes: int = Field(100, ge=1, description="Training episodes in the window.")
+
+
+class ScheduleSegment(StrictModel):
+    """One piece of a parameter schedule: ``path`` drawn uniformly from ``[low, high]`` per
+    episode until an episode or step count (the last segment may run to the end)."""
+
+    path: str = Field(description="Dotted path of a numeric spec value, e.g. scenario.world.radius.")
+    low: float = Field(description="Lower bound of the per-episode draw.")
+    high: float = Field(description="Upper bound of the per-episode draw.")
+    until_episode: int | None = Field(None, ge=1, description="Episodes (all envs) it lasts.")
+    until_step: int | None = Field(None, ge=1, description="Env steps (all envs) it lasts.")
+
+    @model_validator(mode="after")
+    def _valid(self) -> ScheduleSegment:
+        if self.low > self.high:
+            raise ValueError(f"low must be <= high, but got low={self.low}, high={self.high}")
+        if self.until_episode is not None and self.until_step is not None:
+            raise ValueError("give at most one of until_episode and until_step")
+        return self
+
+
+class Stage(StrictModel):
+    """One curriculum stage: the base spec changed by ``overrides``, searched over ``trials``
+    candidates per algorithm, the best selected and carried into the next stage."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="Stage name (used in paths).")
+    overrides: dict[str, Any] = Field(
+        default_factory=dict,
+        description="Dotted paths into the spec (scenario, sensors, actions, rewards, "
+        "termination), as in the top-level overrides.",
+    )
+    trials: int = Field(1, ge=1, description="Candidate trials per algorithm.")
+    budget: Budget = Field(default_factory=Budget, description="Budget of every algorithm.")
+    budgets: dict[str, Budget] = Field(
+        default_factory=dict, description="Budget per algorithm label (replaces `budget`)."
+    )
+    search: dict[str, dict[str, SearchParam]] = Field(
+        default_factory=dict,
+        description="Per algorithm label: hyperparameter name -> search space.",
+    )
+    sampler: Sampler = Field(default_factory=Sampler, description="Optuna sampler.")
+    pruner: Pruner = Field(default_factory=Pruner, description="Optuna pruner.")
+    eval_every: int | None = Field(
+        None, ge=1, description="Env steps between evaluations; null: 10 per trial."
+    )
+    eval_episodes: int = Field(
+        20, ge=0, description="Deterministic episodes per evaluation; 0: training episodes."
+    )
+    select: Select = Field(default_factory=Select, description="How the best trial is chosen.")
+    carry: Literal["best", "none"] = Field(
+        "best", description="Start every trial of the next stage from this stage's selected one."
+    )
+    advance: Advance | None = Field(None, description="End a trial once the stage is mastered.")
+    parameter_schedule: list[ScheduleSegment] = Field(
+        default_factory=list,
+        description="Per-episode parameter intervals that switch at episode or step counts "
+        "(validated; the simulator does not sample them yet).",
+    )
+
+    def budget_for(self, label: str) -> Budget:
+        """The budget of algorithm ``label`` in this stage."""
+        return self.budgets.get(label, self.budget)
+
+    def search_for(self, label: str) -> dict[str, Any]:
+        """The search space of algorithm ``label`` (empty: no search)."""
+        return dict(self.search.get(label, {}))
+
+
+class Curriculum(StrictModel):
+    """Stages run in order; every algorithm goes through all of them with matched seeds."""
+
+    stages: list[Stage] = Field(min_length=1, description="Stages, easiest first.")
+
+
+MAIN_STAGE = Stage(name="main")
+"""The single stage of a spec without a curriculum: one trial, no search."""
+
+
+def stages_of(curriculum: Curriculum | None) -> list[Stage]:
+    """The stages of a curriculum, or ``[MAIN_STAGE]`` without one."""
+    return list(curriculum.stages) if curriculum is not None else [MAIN_STAGE]
+
+
+# --- evaluation and report ----------------------------------------------------------------
+
+
+class Evaluation(StrictModel):
+    """The final test of each algorithm's selected policy, in an unseen scenario.
+
+    The scenario is ``spec`` (a spec file, relative to the file that names it) or else the
+    last stage's spec, with ``overrides`` applied on top (e.g. other start positions).
+    """
+
+    spec: str | None = Field(None, description="Spec file of the evaluation scenario.")
+    overrides: dict[str, Any] = Field(
+        default_factory=dict, description="Dotted-path changes for the evaluation scenario."
+    )
+    episodes: int = Field(100, ge=1, description="Evaluation episodes.")
+    num_envs: int | None = Field(
+        None, ge=1, description="Parallel envs; null: min(episodes, 100)."
+    )
+    deterministic: bool = Field(True, description="Mean action instead of sampling.")
+    seed: int | None = Field(None, ge=0, description="Env seed; null: spec seed + 1.")
+    repeat_seeds: list[Annotated[int, Field(ge=0)]] = Field(
+        default_factory=list,
+        description="Retrain the selected chain with each of these seeds and evaluate it.",
+    )
+    trajectories: int = Field(5, ge=0, description="Episodes whose paths are kept for plots.")
+
+    @property
+    def envs(self) -> int:
+        return self.num_envs or min(self.episodes, 100)
+
+
+class PaperReference(StrictModel):
+    """A paper's published numbers, shown beside the run's in the report."""
+
+    source: str = Field("", description="Citation, e.g. 'Author 2026, Table 17'.")
+    evaluation: dict[str, dict[str, float]] = Field(
+        default_factory=dict,
+        description="Per algorithm label: evaluation key -> value (success_rate, successes).",
+    )
+    stages: dict[str, dict[str, dict[str, float]]] = Field(
+        default_factory=dict,
+        description="Per stage, per algorithm label: metric -> value of the selected trial.",
+    )
+
+
+class Report(StrictModel):
+    """What the report shows besides the run's own numbers (other keys are kept for it)."""
+
+    model_config = ConfigDict(extra="allow", frozen=True, validate_default=True)
+
+    title: str = Field("", description="Report title; default: the spec name.")
+    paper: PaperReference | None = Field(None, description="Reference numbers of a paper.")
+
+
+__all__ = [
+    "MAIN_STAGE",
+    "Advance",
+    "Budget",
+    "CategoricalParam",
+    "Curriculum",
+    "Evaluation",
+    "FixedParam",
+    "IntParam",
+    "LogUniformParam",
+    "PaperReference",
+    "Pruner",
+    "Report",
+    "Sampler",
+    "ScheduleSegment",
+    "SearchParam",
+    "Select",
+    "Stage",
+    "UniformParam",
+    "stages_of",
+]

@@ -37,6 +37,7 @@ sys.path.insert(0, str(ROOT))
 import uavspec  # noqa: E402
 from uavspec.envs import core  # noqa: E402
 from uavspec.rewards._compose import RewardFunction  # noqa: E402
+from uavspec.sensors import rays as rays_sensor  # noqa: E402
 from uavspec.sim import _jit  # noqa: E402
 
 CASES = {
@@ -46,11 +47,15 @@ CASES = {
 }
 RAYS, QUICK, POINT = CASES
 PEER = "PyFlyt QuadX-Waypoints-v4 (1 env)"
+REFERENCE = "quadrotor + rays, numpy reference"
 PROFILE_N = 1024
 TARGET_RAYS = 200_000  # env-steps/s, quadrotor + rays at N = 1024
 TARGET_RATIO = 500  # x the peer's single-env rate
 TARGET_POINT = 500_000  # env-steps/s, point mass
 ACTION_POOL = 16  # pre-drawn random action batches, cycled
+RAY_READ = "rays: whole reading (directions, cast, encoding)"
+RAY_CAST = "rays: of which the cast (numpy path only)"
+OVERHEAD = "env overhead (python, arrays, autoreset, infos)"
 
 
 @dataclass
@@ -71,12 +76,16 @@ def _actions(n: int, size: int, seed: int = 0) -> np.ndarray:
 
 
 def run_uavspec(spec: Path, n: int, seconds: float, warmup: int = 5) -> Rate:
-    """Step ``n`` envs with random actions for about ``seconds`` s (after ``warmup`` calls)."""
+    """Step ``n`` envs with random actions for about ``seconds`` s, after a warm-up of at least
+    ``warmup`` calls and ``seconds / 2`` s (the first episodes all start together)."""
     env = uavspec.make_vec_env(spec, n, seed=0)
     env.reset(seed=0)
     actions = _actions(n, env.sim.action_size)
-    for i in range(warmup):
+    start = time.perf_counter()
+    i = 0
+    while i < warmup or time.perf_counter() - start < seconds / 2:
         env.step(actions[i % ACTION_POOL])
+        i += 1
     calls = episodes = 0
     start = time.perf_counter()
     while True:
@@ -156,13 +165,14 @@ def breakdown(spec: Path, n: int, seconds: float) -> tuple[dict[str, float], Rat
     env = uavspec.make_vec_env(spec, n, seed=0)
     env.reset(seed=0)
     sim, timers = env.sim, Timers()
-    sim.dynamics.step = timers.wrap("dynamics", sim.dynamics.step)
+    sim.dynamics.step = timers.wrap("dynamics", sim.dynamics.step)  # type: ignore[method-assign]
     for sensor in sim.pipeline.sensors:
-        part = "rays" if sensor.config.kind == "rays" else "other sensors"
+        part = "rays" if getattr(sensor.config, "kind", "") == "rays" else "other sensors"
         sensor.read = timers.wrap(part, sensor.read)  # type: ignore[method-assign]
     sim._reset_rows = timers.wrap("reset: spawns, state", sim._reset_rows)  # type: ignore[method-assign]
     actions = _actions(n, sim.action_size)
     with (
+        _patched(rays_sensor, "cast_rays", timers.wrap(RAY_CAST, rays_sensor.cast_rays)),
         _patched(core, "detect_events", timers.wrap("events", core.detect_events)),
         _patched(RewardFunction, "__call__", timers.wrap("rewards", RewardFunction.__call__)),
         _patched(core, "sample_obstacles", timers.wrap("reset: layout", core.sample_obstacles)),
@@ -177,15 +187,24 @@ def breakdown(spec: Path, n: int, seconds: float) -> tuple[dict[str, float], Rat
             calls += 1
         elapsed = time.perf_counter() - start
     parts = dict(timers.total)
-    parts["reset: spawns, state"] -= parts.get("reset: layout", 0.0)
-    parts["env overhead (python, arrays, autoreset, infos)"] = elapsed - sum(parts.values())
+    parts["reset: spawns, state"] = parts.get("reset: spawns, state", 0.0) - parts.get(
+        "reset: layout", 0.0
+    )
+    # the numba ray sensor reads in one kernel (no cast_rays call); the numpy path calls it
+    cast = parts.pop(RAY_CAST, None)
+    if "rays" in parts:
+        parts[RAY_READ] = parts.pop("rays")
+    parts[OVERHEAD] = elapsed - sum(parts.values())
+    if cast is not None:  # a part of RAY_READ, not added to the sum
+        parts[RAY_CAST] = cast
     per_step = {k: v / calls for k, v in parts.items()}
     return per_step, Rate(calls * n, calls, elapsed, 0), sim
 
 
-def numpy_reference(spec: Path, n: int, seconds: float) -> Rate:
+def numpy_reference(spec: Path, n: int, seconds: float) -> tuple[dict[str, float], Rate, Any]:
+    """:func:`breakdown` with the numpy reference backend."""
     with _jit.use_backend("numpy"):
-        return run_uavspec(spec, n, seconds, warmup=2)
+        return breakdown(spec, n, seconds)
 
 
 _COMPILE_SNIPPET = """
@@ -316,18 +335,39 @@ def report(results: dict[str, Any]) -> str:
     ]
     for case in CASES:
         row = results["rates"][case]
-        cells = [f"{_fmt(row[n].per_second)} ({row[n].per_second / peer_rate:,.0f}x)" for n in sizes]
+        cells = [
+            f"{_fmt(row[n].per_second)} ({row[n].per_second / peer_rate:,.0f}x)" for n in sizes
+        ]
         lines.append(f"| {case} | {results['obs_size'][case]} | " + " | ".join(cells) + " |")
     ref = results["numpy_ref"]
     lines.append(
         f"| {RAYS}, numpy reference backend | {results['obs_size'][RAYS]} | "
         + " | ".join(
-            f"{_fmt(ref.per_second)} ({ref.per_second / peer_rate:,.0f}x)" if n == PROFILE_N else "-"
+            f"{_fmt(ref.per_second)} ({ref.per_second / peer_rate:,.0f}x)"
+            if n == PROFILE_N
+            else "-"
             for n in sizes
         )
         + " |"
     )
-    lines += ["", "Cells: env-steps/s (ratio to PyFlyt's single-env rate in this run).", ""]
+    two = results["threads2"]
+    lines.append(
+        f"| {RAYS}, kernels on 2 threads | {results['obs_size'][RAYS]} | "
+        + " | ".join(
+            f"{_fmt(two.per_second)} ({two.per_second / peer_rate:,.0f}x)"
+            if n == PROFILE_N
+            else "-"
+            for n in sizes
+        )
+        + " |"
+    )
+    lines += [
+        "",
+        "Cells: env-steps/s (ratio to PyFlyt's single-env rate in this run). The kernels run on "
+        "one thread by default; the 2-thread row sets `UAVSPEC_SIM_THREADS=2` "
+        "(`uavspec.sim._jit.set_threads`).",
+        "",
+    ]
     lines += ["## Targets", ""]
     rays_rate = results["rates"][RAYS][PROFILE_N].per_second
     point_rate = results["rates"][POINT][PROFILE_N].per_second
@@ -368,7 +408,10 @@ def _breakdown_section(results: dict[str, Any]) -> list[str]:
         for case in cases:
             parts, rate, _ = results["profile"][case]
             per_step = 1.0 / (rate.calls / rate.seconds)
-            v = parts.get(name, 0.0)
+            if name not in parts:  # e.g. the separate ray cast, timed on the numpy path only
+                cells.append("-")
+                continue
+            v = parts[name]
             cells.append(f"{v * 1e3:.2f} ms ({100 * v / per_step:.0f} %)")
         out.append(f"| {name} | " + " | ".join(cells) + " |")
     totals = []
@@ -398,11 +441,15 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
     n = PROFILE_N
     inner = _inner_steps(sim)
     rays = _rays_per_env(sim)
-    dyn, ray = parts.get("dynamics", 0.0), parts.get("rays", 0.0)
+    dyn, ray = parts.get("dynamics", 0.0), parts.get(RAY_READ, 0.0)
+    layout = parts.get("reset: layout", 0.0)
     rest = step - dyn - ray
+    ref_parts, ref_rate, _ = results["profile"][REFERENCE]
+    ref_dyn, ref_ray = ref_parts.get("dynamics", 0.0), ref_parts.get(RAY_READ, 0.0)
+    ref_layout = ref_parts.get("reset: layout", 0.0)
     obstacles = int(sim.obstacles.cylinder_mask.sum(axis=1).mean())
     q_parts = results["profile"][QUICK][0]
-    overhead = parts.get("env overhead (python, arrays, autoreset, infos)", 0.0)
+    overhead = parts.get(OVERHEAD, 0.0)
     small = results["rates"][RAYS][min(results["sizes"])]
     per_call_small = small.seconds / small.calls
     out = ["", "## What it means and what would close the distance", ""]
@@ -410,14 +457,20 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         f"- One quadrotor + rays step at N = {n} takes {step * 1e3:.2f} ms: the dynamics "
         f"{100 * dyn / step:.0f} % ({dyn / (n * inner) * 1e9:.0f} ns per env and inner step, "
         f"{inner} inner steps of cascaded PID, rotor lag and rigid body per env step), the "
-        f"{rays} rays {100 * ray / step:.0f} % ({ray / (n * rays) * 1e9:.0f} ns per ray against "
-        f"~{obstacles} trees, ground, target), everything else {100 * rest / step:.0f} % "
-        f"({rest * 1e3:.2f} ms, of which env overhead {overhead * 1e3:.2f} ms).",
-        f"- The numpy reference backend runs the same step at "
-        f"{_fmt(results['numpy_ref'].per_second)} env-steps/s: the compiled kernels make the "
-        f"env {results['rates'][RAYS][n].per_second / results['numpy_ref'].per_second:.1f}x "
-        "faster, because the reference pays a numpy call per operation and per inner step "
-        "(hundreds of passes over (N, 3) arrays) where the kernel keeps each env in registers.",
+        f"{rays} rays {100 * ray / step:.0f} % ({ray / (n * rays) * 1e9:.0f} ns per ray for "
+        f"the whole reading, one kernel call: directions, the cast against ~{obstacles} trees, "
+        f"ground and target, and the one-hot encoding), the tree layouts drawn at resets "
+        f"{100 * layout / step:.0f} %, everything else {100 * (rest - layout) / step:.0f} % "
+        f"({(rest - layout) * 1e3:.2f} ms, of which env overhead {overhead * 1e3:.2f} ms).",
+        f"- The numpy reference backend runs the same step in "
+        f"{ref_rate.seconds / ref_rate.calls * 1e3:.2f} ms ({_fmt(ref_rate.per_second)} "
+        f"env-steps/s): its dynamics take {ref_dyn * 1e3:.2f} ms (the kernel "
+        f"{ref_dyn / max(dyn, 1e-12):.1f}x less), its ray readings {ref_ray * 1e3:.2f} ms (the "
+        f"kernel {ref_ray / max(ray, 1e-12):.1f}x less), its tree layouts "
+        f"{ref_layout * 1e3:.2f} ms (the compiled sampler {ref_layout / max(layout, 1e-12):.1f}x "
+        "less, the same trees from the same draws). The reference pays a numpy call per "
+        "operation and inner step (hundreds of passes over (N, 3) arrays) where the kernels "
+        "keep each env in registers; the rest of the step is the same code in both.",
         f"- Without rays (quickstart) the dynamics take {q_parts.get('dynamics', 0.0) * 1e3:.2f} "
         "ms of the step; velocity control runs the whole cascade (velocity, tilt, rate loops).",
         f"- At N = {min(results['sizes'])} a call costs {per_call_small * 1e6:.0f} us, almost all "
@@ -425,7 +478,8 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         "terms and the vector env): throughput there is set by the interpreter, not the physics.",
         f"- PyFlyt steps {peer_rate:,.0f} times a second: one pybullet world, 30 Hz decisions "
         "with several physics steps each, full contact physics, Python per step. The batched "
-        f"simulator's lead ({rate.calls * n / rate.seconds / peer_rate:,.0f}x at N = {n}) comes "
+        f"simulator's lead ({results['rates'][RAYS][n].per_second / peer_rate:,.0f}x at N = {n}) "
+        "comes "
         "from batching and compiled kernels, and from a simpler world (analytic shapes, no "
         "contact dynamics).",
         "",
@@ -434,8 +488,10 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         "1. Dynamics: the kernel is scalar per env and latency bound (a chain of divisions, "
         "square roots and trigonometric calls per inner step). Laying the state out as "
         "structure-of-arrays and stepping 8 envs per AVX-512 lane group would give several x; "
-        "a coarser `inner_dt` (0.01 s: half the inner steps) halves it at some loss of "
-        "controller fidelity; float32 doubles the lanes.",
+        "float32 doubles the lanes. A coarser `inner_dt` (0.01 s: half the inner steps) "
+        "halves it; with it the closed-loop tests (settling, overshoot, hover) still pass, but "
+        "two tests pin the 0.005 s default (free fall counted in inner steps, a 0.02 s step as "
+        "four inner steps), so the default stays and a spec may set `inner_dt: 0.01`.",
         "2. Rays: every ray tests every live tree (after a distance cull). A per-env uniform "
         "grid or a sort of trees by bearing would test only the few trees near each ray; the "
         "cost would then scale with hits, not with trees x rays.",
@@ -443,26 +499,38 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         "(sensors, events, the reward terms, autoreset and `infos`). Fusing sensors, events "
         "and rewards of a compiled spec into one kernel, and building `infos` lazily, would "
         "remove most of it; it also dominates at small N.",
-        "4. Resets: a reset samples spawns and a tree layout for the finished envs (batched "
-        "rejection sampling, a fixed number of numpy calls per tree slot); a compiled sampler "
-        "that draws the same numbers would make resets nearly free.",
-        "5. Cores: the kernels split envs over threads (`prange`); this machine has 2 cores "
-        "shared with other work, so the parallel share is small and noisy here and grows with "
-        "cores elsewhere.",
+        "4. Resets: the compiled layout sampler still draws every candidate the numpy "
+        "reference draws (64 per tree slot and env, 4 numbers each: ~5,000 doubles per reset "
+        "env, so layouts stay bit-identical to the reference's); what is left of the layout "
+        "time is mostly that generator call. Drawing candidates lazily, or fewer of them, "
+        "would change the layouts a seed gives.",
+        f"5. Cores: with 2 threads the same step ran at {_fmt(results['threads2'].per_second)} "
+        "env-steps/s in this run. The kernels can split envs over threads (`prange`), but "
+        "only the kernels, and on a shared 2-core machine an OpenMP team that waits on a busy "
+        "core costs milliseconds per call, so one thread is the default; on an idle or larger "
+        "machine the kernel share of the step divides by the cores.",
     ]
     return out
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=ROOT / "reports/bench/env.md",
-                        help="Markdown report to write.")
-    parser.add_argument("--seconds", type=float, default=2.0,
-                        help="Wall time per measurement [s].")
-    parser.add_argument("--sizes", type=int, nargs="+", default=[1, 64, 1024, 8192],
-                        help="Numbers of envs N to measure.")
-    parser.add_argument("--skip-compile", action="store_true",
-                        help="Do not measure the cold JIT compile time (saves ~20 s).")
+    parser.add_argument(
+        "--out", type=Path, default=ROOT / "reports/bench/env.md", help="Markdown report to write."
+    )
+    parser.add_argument("--seconds", type=float, default=2.0, help="Wall time per measurement [s].")
+    parser.add_argument(
+        "--sizes",
+        type=int,
+        nargs="+",
+        default=[1, 64, 1024, 8192],
+        help="Numbers of envs N to measure.",
+    )
+    parser.add_argument(
+        "--skip-compile",
+        action="store_true",
+        help="Do not measure the cold JIT compile time (saves ~20 s).",
+    )
     args = parser.parse_args(argv)  # fmt: skip
     if PROFILE_N not in args.sizes:
         args.sizes = sorted({*args.sizes, PROFILE_N})
@@ -484,10 +552,15 @@ def main(argv: list[str] | None = None) -> int:
             results["rates"][case][n] = rate
             print(f"{case:34s} N={n:5d} {rate.per_second:12,.0f} env-steps/s", flush=True)
         results["obs_size"][case] = uavspec.make_vec_env(spec, 1, seed=0).sim.observation_size
+    _jit.set_threads(2)
+    results["threads2"] = run_uavspec(CASES[RAYS], PROFILE_N, args.seconds)
+    _jit.set_threads(1)
+    print(f"{RAYS}, 2 threads, N={PROFILE_N}: {results['threads2'].per_second:,.0f}", flush=True)
     results["profile"] = {
         case: breakdown(CASES[case], PROFILE_N, args.seconds) for case in (RAYS, QUICK, POINT)
     }
-    results["numpy_ref"] = numpy_reference(CASES[RAYS], PROFILE_N, args.seconds)
+    results["profile"][REFERENCE] = numpy_reference(CASES[RAYS], PROFILE_N, args.seconds)
+    results["numpy_ref"] = results["profile"][REFERENCE][1]
     print("peer again ...", flush=True)
     peer_after, _ = run_peer(args.seconds)
     results["peer"] = [peer_before, peer_after]

@@ -1,6 +1,6 @@
 # Quickstart: a quadrotor in an open field flies to a target 8-14 m away.
 # Validate:  uavspec validate specs/quickstart.yaml      Train: uavspec train specs/quickstart.yaml --algo ppo
-# Study:     uavspec run specs/quickstart.yaml   (two stages, 2 PPO trials each, about 1-2 min on 2 cores)
+# Study:     uavspec run specs/quickstart.yaml   (two stages, 2 PPO trials each, ~30 s on 2 cores)
 name: quickstart
 seed: 0
 description: Open-field target reach with a quadrotor on velocity set-points (no obstacles).
@@ -43,7 +43,7 @@ algorithms:
 
 # Stage 1 is easier (closer targets, no yaw), stage 2 is the full scenario above. Every trial of
 # stage 2 starts from the selected (best) trial of stage 1. REINFORCE is compared with PPO in
-# specs/quickstart_compare.yaml (it needs a larger budget than this 3-minute study allows).
+# specs/quickstart_compare.yaml (it learns little in budgets this small, see there).
 curriculum:
   stages:
     - name: near

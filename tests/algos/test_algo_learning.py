@@ -66,6 +66,7 @@ def test_ppo_improves(tmp_path: Path) -> None:
         "num_envs": 4,
         "num_steps": 1024,
         "num_minibatches": 16,
+        "update_epochs": 10,
         "gamma": 0.9,
         "learning_rate": 1e-3,
     }

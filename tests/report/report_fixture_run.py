@@ -74,7 +74,7 @@ def _trial(run: Path, rng: np.random.Generator, kind: str, label: str, s: int, s
 def _evaluation(rng: np.random.Generator, label: str) -> dict[str, Any]:
     outcomes = {"success": 7, "crash_ground": 1, "crash_obstacle": 1, "out_of_bounds": 0}
     outcomes["timeout"] = 1
-    path = np.cumsum(rng.normal(0.3, 0.2, (20, 3)), axis=0) + [0, 0, 2]
+    path = np.cumsum(rng.normal(0.3, 0.2, (20, 3)), axis=0) + np.array([0.0, 0.0, 2.0])
     return {
         "scenario": f"unseen_{label}",
         "episodes": 10,

@@ -22,7 +22,7 @@ TABLE = Table(
     header=("Metric", "Slot 0", "Slot 1 (selected)"),
     rows=(
         ("learning_rate *", 0.000123456789, 1e-3),
-        ("a|b", "x, \"quoted\"", None),
+        ("a|b", 'x, "quoted"', None),
         ("Compute time (min:s) †", Seconds(1030.456), Seconds(3725.0)),
         ("count", 50000, 7),
     ),

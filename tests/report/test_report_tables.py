@@ -40,10 +40,15 @@ def test_hyperparameter_table_puts_each_trial_in_its_column(fake_run: Path) -> N
     assert table.header == ("Parameter", "Slot 0", "Slot 1 (selected)", "Slot 2")
     lrs = tuple(t["params"]["learning_rate"] for t in stage["trials"])
     assert table.rows[2] == ("learning_rate *", *lrs)
-    assert table.rows[0] == ("seed", 1000, 1001, 1002)
+    assert table.rows[0] == ("seed", "1000", "1001", "1002")
     assert table.cell("init_from", "Slot 2") == "tb/open_field/ppo/slot-1/checkpoint.pt"
     assert table.cell("actor.hidden", "Slot 0") == "[16, 16]"
-    assert [r[0] for r in table.rows[3:]] == ["actor.activation", "actor.hidden", "gamma", "num_envs"]
+    assert [r[0] for r in table.rows[3:]] == [
+        "num_envs",  # budget keys first
+        "actor.activation",
+        "actor.hidden",
+        "gamma",
+    ]
     assert table.key == "s2_trees_ppo_hyperparameters"
 
 
@@ -76,6 +81,7 @@ def test_failed_trial_shows_state_and_reason(fake_run: Path) -> None:  # noqa: F
     assert table.rows[0] == ("State", "COMPLETE", "COMPLETE", "FAIL")
     assert table.cell("Objective (eval/success_rate, max, last 2)", "Slot 2") is None
     assert any("slot 2: diverged: losses/policy_loss is nan" in n for n in table.notes)
+    assert "Optuna study fake:reinforce:trees: 3 of 3 planned trials." in table.notes
 
 
 def test_comparison_table_holds_each_algorithms_selected_trial(fake_run: Path) -> None:  # noqa: F811
@@ -163,13 +169,15 @@ def test_table_rejects_ragged_rows() -> None:
 
 
 def test_bad_results_files_name_the_problem(tmp_path: Path) -> None:
-    with pytest.raises(UavspecError, match="results.json does not exist"):
+    with pytest.raises(UavspecError, match=r"results\.json does not exist"):
         load_results(tmp_path)
     (tmp_path / "results.json").write_text('{"schema": 2}')
     with pytest.raises(UavspecError, match="schema must be 1, but got schema=2"):
         load_results(tmp_path)
-    (tmp_path / "results.json").write_text('{"schema": 1, "spec": {"name": "x"}, "algorithms":'
-                                           ' {"a": {"stages": [{"name": "s", "trials": [{}]}]}}}')
+    (tmp_path / "results.json").write_text(
+        '{"schema": 1, "spec": {"name": "x"}, "algorithms":'
+        ' {"a": {"stages": [{"name": "s", "trials": [{}]}]}}}'
+    )
     with pytest.raises(UavspecError, match=r"algorithms\.a\.stages\.0\.trials\.0\.slot is missing"):
         load_results(tmp_path)
     (tmp_path / "results.json").write_text("{not json")

@@ -6,7 +6,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-from pydantic import ValidationError
 
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sim.rotation import quat_from_yaw
@@ -179,21 +178,19 @@ def test_reset_clears_stateful_terms_of_masked_envs_only() -> None:
     np.testing.assert_array_equal(fn(turn).reward, [0.0, -1.0])  # totals 0.7, 1.4
 
 
-def test_duplicate_names_are_rejected_at_load_and_build() -> None:
-    with pytest.raises(ValidationError, match="unique"):
-        rewards([{"kind": "time_penalty"}, {"kind": "time_penalty"}])
+def test_duplicate_names_are_rejected_at_build() -> None:
+    # Spec files get the same check, with the offending line, from the spec loader.
     rewards([{"kind": "time_penalty"}, {"kind": "time_penalty", "name": "extra"}])
-    spec = rewards([{"kind": "time_penalty"}])
-    raw = Rewards.model_construct(terms=[spec.terms[0], spec.terms[0]], scalarisation=None)
+    spec = rewards([{"kind": "time_penalty"}, {"kind": "time_penalty"}])
     with pytest.raises(ValueError, match="unique"):
-        RewardFunction(raw, SCENE, N, np.random.default_rng(0))
+        RewardFunction(spec, SCENE, N, np.random.default_rng(0))
 
 
 def test_scalarisation_objectives_must_match_the_terms() -> None:
-    with pytest.raises(ValidationError, match="objectives"):
-        rewards(SAMPLED_TERMS, {"weights": {"time": 1.0}})
-    with pytest.raises(ValidationError, match="objectives"):
-        rewards(SAMPLED_TERMS, {"weights": {"time": 1.0, "progress": 1.0, "safety": 1.0}})
+    for weights in ({"time": 1.0}, {"time": 1.0, "progress": 1.0, "safety": 1.0}):
+        spec = rewards(SAMPLED_TERMS, {"weights": weights})
+        with pytest.raises(ValueError, match="objectives"):
+            RewardFunction(spec, SCENE, N, np.random.default_rng(0))
 
 
 def test_sample_ranges_must_allow_a_positive_weight() -> None:

@@ -74,7 +74,7 @@ def test_neutral_action_holds_altitude_for_ten_seconds(control: str) -> None:
 def test_free_fall_with_rotors_off() -> None:
     # Semi-implicit Euler from rest: z_n = z0 - g h² n (n + 1) / 2 exactly, i.e. the closed form
     # z0 - g t² / 2 minus the integrator's g h t / 2.
-    model = make(control="motors", drag_linear=(0, 0, 0), drag_quadratic=(0, 0, 0))
+    model = make(control="motors", drag_linear=(0, 0, 0), drag_quadratic=(0, 0, 0), inner_dt=0.005)
     state = start(model, z=100.0)
     state["rotor_speed"] = np.zeros((1, 4))
     traj = run(model, state, -np.ones((1, 4)), 2.0)
@@ -130,7 +130,7 @@ def test_rotational_energy_is_conserved_without_drag_or_torque() -> None:
 
 
 def test_step_is_inner_steps_of_inner_dt() -> None:
-    model = make(control="attitude")
+    model = make(control="attitude", inner_dt=0.005)
     action = np.array([[0.3, 0.2, -0.4, 0.5]])
     wind = np.array([[2.0, -1.0, 0.0]])
     once = model.step(start(model), action, wind, 0.02)

@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import pytest
 
 from uavspec.cli import main
-from uavspec.commands.validate import fallback_summary, parse_overrides
+from uavspec.commands.validate import parse_overrides
 from uavspec.errors import SpecError
-from uavspec.spec.loader import load_spec
 
 TINY = Path(__file__).parent / "valid" / "tiny.yaml"
 
@@ -46,20 +44,15 @@ def test_set_values_are_yaml_and_bad_ones_are_all_reported() -> None:
     assert caught.value.problems[0].message == "expected PATH=VALUE, got 'novalue'"
 
 
-def test_fallback_summary_when_the_env_summary_is_missing(
-    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+def test_validate_prints_the_env_summary_and_full_layout(
+    capsys: pytest.CaptureFixture[str],
 ) -> None:
-    monkeypatch.setitem(sys.modules, "uavspec.envs.summary", None)  # import raises ImportError
-    assert main(["validate", str(TINY)]) == 0
+    assert main(["validate", str(TINY), "--layout"]) == 0
     out, _ = capsys.readouterr()
-    assert out == fallback_summary(load_spec(TINY)) + f"\n{TINY}: ok\n"
-    assert fallback_summary(load_spec(TINY)).splitlines() == [
-        "spec 'tiny' (seed 1) is valid",
-        "agent 'uav': point_mass dynamics",
-        "  sensors: time_fraction",
-        "  reward terms (weight): time_penalty (0.01)",
-        "algorithms: none",
-    ]
+    assert "agent 'uav': point_mass dynamics" in out
+    assert "observation: Box((1,)) float32" in out
+    assert "time_fraction.fraction" in out
+    assert out.endswith(f"{TINY}: ok\n")
 
 
 def test_schema_is_json_with_dialect_title_and_loader_keys(

@@ -30,7 +30,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--episodes", type=int, default=100, help="episodes to run (default 100)")
     p.add_argument("--seed", type=int, default=None, help="env seed (default: the spec's seed)")
     p.add_argument("--stage", default=None, help="curriculum stage name or index")
-    p.add_argument("--num-envs", type=int, default=None, help="envs stepped at once (<= 32)")
+    p.add_argument(
+        "--num-envs", type=int, default=None, help="envs stepped at once (default min(N, 100))"
+    )
     p.add_argument("--stochastic", action="store_true", help="sample actions (default: mean)")
     p.add_argument(
         "--set",
@@ -119,7 +121,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.episodes < 1:
         raise UavspecError(f"--episodes must be >= 1, but got --episodes={args.episodes}")
-    num_envs = args.num_envs if args.num_envs is not None else min(args.episodes, 32)
+    num_envs = args.num_envs if args.num_envs is not None else min(args.episodes, 100)
     if num_envs < 1:
         raise UavspecError(f"--num-envs must be >= 1, but got --num-envs={num_envs}")
     spec = load_spec(args.spec, parse_overrides(args.overrides))

@@ -10,7 +10,6 @@ import argparse
 from typing import Any
 
 from uavspec.errors import Problem, SpecError
-from uavspec.spec.models import Spec
 
 _EPILOG = """\
 --set values are YAML: --set termination.max_steps=200 --set actions.locked=[vz]
@@ -37,6 +36,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="PATH=VALUE",
         help="override one value by dotted path (repeatable; applied in order)",
     )
+    p.add_argument(
+        "--layout",
+        action="store_true",
+        help="also print every observation component with its index range",
+    )
     p.set_defaults(func=run)
 
 
@@ -58,38 +62,14 @@ def parse_overrides(assignments: list[str]) -> dict[str, Any]:
     return overrides
 
 
-def fallback_summary(spec: Spec) -> str:
-    """Name, agents, sensors and reward terms, for when the env summary is unavailable."""
-    lines = [f"spec {spec.name!r} (seed {spec.seed}) is valid"]
-    for index, agent in enumerate(spec.scenario.agents):
-        kind = getattr(agent.dynamics, "kind", "?")
-        sensors = ", ".join(str(getattr(s, "kind", "?")) for s in spec.agent_sensors(index))
-        terms = ", ".join(
-            f"{t.name or getattr(t, 'kind', '?')} ({t.weight:g})"
-            for t in spec.agent_rewards(index).terms
-        )
-        lines += [
-            f"agent {agent.name!r}: {kind} dynamics",
-            f"  sensors: {sensors}",
-            f"  reward terms (weight): {terms}",
-        ]
-    labels = ", ".join(a.label for a in spec.algorithms) or "none"
-    lines.append(f"algorithms: {labels}")
-    return "\n".join(lines)
-
-
 def run(args: argparse.Namespace) -> int:
     from uavspec.spec.loader import load_spec_with_source
 
     overrides = parse_overrides(args.overrides)
     spec, source = load_spec_with_source(args.spec, overrides, overrides_origin="--set")
-    try:
-        from uavspec.envs.summary import describe_spec
-    except ImportError:
-        summary = fallback_summary(spec)
-    else:
-        summary = describe_spec(spec)
-    print(summary)
+    from uavspec.envs.summary import describe_spec
+
+    print(describe_spec(spec, layout=args.layout))
     if len(source.files) > 1:
         print(f"extends: {' <- '.join(reversed(source.files))}")
     print(f"{source.file}: ok")

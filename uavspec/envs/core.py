@@ -24,6 +24,7 @@ from uavspec.spec.models import Spec
 from uavspec.spec.scenario import FixedSpawn
 
 _SPAWN_RETRIES = 32
+_OUTCOME_NAMES = np.asarray(OUTCOMES, dtype=object)
 
 
 @dataclass(frozen=True)
@@ -194,14 +195,21 @@ class BatchedSim:
             Transition(before, after, events, physics.control_period, self.scene.max_steps)
         )
         self.frame = after
+        terminated, truncated = events.terminated, events.truncated
+        finished = terminated | truncated
+        outcome = (
+            np.where(finished, events.outcome_codes(), 0)
+            if finished.any()
+            else np.zeros(self.num_envs, dtype=np.int64)
+        )
         return StepResult(
             observation=self._observe(reset_mask=None),
             reward=out.reward,
-            terminated=events.terminated,
-            truncated=events.truncated,
+            terminated=terminated,
+            truncated=truncated,
             reward_terms=out.terms,
             reward_vector=out.vector,
-            outcome=np.where(events.terminated | events.truncated, events.outcome_codes(), 0),
+            outcome=outcome,
         )
 
     # --- views ----------------------------------------------------------------------------
@@ -229,4 +237,4 @@ class BatchedSim:
 
     def outcome_names(self, codes: np.ndarray) -> np.ndarray:
         """(N,) int codes -> (N,) object array of outcome names."""
-        return np.asarray(OUTCOMES, dtype=object)[codes]
+        return _OUTCOME_NAMES[codes]

@@ -18,8 +18,9 @@ def _ranges(layout: list[tuple[str, slice]]) -> list[tuple[str, int, int, int]]:
     return groups
 
 
-def describe_spec(spec: Spec) -> str:
-    """Observation size and layout, action space and reward terms of every agent of ``spec``."""
+def describe_spec(spec: Spec, *, layout: bool = False) -> str:
+    """Observation size and layout, action space and reward terms of every agent of ``spec``;
+    with ``layout`` also every observation component and its index range."""
     from uavspec.envs.core import BatchedSim
 
     lines = [f"spec {spec.name!r} (seed {spec.seed})"]
@@ -52,6 +53,16 @@ def describe_spec(spec: Spec) -> str:
             lines.append(
                 f"    [{start:4d}:{stop:4d}] {head} ({stop - start} values, {count} parts)"
             )
+        for sensor in sim.compiled.sensors:
+            if getattr(sensor.config, "kind", "") == "rays":
+                tags = ", ".join(getattr(sensor.config, "tags", []))
+                lines.append(
+                    f"    each ray of {sensor.name!r}: one-hot [{tags}], miss, distance/max"
+                )
+        if layout:
+            from uavspec.sensors._pipeline import describe_layout
+
+            lines += ["    " + row for row in describe_layout(sim.observation_layout).splitlines()]
         lines.append("  reward terms (weight, objective):")
         for term in sim.rewards.terms:
             cfg = term.config

@@ -77,11 +77,12 @@ class UavVectorEnv(VectorEnv):
         self, actions: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         pending = self._needs_reset.copy()
+        any_pending = bool(pending.any())
         result = self.sim.step(actions)
         reward = result.reward.copy()
         terminated, truncated = result.terminated.copy(), result.truncated.copy()
         obs = result.observation
-        if pending.any():  # NEXT_STEP: these envs start over instead of stepping
+        if any_pending:  # NEXT_STEP: these envs start over instead of stepping
             obs = obs.copy()
             obs[pending] = self.sim.reset(pending)[pending]
             reward[pending], terminated[pending], truncated[pending] = 0.0, False, False
@@ -90,13 +91,18 @@ class UavVectorEnv(VectorEnv):
         self._return[live] += reward[live]
         self._length[live] += 1
         done = terminated | truncated
-        outcome = np.where(done, result.outcome, 0)
+        any_done = bool(done.any())
+        outcome = np.where(done, result.outcome, 0) if any_done else np.zeros_like(result.outcome)
+        terms, vector = result.reward_terms, result.reward_vector  # fresh arrays every step
+        if any_pending:
+            terms = {k: np.where(pending, 0.0, v) for k, v in terms.items()}
+            vector = np.where(pending[:, None], 0.0, vector)
         infos: dict[str, Any] = {
-            "reward_terms": {k: np.where(pending, 0.0, v) for k, v in result.reward_terms.items()},
-            "reward_vector": np.where(pending[:, None], 0.0, result.reward_vector),
+            "reward_terms": terms,
+            "reward_vector": vector,
             "outcome": self.sim.outcome_names(outcome),
         }
-        if done.any():
+        if any_done:
             infos["episode"] = {
                 "r": np.where(done, self._return, 0.0),
                 "l": np.where(done, self._length, 0),
@@ -106,7 +112,7 @@ class UavVectorEnv(VectorEnv):
             infos["_episode"] = done
             self._return[done], self._length[done] = 0.0, 0
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
-            if done.any():
+            if any_done:
                 infos["final_obs"] = obs.copy()
                 infos["_final_obs"] = done
                 obs = obs.copy()

@@ -31,7 +31,6 @@ TOLERANCE_NOTE = (
     "exact up to float printing; another platform (CPU, BLAS, torch build) may need a looser one."
 )
 EVALUATION_KEYS = (
-    "scenario",
     "episodes",
     "successes",
     "success_rate",

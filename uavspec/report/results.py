@@ -151,7 +151,7 @@ def report_settings(run_dir: Path) -> dict[str, Any]:
     if extra.is_file():
         found = _read_json(extra)
         if not isinstance(found, Mapping):
-            raise UavspecError(f"{extra}: must hold a mapping such as {{\"paper\": {{...}}}}")
+            raise UavspecError(f'{extra}: must hold a mapping such as {{"paper": {{...}}}}')
         settings.update(found)
     return settings
 

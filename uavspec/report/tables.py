@@ -45,6 +45,9 @@ TIMING_ROWS: tuple[tuple[str, str], ...] = (
 )
 """(key in a trial's ``timing``, row label)."""
 
+BUDGET_KEYS = ("total_timesteps", "num_episodes", "max_steps", "num_envs", "num_steps")
+"""Hyperparameters listed right after the searched ones (the paper's first rows)."""
+
 MEANS_NOTE = "Means over the logged training steps of each trial's metrics.jsonl."
 SEARCHED_MARK = "*"
 
@@ -98,14 +101,16 @@ def has_curves(run_dir: Path, trial: Mapping[str, Any]) -> bool:
 
 
 def hyperparameter_table(label: str, stage: Mapping[str, Any]) -> Table:
-    """Rows: seed, initial checkpoint, searched parameters (marked), every other hyperparameter."""
+    """Rows: seed, initial checkpoint, searched parameters (marked), the budget, then every
+    other hyperparameter (alphabetically)."""
     trials = _trials(stage)
     selected = stage.get("selected_slot")
     flats = [flatten(t.get("hyperparameters") or {}) for t in trials]
     searched = sorted({name for t in trials for name in (t.get("params") or {})})
-    others = sorted({name for f in flats for name in f} - set(searched) - {"kind", "name"})
+    names = {name for f in flats for name in f} - set(searched) - {"kind", "name"}
+    others = [n for n in BUDGET_KEYS if n in names] + sorted(names - set(BUDGET_KEYS))
     rows: list[tuple[Cell, ...]] = [
-        ("seed", *(t.get("seed") for t in trials)),
+        ("seed", *(str(t.get("seed")) for t in trials)),
         ("init_from", *(t.get("init_from") or "none" for t in trials)),
     ]
     for name in searched:
@@ -164,6 +169,11 @@ def mean_results_table(run_dir: Path, label: str, stage: Mapping[str, Any]) -> T
     ]
     rows += _metric_rows(list(trials), means)
     notes = [MEANS_NOTE, TIMING_NOTE]
+    if stage.get("study_name"):
+        planned = stage.get("planned_trials", len(trials))
+        notes.append(
+            f"Optuna study {stage['study_name']}: {len(trials)} of {planned} planned trials."
+        )
     finals = [str(t["slot"]) for t in trials if not has_curves(run_dir, t)]
     if finals:
         notes.append(f"No learning curve for slot(s) {', '.join(finals)}: final metrics shown.")

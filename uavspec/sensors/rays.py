@@ -9,6 +9,10 @@ Rays fan out in azimuth (0 = forward, positive = left) on one or more elevation 
 whose tag is not listed blocks the ray and reads as a miss (ML-Agents would report the hit
 fraction with no tag). The world boundary (ceiling and walls) is virtual: it is cast, and
 blocks rays, only when ``"boundary"`` is listed in ``tags``.
+
+With the ``numba`` backend (:mod:`uavspec.sim._jit`) a reading is one compiled call
+(:mod:`uavspec.sensors._rays_kernel`: directions, casts and encoding per env); the numpy path
+below is the reference.
 """
 
 from __future__ import annotations
@@ -18,9 +22,11 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
+from uavspec.sensors import _rays_kernel
 from uavspec.sensors._frames import yaw_of
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim import _geometry_kernel, _jit
 from uavspec.sim.geometry import TAG_NAMES, Walls, cast_rays
 from uavspec.sim.rotation import quat_to_matrix
 from uavspec.sim.types import Frame, SceneInfo
@@ -108,6 +114,11 @@ class Rays(Sensor):
         boundary = "boundary" in cfg.tags
         self.ceiling = scene.ground + scene.ceiling if boundary else None
         self.walls = Walls.from_scene(scene) if boundary else None
+        self._walls_code = (
+            (_geometry_kernel.WALLS_NONE, np.zeros(4))
+            if self.walls is None
+            else self.walls.kernel_code()
+        )
 
     def components(self) -> list[tuple[str, int]]:
         per_ray = len(self.config.tags) + 2
@@ -131,6 +142,23 @@ class Rays(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         cfg = self.config
+        if _jit.backend() == "numba":
+            obs = frame.obstacles
+            return _rays_kernel.read_rays(
+                frame.body.position,
+                frame.body.attitude,
+                self.local,
+                cfg.frame == "body",
+                self.codes,
+                cfg.max_length,
+                self.scene.ground,
+                (obs.cylinders, obs.cylinder_mask, obs.boxes, obs.box_mask, obs.spheres,
+                 obs.sphere_mask),
+                frame.target,
+                self.scene.target_radius,
+                self.ceiling,
+                self._walls_code,
+            )  # fmt: skip
         dist, tag = cast_rays(
             frame.body.position,
             self.directions(frame),

@@ -99,9 +99,7 @@ def _box_t(
 
 
 @njit()
-def _walls_t(
-    ox: float, oy: float, dx: float, dy: float, kind: int, walls: np.ndarray
-) -> float:
+def _walls_t(ox: float, oy: float, dx: float, dy: float, kind: int, walls: np.ndarray) -> float:
     """Distance at which the ray leaves the world through a wall; 0 when already outside.
 
     ``walls`` = (x0, x1, y0, y1) for a box, (cx, cy, radius, 0) for a cylinder."""
@@ -131,6 +129,7 @@ def _cast_env(
     ground: float,
     cyl: np.ndarray,
     cyl_live: np.ndarray,
+    near: np.ndarray,
     box: np.ndarray,
     box_live: np.ndarray,
     sph: np.ndarray,
@@ -144,13 +143,21 @@ def _cast_env(
     dist: np.ndarray,
     tag: np.ndarray,
 ) -> None:
-    """All rays of env ``i``: fills row ``i`` of ``dist`` and ``tag``; marks live obstacles."""
+    """All rays of env ``i``: fills row ``i`` of ``dist`` and ``tag``; marks live obstacles.
+
+    The live cylinders are gathered first into ``near[i]`` = (rx, ry, radius, top) columns,
+    with ``(rx, ry)`` the origin minus the axis, so each ray's line test reads four numbers."""
     ox, oy, oz = origins[i, 0], origins[i, 1], origins[i, 2]
+    live = 0
     for k in range(cyl.shape[1]):
-        c = cyl[i, k]
-        rho = math.hypot(ox - c[0], oy - c[1]) - c[2]
-        gap = math.hypot(max(rho, 0.0), max(oz - ground - c[3], 0.0))
-        cyl_live[i, k] = cyl_live[i, k] and gap <= max_length
+        c0, c1, c2, c3 = cyl[i, k, 0], cyl[i, k, 1], cyl[i, k, 2], cyl[i, k, 3]
+        rho = math.hypot(ox - c0, oy - c1) - c2
+        gap = math.hypot(max(rho, 0.0), max(oz - ground - c3, 0.0))
+        if cyl_live[i, k] and gap <= max_length:
+            near[i, 0, live], near[i, 1, live] = ox - c0, oy - c1
+            near[i, 2, live], near[i, 3, live] = c2, ground + c3
+            live += 1
+    crx, cry, crad, ctop = near[i, 0], near[i, 1], near[i, 2], near[i, 3]
     for k in range(box.shape[1]):
         b = box[i, k]
         q0 = max(abs(ox - b[0]) - b[3], 0.0)
@@ -176,13 +183,10 @@ def _cast_env(
         aa = max(a, EPS)
         inv = 1.0 / math.sqrt(aa)
         nx, ny = dy * inv, dx * -inv
-        for k in range(cyl.shape[1]):
-            if cyl_live[i, k]:
-                c = cyl[i, k]
-                rx, ry = ox - c[0], oy - c[1]
-                if abs(nx * rx + ny * ry) <= c[2]:
-                    t = _cylinder_t(rx, ry, oz, dx, dy, dz, aa, c[2], ground + c[3], ground)
-                    hit = min(hit, t)
+        for k in range(live):
+            rx, ry = crx[k], cry[k]
+            if abs(nx * rx + ny * ry) <= crad[k]:
+                hit = min(hit, _cylinder_t(rx, ry, oz, dx, dy, dz, aa, crad[k], ctop[k], ground))
         for k in range(box.shape[1]):
             if box_live[i, k]:
                 hit = min(hit, _box_t(ox, oy, oz, dx, dy, dz, box[i, k]))
@@ -192,14 +196,15 @@ def _cast_env(
                 hit = min(hit, _sphere_t(ox, oy, oz, dx, dy, dz, s[0], s[1], s[2], s[3]))
         if hit < best:
             best, code = hit, TAG_OBSTACLE
-        t = _sphere_t(ox, oy, oz, dx, dy, dz, target[i, 0], target[i, 1], target[i, 2], target_radius)
+        t = _sphere_t(
+            ox, oy, oz, dx, dy, dz, target[i, 0], target[i, 1], target[i, 2], target_radius
+        )
         if t < best:
             best, code = t, TAG_TARGET
         if has_ceiling:
+            t = (ceiling - oz) / _nonzero(dz) if dz > 0 else math.inf
             if oz >= ceiling:
                 t = 0.0
-            else:
-                t = (ceiling - oz) / _nonzero(dz) if dz > 0 else math.inf
             if t < best:
                 best, code = t, TAG_BOUNDARY
         if walls_kind != WALLS_NONE:
@@ -214,24 +219,24 @@ def _cast_env(
 
 @njit()
 def _cast_serial(
-    origins, directions, max_length, ground, cyl, cyl_live, box, box_live, sph, sph_live,
+    origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph, sph_live,
     target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
 ):  # fmt: skip
     for i in range(origins.shape[0]):
         _cast_env(
-            i, origins, directions, max_length, ground, cyl, cyl_live, box, box_live, sph,
+            i, origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph,
             sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
         )  # fmt: skip
 
 
 @njit(parallel=True)
 def _cast_parallel(
-    origins, directions, max_length, ground, cyl, cyl_live, box, box_live, sph, sph_live,
+    origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph, sph_live,
     target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
 ):  # fmt: skip
     for i in prange(origins.shape[0]):
         _cast_env(
-            i, origins, directions, max_length, ground, cyl, cyl_live, box, box_live, sph,
+            i, origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph,
             sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
         )  # fmt: skip
 
@@ -263,7 +268,7 @@ def cast_rays(
     kernel = _cast_parallel if use_parallel(n) else _cast_serial
     kernel(
         origins, directions, float(max_length), float(ground),
-        _f64(cyl), np.array(cyl_mask, dtype=np.bool_), _f64(box),
+        _f64(cyl), np.array(cyl_mask, dtype=np.bool_), np.empty((n, 4, cyl.shape[1])), _f64(box),
         np.array(box_mask, dtype=np.bool_), _f64(sph), np.array(sph_mask, dtype=np.bool_),
         _f64(np.broadcast_to(target, (n, 3))), float(target_radius),
         0.0 if ceiling is None else float(ceiling), ceiling is not None,

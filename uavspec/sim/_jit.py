@@ -10,9 +10,14 @@ environment variable ``UAVSPEC_SIM_BACKEND`` before import, with :func:`set_back
 block with :func:`use_backend`. Without numba installed the numpy reference runs.
 
 Kernels are compiled on first use and cached on disk (``cache=True``), so only the first run
-after an install or an edit pays the compile time (seconds). Envs are split over threads
-(``prange``) from ``PARALLEL_MIN_ENVS`` envs up, and only on the main thread, since numba's
-default thread pool must not be entered from two threads at once.
+after an install or an edit pays the compile time (seconds).
+
+Threads: kernels run on the calling thread unless ``UAVSPEC_SIM_THREADS`` (or
+:func:`set_threads`) asks for more; then batches of at least ``PARALLEL_MIN_ENVS`` envs are
+split over that many threads (``prange``), on the main thread only (numba's thread pools must
+not be entered from two threads at once). One thread is the default because the simulator
+usually shares the cores with a trainer, and an OpenMP team that waits on a busy core turns
+each parallel call into a wait of a scheduler tick (milliseconds).
 """
 
 from __future__ import annotations
@@ -21,7 +26,7 @@ import os
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 Backend = Literal["numba", "numpy"]
 BACKENDS: tuple[Backend, ...] = ("numba", "numpy")
@@ -31,17 +36,16 @@ PARALLEL_MIN_ENVS = 256
 
 try:
     import numba
-
-    HAVE_NUMBA = True
 except ImportError:  # pragma: no cover - numba is a dependency; the reference still works
-    numba = None
-    HAVE_NUMBA = False
+    numba = None  # type: ignore[assignment]
+
+HAVE_NUMBA = numba is not None
 
 
 def _checked(name: str) -> Backend:
     if name not in BACKENDS:
         raise ValueError(f"backend must be one of {list(BACKENDS)}, but got backend={name!r}")
-    return name  # type: ignore[return-value]
+    return cast(Backend, name)
 
 
 _backend: Backend = _checked(os.environ.get("UAVSPEC_SIM_BACKEND", "numba"))
@@ -70,9 +74,31 @@ def use_backend(name: str) -> Iterator[None]:
         _backend = previous
 
 
+_threads = int(os.environ.get("UAVSPEC_SIM_THREADS", "1"))
+
+
+def threads() -> int:
+    """Threads a large batch is split over (1: the calling thread only)."""
+    return _threads
+
+
+def set_threads(n: int) -> None:
+    """Split batches of at least ``PARALLEL_MIN_ENVS`` envs over ``n`` >= 1 threads."""
+    global _threads
+    if n < 1:
+        raise ValueError(f"threads must be >= 1, but got n={n}")
+    if n > 1 and numba is not None:
+        numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))  # type: ignore[attr-defined]
+    _threads = n
+
+
 def use_parallel(n: int) -> bool:
     """Whether a kernel over ``n`` envs should run its thread-parallel variant."""
-    return n >= PARALLEL_MIN_ENVS and threading.current_thread() is threading.main_thread()
+    return (
+        _threads > 1
+        and n >= PARALLEL_MIN_ENVS
+        and threading.current_thread() is threading.main_thread()
+    )
 
 
 def njit(parallel: bool = False) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
@@ -90,10 +116,5 @@ def njit(parallel: bool = False) -> Callable[[Callable[..., Any]], Callable[...,
     return wrap
 
 
-def prange(*args: int) -> range:
-    """``numba.prange`` inside a parallel kernel, ``range`` elsewhere."""
-    return range(*args)
-
-
-if numba is not None:
-    prange = numba.prange  # type: ignore[assignment]  # noqa: F811
+prange: Callable[..., Any] = range if numba is None else numba.prange
+"""``numba.prange``: split over threads inside a parallel kernel, ``range`` elsewhere."""

@@ -5,6 +5,11 @@ Trees are vertical cylinders placed by batched rejection sampling: tree slot ``j
 satisfies every constraint; an env where none does leaves the slot empty (masked out). So an
 env may hold fewer trees than it drew when the region is crowded; the draws per call are fixed,
 which keeps layouts reproducible from the generator's state alone.
+
+With the ``numba`` backend (:mod:`uavspec.sim._jit`) the same candidates are drawn in one
+generator call (the same numbers in the same order: ``uniform(a, b)`` is ``a + (b - a) u``) and
+the slot-by-slot accept/reject runs compiled (:mod:`uavspec.sim._layout_kernel`); the layouts
+are bit-identical to the numpy reference's.
 """
 
 from __future__ import annotations
@@ -13,6 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from uavspec.sim import _jit, _layout_kernel
 from uavspec.sim.types import ObstacleArrays
 from uavspec.spec.scenario import (
     BoxObstacle,
@@ -50,34 +56,49 @@ def _footprint_gap(
     c = fixed.cylinders[:1]  # the same in every env
     if c.shape[1]:
         d = np.hypot(x[..., None] - c[..., 0], y[..., None] - c[..., 1]) - c[..., 2]
-        gap = np.minimum(gap, d.min(axis=2) - r)
+        gap = np.minimum(gap, d.min(axis=-1) - r)
     b = fixed.boxes[:1]
     if b.shape[1]:
         qx = np.maximum(np.abs(x[..., None] - b[..., 0]) - b[..., 3], 0.0)
         qy = np.maximum(np.abs(y[..., None] - b[..., 1]) - b[..., 4], 0.0)
-        gap = np.minimum(gap, np.hypot(qx, qy).min(axis=2) - r)
+        gap = np.minimum(gap, np.hypot(qx, qy).min(axis=-1) - r)
     s = fixed.spheres[:1]
     if s.shape[1]:
         d = np.hypot(x[..., None] - s[..., 0], y[..., None] - s[..., 1]) - s[..., 3]
-        gap = np.minimum(gap, d.min(axis=2) - r)
+        gap = np.minimum(gap, d.min(axis=-1) - r)
     return gap
+
+
+def _region(cfg: Obstacles, world: World) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The x and y ranges [m] tree axes are drawn from (default: the world box or its square)."""
+    if world.shape == "cylinder":
+        cx, cy, rad = world.center[0], world.center[1], world.radius
+        default_x, default_y = (cx - rad, cx + rad), (cy - rad, cy + rad)
+    else:
+        default_x, default_y = world.x, world.y
+    return cfg.region_x or default_x, cfg.region_y or default_y
+
+
+def _in_disc(cfg: Obstacles, world: World) -> bool:
+    """Whether tree axes are drawn uniform in the world's disc (no region given)."""
+    return world.shape == "cylinder" and cfg.region_x is None and cfg.region_y is None
 
 
 def _draw_xy(
     cfg: Obstacles, world: World, shape: tuple[int, int], rng: np.random.Generator
 ) -> tuple[np.ndarray, np.ndarray]:
     """Candidate trunk axes, uniform in the region (default: the world box or disc)."""
-    if world.shape == "cylinder" and cfg.region_x is None and cfg.region_y is None:
+    if _in_disc(cfg, world):
         rho = world.radius * np.sqrt(rng.random(shape))
         phi = rng.uniform(0.0, 2.0 * np.pi, shape)
         return world.center[0] + rho * np.cos(phi), world.center[1] + rho * np.sin(phi)
-    if world.shape == "cylinder":
-        cx, cy, rad = world.center[0], world.center[1], world.radius
-        default_x, default_y = (cx - rad, cx + rad), (cy - rad, cy + rad)
-    else:
-        default_x, default_y = world.x, world.y
-    rx, ry = cfg.region_x or default_x, cfg.region_y or default_y
+    rx, ry = _region(cfg, world)
     return rng.uniform(rx[0], rx[1], shape), rng.uniform(ry[0], ry[1], shape)
+
+
+def _scaled(u: np.ndarray, bounds: tuple[float, float]) -> np.ndarray:
+    """``a + (b - a) u``: what ``Generator.uniform(a, b)`` computes from its uniform draw."""
+    return bounds[0] + (bounds[1] - bounds[0]) * u
 
 
 def _inside(x: np.ndarray, y: np.ndarray, r: np.ndarray, world: World) -> np.ndarray:
@@ -103,6 +124,8 @@ def _random_trees(
     """(n, K, 4) trees and (n, K) mask, K = the largest count; see the module docstring."""
     lo, hi = cfg.count_range
     count = rng.integers(lo, hi, endpoint=True, size=n)
+    if _jit.backend() == "numba":
+        return _random_trees_compiled(cfg, world, count, rng, keep_out, fixed)
     trees = np.zeros((n, hi, 4))
     trees[..., 0:2] = _FAR  # an empty slot is far from every candidate
     rows = np.arange(n)
@@ -126,6 +149,39 @@ def _random_trees(
     mask = trees[..., 0] != _FAR
     trees[~mask] = 0.0
     return trees, mask
+
+
+def _random_trees_compiled(
+    cfg: Obstacles,
+    world: World,
+    count: np.ndarray,
+    rng: np.random.Generator,
+    keep_out: np.ndarray,
+    fixed: ObstacleArrays,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_random_trees` after the count draw: every slot's candidates (x, y, radius,
+    height; (K, n, M) each) in one generator call, the constraints that ignore earlier trees in
+    numpy where they need more than comparisons, the slot-by-slot accept/reject in
+    :func:`_layout_kernel.place_trees`."""
+    u = rng.random((cfg.count_range[1], 4, count.shape[0], CANDIDATES))
+    rx, ry = _region(cfg, world)
+    walls = (world.x, world.y) if world.shape == "box" else ((0.0, 0.0), (0.0, 0.0))
+    bounds = np.array([rx, ry, cfg.radius, cfg.height, *walls], dtype=np.float64)
+    args = (u, bounds, count, keep_out, cfg.min_spacing, cfg.keep_out)
+    n_fixed = fixed.cylinders.shape[1] + fixed.boxes.shape[1] + fixed.spheres.shape[1]
+    if world.shape == "box" and not n_fixed:  # walls checked in the kernel
+        return _layout_kernel.place_trees(*args)
+    if _in_disc(cfg, world):
+        rho = world.radius * np.sqrt(u[:, 0])
+        phi = 2.0 * np.pi * u[:, 1]  # uniform(0, 2 pi): 0 + 2 pi u
+        x, y = world.center[0] + rho * np.cos(phi), world.center[1] + rho * np.sin(phi)
+    else:
+        x, y = _scaled(u[:, 0], rx), _scaled(u[:, 1], ry)
+    r = _scaled(u[:, 2], cfg.radius)
+    ok = _inside(x, y, r, world)
+    if n_fixed:
+        ok &= _footprint_gap(x, y, r, fixed) >= cfg.min_spacing
+    return _layout_kernel.place_trees(*args, given=(x, y, ok))
 
 
 def sample_obstacles(

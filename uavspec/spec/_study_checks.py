@@ -70,7 +70,9 @@ def _roots(overrides: dict[str, Any], path: KeyPath, sources: SourceMap) -> list
     return problems
 
 
-def _labels(names: list[str], labels: list[str], path: KeyPath, sources: SourceMap) -> list[Problem]:
+def _labels(
+    names: list[str], labels: list[str], path: KeyPath, sources: SourceMap
+) -> list[Problem]:
     problems = []
     for name in names:
         if name not in labels:
@@ -164,9 +166,7 @@ def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
         message = f"metric must start with one of {', '.join(METRIC_PREFIXES)}, got {metric!r}"
         return [sources.problem(here, message, at_value=True)]
     if metric.startswith("eval/") and stage.eval_episodes == 0:
-        message = (
-            f"{metric} needs eval_episodes > 0 (or select a charts/* training metric)"
-        )
+        message = f"{metric} needs eval_episodes > 0 (or select a charts/* training metric)"
         return [sources.problem(here, message, at_value=True)]
     return []
 
@@ -252,9 +252,7 @@ def _evaluation(
 ) -> tuple[list[Problem], Spec | None]:
     if spec.evaluation is None:
         return [], None
-    base = (
-        _evaluation_base(spec, data, sources) if spec.evaluation.spec is not None else last
-    )
+    base = _evaluation_base(spec, data, sources) if spec.evaluation.spec is not None else last
     if isinstance(base, list):
         return base, None
     problems = _roots(spec.evaluation.overrides, ("evaluation", "overrides"), sources)

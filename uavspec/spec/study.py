@@ -114,7 +114,9 @@ class Pruner(StrictModel):
 
     kind: Literal["median", "none"] = Field("median", description="Median pruner, or none.")
     n_startup_trials: int = Field(5, ge=0, description="Completed trials before pruning starts.")
-    n_warmup_steps: int = Field(0, ge=0, description="Env steps of a trial before it may be pruned.")
+    n_warmup_steps: int = Field(
+        0, ge=0, description="Env steps of a trial before it may be pruned."
+    )
 
 
 class Select(StrictModel):
@@ -146,7 +148,9 @@ class ScheduleSegment(StrictModel):
     """One piece of a parameter schedule: ``path`` drawn uniformly from ``[low, high]`` per
     episode until an episode or step count (the last segment may run to the end)."""
 
-    path: str = Field(description="Dotted path of a numeric spec value, e.g. scenario.world.radius.")
+    path: str = Field(
+        description="Dotted path of a numeric spec value, e.g. scenario.world.radius."
+    )
     low: float = Field(description="Lower bound of the per-episode draw.")
     high: float = Field(description="Upper bound of the per-episode draw.")
     until_episode: int | None = Field(None, ge=1, description="Episodes (all envs) it lasts.")
@@ -238,9 +242,7 @@ class Evaluation(StrictModel):
         default_factory=dict, description="Dotted-path changes for the evaluation scenario."
     )
     episodes: int = Field(100, ge=1, description="Evaluation episodes.")
-    num_envs: int | None = Field(
-        None, ge=1, description="Parallel envs; null: min(episodes, 100)."
-    )
+    num_envs: int | None = Field(None, ge=1, description="Parallel envs; null: min(episodes, 100).")
     deterministic: bool = Field(True, description="Mean action instead of sampling.")
     seed: int | None = Field(None, ge=0, description="Env seed; null: spec seed + 1.")
     repeat_seeds: list[Annotated[int, Field(ge=0)]] = Field(

@@ -1,7 +1,9 @@
 """Evaluate a policy over a fixed number of episodes on a batched env.
 
 Success rate with a Wilson 95 % score interval, failures by outcome, mean time to target,
-path length and control smoothness (mean squared action change per decision).
+path length and control smoothness (mean squared action change per decision). Optionally the
+paths of the first episode of the first ``trajectories`` envs (for plots) and the obstacles of
+env 0's first episode.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from uavspec.envs.vector import UavVectorEnv
-from uavspec.sim.types import OUTCOMES
+from uavspec.sim.types import OUTCOMES, ObstacleArrays
 
 ActFn = Callable[[np.ndarray], np.ndarray]
 """(N, D) observations -> (N, A) actions in [-1, 1]."""
@@ -43,19 +45,39 @@ class Evaluation:
     mean_path_length_m: float
     mean_action_change: float
     returns: list[float] = field(default_factory=list)
+    trajectories: list[dict[str, object]] = field(default_factory=list)
+    obstacles: dict[str, list[list[float]]] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, object]:
         return asdict(self)
 
 
-def evaluate(env: UavVectorEnv, act: ActFn, episodes: int) -> Evaluation:
+def obstacle_lists(obstacles: ObstacleArrays, env_index: int) -> dict[str, list[list[float]]]:
+    """The real (unpadded) obstacles of one env: cylinders (x, y, r, h), boxes (cx, cy, cz,
+    half sizes), spheres (cx, cy, cz, r), in metres."""
+    return {
+        "cylinders": obstacles.cylinders[env_index][obstacles.cylinder_mask[env_index]].tolist(),
+        "boxes": obstacles.boxes[env_index][obstacles.box_mask[env_index]].tolist(),
+        "spheres": obstacles.spheres[env_index][obstacles.sphere_mask[env_index]].tolist(),
+    }
+
+
+def evaluate(env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int = 0) -> Evaluation:
     """Run exactly ``episodes`` episodes (the first ones to finish on each env slot are kept in
-    order of env index so the result is deterministic) and summarise them."""
+    order of env index so the result is deterministic) and summarise them.
+
+    ``trajectories``: keep the positions (rounded to mm) of the first episode of envs
+    ``0 .. trajectories-1`` (at most ``num_envs``) and the obstacles of env 0.
+    """
     n = env.num_envs
     per_env = -(-episodes // n)
     obs, _ = env.reset()
     sim = env.sim
     position = sim.dynamics.body(sim.state).position.copy()
+    kept = min(trajectories, n)
+    paths = [[position[i].round(3).tolist()] for i in range(kept)]
+    targets = [sim.target[i].round(3).tolist() for i in range(kept)]
+    obstacles = obstacle_lists(sim.obstacles, 0) if kept else {}
     path = np.zeros(n)
     smooth = np.zeros(n)
     prev_action = np.zeros((n, sim.action_size))
@@ -72,6 +94,9 @@ def evaluate(env: UavVectorEnv, act: ActFn, episodes: int) -> Evaluation:
         prev_action = sim.action.copy()
         ret += result.reward
         length += 1
+        for i in range(kept):
+            if not finished[i]:
+                paths[i].append(new_position[i].round(3).tolist())
         done = result.terminated | result.truncated
         obs = result.observation
         for i in np.flatnonzero(done):
@@ -112,4 +137,9 @@ def evaluate(env: UavVectorEnv, act: ActFn, episodes: int) -> Evaluation:
         mean_path_length_m=float(np.mean([r[3] for r in rows])),
         mean_action_change=float(np.mean([r[4] for r in rows])),
         returns=[r[1] for r in rows],
+        trajectories=[
+            {"outcome": finished[i][0][0], "positions": paths[i], "target": targets[i]}
+            for i in range(kept)
+        ],
+        obstacles=obstacles,
     )

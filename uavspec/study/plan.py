@@ -119,6 +119,17 @@ class Plan:
     evaluation_spec: Spec
 
     @property
+    def evaluation_scenario(self) -> str:
+        """The evaluation scenario's name: its spec file's name, else the last stage's spec
+        name and stage, ``+overrides`` when the evaluation changes it."""
+        if self.spec.evaluation is not None and self.spec.evaluation.spec is not None:
+            return self.evaluation_spec.name
+        name = self.spec.name
+        if self.spec.curriculum is not None:
+            name += f":{self.stages[-1].name}"
+        return name + ("+overrides" if self.evaluation.overrides else "")
+
+    @property
     def labels(self) -> list[str]:
         return [a.label for a in self.spec.algorithms]
 

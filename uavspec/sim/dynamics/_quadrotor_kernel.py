@@ -3,7 +3,8 @@
 The same equations, in the same floating-point order, as the numpy reference in
 :mod:`uavspec.sim.dynamics.quadrotor` (controller :mod:`~uavspec.sim.dynamics._pid`, rotors
 :mod:`~uavspec.sim.dynamics._rotors`, integrator :mod:`~uavspec.sim.dynamics._rigid_body`);
-only the transcendental functions come from another library, so results agree to ~1e-12.
+only the transcendental functions come from another library and a few divisions by per-step
+constants are products with their reciprocals, so results agree to ~1e-12.
 Each env is computed on its own from its own row, so results do not depend on N.
 
 Vectors are tuples of scalars; the rotation matrix ``R`` is a 9-tuple, row-major.
@@ -65,9 +66,9 @@ def parameters(scalars: dict[str, float], triples: dict[str, np.ndarray]) -> np.
     names = globals()
     for name, value in scalars.items():
         p[names[name]] = value
-    for name, value in triples.items():
+    for name, triple in triples.items():
         start = names[name]
-        p[start : start + 3] = value
+        p[start : start + 3] = triple
     if np.isnan(p).any():
         raise ValueError("every quadrotor kernel parameter must be set")
     return p
@@ -135,10 +136,30 @@ def _heading(r: tuple, v0: float, v1: float) -> tuple:
     ``ρ = 0``, as atan2 gives); equal to the reference's trigonometry to rounding."""
     rho = math.sqrt(r[0] * r[0] + r[3] * r[3])
     if rho > 0.0:
-        c, s = r[0] / rho, r[3] / rho
+        inv = 1.0 / rho
+        c, s = r[0] * inv, r[3] * inv
     else:
         c, s = 1.0, 0.0
     return (c * v0 - s * v1, s * v0 + c * v1)
+
+
+SERIES_MAX_ANGLE = 0.05
+"""Below this rotation per inner step [rad] the half-angle functions use their series."""
+
+
+@njit()
+def _half_angle(theta: float) -> tuple:
+    """``(cos(θ/2), sin(θ/2) / θ)`` of a rotation angle ``θ`` [rad] (``1/2 - θ²/48`` below
+    1e-4 as in the reference). Below ``SERIES_MAX_ANGLE`` both come from their Taylor series
+    to θ⁸ (truncation < 1e-20, under rounding), which saves the two library calls."""
+    if theta < 1e-4:
+        return math.cos(0.5 * theta), 0.5 - theta * theta / 48.0
+    if theta < SERIES_MAX_ANGLE:
+        x = theta * theta
+        c = 1.0 - x / 8.0 * (1.0 - x / 48.0 * (1.0 - x / 120.0 * (1.0 - x / 224.0)))
+        k = 0.5 * (1.0 - x / 24.0 * (1.0 - x / 80.0 * (1.0 - x / 168.0 * (1.0 - x / 288.0))))
+        return c, k
+    return math.cos(0.5 * theta), math.sin(0.5 * theta) / theta
 
 
 @njit()
@@ -176,6 +197,12 @@ def _env_step(
     h1 = -math.sin(roll)
     h2 = math.cos(roll) * math.cos(pitch)
     ine = INERTIA
+    # per-step constants, hoisted (reciprocals: products instead of divisions, ~1 ulp apart)
+    inv_j0, inv_j1, inv_j2 = 1.0 / p[ine], 1.0 / p[ine + 1], 1.0 / p[ine + 2]
+    inv_kf = 1.0 / p[K_F]
+    arm_share = 0.25 / p[HALF_ARM]
+    yaw_share = -0.25 / p[KAPPA]
+    step = h / p[MASS]
     for _ in range(n_inner):
         r = (
             1 - 2 * (qy * qy + qz * qz),
@@ -253,8 +280,7 @@ def _env_step(
             ty = p[ine + 1] * al1 + g1
             tz = p[ine + 2] * al2 + g2
             # mixer (allocate): rotors 0, 1 spin +1, rotors 2, 3 spin -1
-            a = 0.25 / p[HALF_ARM]
-            cq, tq_x, tq_y = 0.25 * collective, a * tx, a * ty
+            cq, tq_x, tq_y = 0.25 * collective, arm_share * tx, arm_share * ty
             b0 = cq + tq_x * -1.0 - tq_y * 1.0
             b1 = cq + tq_x * 1.0 - tq_y * -1.0
             b2 = cq + tq_x * 1.0 - tq_y * 1.0
@@ -262,12 +288,11 @@ def _env_step(
             top = p[MAX_THRUST]
             room_pos = min(min(top - b0, top - b1), min(b2, b3))
             room_neg = min(min(b0, b1), min(top - b2, top - b3))
-            yaw = _clip(-0.25 / p[KAPPA] * tz, -max(room_neg, 0.0), max(room_pos, 0.0))
-            kf = p[K_F]
-            c0 = math.sqrt(_clip(b0 + yaw, 0.0, top) / kf)
-            c1 = math.sqrt(_clip(b1 + yaw, 0.0, top) / kf)
-            c2 = math.sqrt(_clip(b2 - yaw, 0.0, top) / kf)
-            c3 = math.sqrt(_clip(b3 - yaw, 0.0, top) / kf)
+            yaw = _clip(yaw_share * tz, -max(room_neg, 0.0), max(room_pos, 0.0))
+            c0 = math.sqrt(_clip(b0 + yaw, 0.0, top) * inv_kf)
+            c1 = math.sqrt(_clip(b1 + yaw, 0.0, top) * inv_kf)
+            c2 = math.sqrt(_clip(b2 - yaw, 0.0, top) * inv_kf)
+            c3 = math.sqrt(_clip(b3 - yaw, 0.0, top) * inv_kf)
         # --- rotors: motor lag, thrusts, wrench ------------------------------------------
         o0 = c0 + (o0 - c0) * decay
         o1 = c1 + (o1 - c1) * decay
@@ -287,28 +312,24 @@ def _env_step(
         fz = r[8] * collective - dz - p[HOVER_THRUST]
         dr = DRAG_ROTATIONAL
         tx, ty, tz = tx - p[dr] * wx, ty - p[dr + 1] * wy, tz - p[dr + 2] * wz
-        step = h / p[MASS]
         vx, vy, vz = vx + fx * step, vy + fy * step, vz + fz * step
         g0, g1, g2 = _cross(wx, wy, wz, p[ine] * wx, p[ine + 1] * wy, p[ine + 2] * wz)
-        ax = (tx - g0) / p[ine]
-        ay = (ty - g1) / p[ine + 1]
-        az = (tz - g2) / p[ine + 2]
+        ax = (tx - g0) * inv_j0
+        ay = (ty - g1) * inv_j1
+        az = (tz - g2) * inv_j2
         wx, wy, wz = wx + ax * h, wy + ay * h, wz + az * h
         px, py, pz = px + vx * h, py + vy * h, pz + vz * h
         # q' = normalize(q ⊗ exp(ω h / 2))
         e0, e1, e2 = wx * h, wy * h, wz * h
         theta = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-        if theta < 1e-4:
-            k = 0.5 - theta * theta / 48.0
-        else:
-            k = math.sin(0.5 * theta) / theta
-        dw, dx, dy, dz = math.cos(0.5 * theta), e0 * k, e1 * k, e2 * k
+        dw, k = _half_angle(theta)
+        dx, dy, dz = e0 * k, e1 * k, e2 * k
         nw = qw * dw - qx * dx - qy * dy - qz * dz
         nx = qw * dx + qx * dw + qy * dz - qz * dy
         ny = qw * dy - qx * dz + qy * dw + qz * dx
         nz = qw * dz + qx * dy - qy * dx + qz * dw
-        norm = math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
-        qw, qx, qy, qz = nw / norm, nx / norm, ny / norm, nz / norm
+        inv = 1.0 / math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
+        qw, qx, qy, qz = nw * inv, nx * inv, ny * inv, nz * inv
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_out
     pos[i, 0], pos[i, 1], pos[i, 2] = px, py, pz
     vel[i, 0], vel[i, 1], vel[i, 2] = vx, vy, vz

@@ -145,7 +145,10 @@ class QuadrotorConfig(StrictModel):
     max_speed_xy: PositiveFloat = Field(5.0, description="Horizontal speed at ±1 [m/s].")
     max_speed_z: PositiveFloat = Field(2.0, description="Vertical speed at ±1 [m/s].")
     inner_dt: PositiveFloat = Field(
-        0.005, le=0.01, description="Largest inner control and integration step [s]."
+        0.01,
+        le=0.01,
+        description="Largest inner control and integration step [s] (the closed-loop bounds "
+        "in the module docstring hold at 0.005 and 0.01).",
     )
     gains: QuadrotorGains = Field(default_factory=QuadrotorGains, description="Cascaded PID gains.")
 

@@ -1,0 +1,73 @@
+"""Distributed: two `uavspec worker` processes share the quickstart study (PPO and REINFORCE,
+``specs/quickstart_compare.yaml``, reduced with --quick: 8 trials of 1-2 s) through
+PostgreSQL, then `uavspec run` finishes it. Needs UAVSPEC_TEST_POSTGRES_URL (``.ci/run``
+starts a server on loopback and sets it)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import uuid
+from pathlib import Path
+
+import optuna
+import pytest
+from optuna.trial import TrialState
+from study_helpers import cli, cli_env, read_results, run_cli
+
+from uavspec.study.storage import open_storage
+
+ROOT = Path(__file__).resolve().parents[2]
+QUICKSTART = ROOT / "specs" / "quickstart_compare.yaml"
+URL = os.environ.get("UAVSPEC_TEST_POSTGRES_URL")
+
+pytestmark = [
+    pytest.mark.postgres,
+    pytest.mark.skipif(not URL, reason="UAVSPEC_TEST_POSTGRES_URL is not set (see .ci/run)"),
+]
+
+
+def test_two_workers_share_the_study(tmp_path: Path) -> None:
+    assert URL is not None
+    name = f"pg-quickstart-{uuid.uuid4().hex[:8]}"  # a fresh study in a shared database
+    args = ("--quick", "--out", str(tmp_path), "--storage", URL, "--set", f"name={name}")
+    args += ("--no-progress", "--poll", "0.5")
+    workers = [
+        subprocess.Popen(
+            cli("worker", str(QUICKSTART), *args),
+            env=cli_env(),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for _ in range(2)
+    ]
+    storage = open_storage(URL, heartbeat=False)
+    try:
+        for worker in workers:
+            _, stderr = worker.communicate(timeout=300)
+            assert worker.returncode == 0, stderr
+        final = run_cli("run", str(QUICKSTART), *args, "--no-report")
+        assert final.returncode == 0, final.stderr
+
+        results = read_results(tmp_path)
+        ran_by: set[str] = set()
+        for label in ("ppo", "reinforce"):
+            for stage in results["algorithms"][label]["stages"]:
+                assert stage["planned_trials"] == 2
+                assert [t["slot"] for t in stage["trials"]] == [0, 1]
+                assert {t["state"] for t in stage["trials"]} == {"COMPLETE"}
+                study = optuna.load_study(study_name=stage["study_name"], storage=storage)
+                finished = [t for t in study.get_trials() if t.state == TrialState.COMPLETE]
+                assert sorted(t.user_attrs["slot"] for t in finished) == [0, 1]  # none twice
+                ran_by |= {t.user_attrs["worker"].rsplit(":", 1)[1] for t in finished}
+            assert results["algorithms"][label]["evaluation"]["episodes"] == 20
+        # both workers ran trials; the final `uavspec run` found nothing left to do
+        assert ran_by == {str(w.pid) for w in workers}
+    finally:
+        for worker in workers:
+            if worker.poll() is None:
+                worker.kill()
+        for summary in optuna.get_all_study_summaries(storage):
+            if summary.study_name.startswith(f"{name}:"):
+                optuna.delete_study(study_name=summary.study_name, storage=storage)

@@ -1,0 +1,181 @@
+"""Slots, seeds, sampling, selection and intervals, driven with ask/tell (nothing trained)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import optuna
+import pytest
+from gymnasium.vector import VectorEnv
+from optuna.trial import TrialState
+
+from uavspec.spec.study import Advance, LogUniformParam, Pruner, Sampler, Select
+from uavspec.study.final import t_interval, t_quantile_975
+from uavspec.study.objective import EpisodeWindow, EvalCallback, objective, select
+from uavspec.study.plan import sampler_seed, trial_seed
+from uavspec.study.search import make_pruner, make_sampler, suggest
+from uavspec.study.slots import all_done, next_free_slot, retry_params, slot_states
+
+optuna.logging.set_verbosity(optuna.logging.WARNING)
+SPACE = {"learning_rate": LogUniformParam(low=1e-4, high=1e-2)}
+
+
+def _study() -> optuna.Study:
+    return optuna.create_study(direction="maximize")
+
+
+def _trial(study: optuna.Study, slot: int, state: TrialState, **attrs: object) -> int:
+    trial = study.ask()
+    trial.set_user_attr("slot", slot)
+    for key, value in attrs.items():
+        trial.set_user_attr(key, value)
+    if state == TrialState.COMPLETE:
+        study.tell(trial, float(attrs.get("objective", 0.0)))  # type: ignore[arg-type]
+    elif state != TrialState.RUNNING:
+        study.tell(trial, state=state)
+    return trial.number
+
+
+def test_slot_states_count_final_trials_once() -> None:
+    study = _study()
+    _trial(study, 0, TrialState.COMPLETE)
+    _trial(study, 1, TrialState.FAIL, fail_reason="interrupted", params={"learning_rate": 0.001})
+    _trial(study, 1, TrialState.FAIL, fail_reason="surplus", surplus=True)
+    _trial(study, 2, TrialState.FAIL, fail_reason="diverged: nan")
+    _trial(study, 3, TrialState.RUNNING)
+    _trial(study, 4, TrialState.FAIL)  # no reason: failed as stale by the heartbeat check
+    _trial(study, 0, TrialState.COMPLETE)  # a duplicate: the first one finished the slot
+    states = slot_states(study.get_trials(), 6)
+    assert [s.done for s in states] == [True, False, True, False, False, False]
+    assert [s.finished.number if s.finished else None for s in states] == [
+        0,
+        None,
+        3,
+        None,
+        None,
+        None,
+    ]
+    assert [len(s.retry) for s in states] == [0, 1, 0, 0, 1, 0]
+    assert states[3].owner() == 4
+    assert next_free_slot(states) == 1
+    assert retry_params(states[1]) == {"learning_rate": 0.001}
+    assert not all_done(states)
+
+
+def test_seeds_depend_on_slot_and_stage_not_on_trial_numbers() -> None:
+    seeds = [[trial_seed(7, s, k) for k in range(3)] for s in range(2)]
+    assert seeds == [[trial_seed(7, s, k) for k in range(3)] for s in range(2)]
+    assert len({x for row in seeds for x in row}) == 6
+    assert sampler_seed(7, "ppo", 0, 1) != sampler_seed(7, "reinforce", 0, 1)
+    assert all(0 <= x < 2**31 for row in seeds for x in row)
+
+
+def test_fresh_seeded_samplers_give_the_same_params_for_the_same_history() -> None:
+    rule = Sampler(kind="tpe", n_startup_trials=2)
+
+    def view(study: optuna.Study, slot: int, fixed: dict[str, float] | None) -> optuna.Study:
+        sampler = make_sampler(rule, 100 + slot, fixed)
+        return optuna.load_study(
+            study_name=study.study_name, storage=study._storage, sampler=sampler
+        )
+
+    def run(interrupt: bool) -> list[float]:
+        study = _study()
+        values = []
+        for slot in range(4):
+            fixed = None
+            if interrupt and slot == 2:  # a killed attempt: FAIL, ignored by the sampler
+                lost = view(study, slot, None).ask()
+                suggest(lost, SPACE)
+                study.tell(lost, state=TrialState.FAIL)
+                fixed = lost.params
+            trial = view(study, slot, fixed).ask()
+            params = suggest(trial, SPACE)
+            values.append(params["learning_rate"])
+            study.tell(trial, -abs(math.log10(params["learning_rate"]) + 3))
+        return values
+
+    plain = run(False)
+    assert plain == run(False)
+    assert plain == run(True)
+    assert len(set(plain)) == 4
+
+
+def test_objective_is_the_mean_of_the_last_k() -> None:
+    evaluations = [{"step": i, "eval/success_rate": v} for i, v in enumerate([0.1, 0.5, 0.7])]
+    evaluations.append({"step": 3, "eval/success_rate": float("nan")})
+    assert objective(evaluations, Select(last_k=2)) == pytest.approx(0.6)
+    assert objective(evaluations, Select(last_k=5)) == pytest.approx((0.1 + 0.5 + 0.7) / 3)
+    assert objective(evaluations, Select(metric="eval/episodic_return")) is None
+
+
+def test_select_prefers_complete_then_pruned_and_breaks_ties_by_slot() -> None:
+    study = _study()
+    _trial(study, 0, TrialState.COMPLETE, objective=0.5)
+    _trial(study, 1, TrialState.PRUNED, objective=0.9)
+    _trial(study, 2, TrialState.COMPLETE, objective=0.5)
+    _trial(study, 3, TrialState.COMPLETE, objective=0.2)
+    trials = study.get_trials()
+    assert select(trials, Select(mode="max")).user_attrs["slot"] == 0  # type: ignore[union-attr]
+    assert select(trials, Select(mode="min")).user_attrs["slot"] == 3  # type: ignore[union-attr]
+    pruned_only = [t for t in trials if t.state == TrialState.PRUNED]
+    assert select(pruned_only, Select()).user_attrs["slot"] == 1  # type: ignore[union-attr]
+    assert select([], Select()) is None
+
+
+def test_t_interval_known_answers() -> None:
+    assert t_quantile_975(1) == 12.706
+    assert t_quantile_975(60) == pytest.approx(2.0003, abs=1e-3)
+    # mean 0.5, s = 0.1, n = 3: 0.5 ± 4.303 * 0.1 / sqrt(3)
+    lo, hi = t_interval([0.4, 0.5, 0.6])  # type: ignore[misc]
+    assert (lo, hi) == pytest.approx((0.5 - 0.248434, 0.5 + 0.248434), abs=1e-6)
+    assert t_interval([0.3]) is None
+    assert t_interval([0.0, 1.0]) == (0.0, 1.0)
+
+
+def test_eval_callback_prunes_below_the_median_and_records_every_evaluation() -> None:
+    study = optuna.create_study(
+        direction="maximize", pruner=make_pruner(Pruner(n_startup_trials=1))
+    )
+    good = study.ask()
+    for step, value in ((100, 0.8), (200, 0.9)):
+        good.report(value, step)
+    study.tell(good, 0.9)
+    callback = EvalCallback(study.ask(), Select(), prune=True)
+    assert callback(100, {"eval/success_rate": 0.1, "charts/episodic_return": 2.0}) is False
+    assert callback.pruned_at == 100
+    assert callback.evaluations == [
+        {"step": 100, "charts/episodic_return": 2.0, "eval/success_rate": 0.1}
+    ]
+    unpruned = EvalCallback(study.ask(), Select(), prune=False)
+    assert unpruned(100, {"eval/success_rate": 0.1}) is True
+
+
+class _Episodes(VectorEnv):  # type: ignore[misc]
+    """Ends one episode per step with the given successes."""
+
+    def __init__(self, successes: list[bool]) -> None:
+        self.successes = iter(successes)
+        self.num_envs = 1
+        self.metadata = {}
+
+    def step(self, actions: object) -> tuple[object, ...]:
+        success = next(self.successes)
+        episode = {"success": np.array([success]), "r": np.array([1.0]), "l": np.array([5])}
+        infos = {"episode": episode, "_episode": np.array([True])}
+        return None, None, None, None, infos
+
+
+def test_advance_holds_once_the_window_is_full_and_good_enough() -> None:
+    window = EpisodeWindow(_Episodes([True, True, True, False, False]), 3)
+    rule = Advance(threshold=0.9, episodes=3)
+    held = []
+    for _ in range(5):
+        window.step(None)
+        held.append(window.holds(rule))
+    assert held == [False, False, True, False, False]
+    callback = EvalCallback(None, Select(), prune=False, advance=rule, windows=[window])
+    assert callback(10, {}) is True and callback.advanced_at is None
+    window.window.extend([{"success_rate": 1.0}] * 3)
+    assert callback(20, {}) is False and callback.advanced_at == 20

@@ -1,0 +1,152 @@
+"""The study sections of a spec: models, defaults, and located cross-field problems."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from uavspec.envs.stages import spec_for_stage, stage_list
+from uavspec.errors import SpecError
+from uavspec.spec.loader import load_spec
+from uavspec.spec.study import MAIN_STAGE, Budget, Stage
+
+ROOT = Path(__file__).resolve().parents[2]
+QUICKSTART = ROOT / "specs" / "quickstart.yaml"
+SPECS = sorted((ROOT / "specs").rglob("*.yaml"))
+
+
+def _write(tmp_path: Path, body: str, name: str = "study.yaml") -> Path:
+    head = f"extends: {QUICKSTART}\nname: t\n"
+    path = tmp_path / name
+    path.write_text(head + textwrap.dedent(body))
+    return path
+
+
+def _problems(path: Path) -> list[tuple[str, int, str]]:
+    with pytest.raises(SpecError) as info:
+        load_spec(path)
+    return [(p.key, p.line, p.message) for p in info.value.problems]
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_shipped_spec_is_valid(path: Path) -> None:
+    load_spec(path)
+
+
+def test_quickstart_is_a_two_stage_study() -> None:
+    spec = load_spec(QUICKSTART)
+    assert [s.name for s in stage_list(spec)] == ["near", "full"]
+    assert [s.trials for s in stage_list(spec)] == [2, 2]
+    near = spec_for_stage(spec, "near")
+    assert near.actions.locked == ["yaw_rate"]
+    assert near.scenario.target.spawn.radius == (4.0, 8.0)  # type: ignore[union-attr]
+    assert spec_for_stage(spec, 1).scenario == spec.scenario
+    assert spec.evaluation is not None and spec.evaluation.episodes == 100
+
+
+def test_no_curriculum_is_one_main_stage(tmp_path: Path) -> None:
+    spec = load_spec(_write(tmp_path, "curriculum: null\nevaluation: null\n"))
+    assert stage_list(spec) == [MAIN_STAGE]
+    assert MAIN_STAGE.trials == 1 and MAIN_STAGE.search == {}
+
+
+def test_budget_per_algorithm_replaces_the_common_one() -> None:
+    stage = Stage(
+        name="s", budget=Budget(total_timesteps=10), budgets={"ppo": Budget(total_timesteps=5)}
+    )
+    assert stage.budget_for("ppo").total_timesteps == 5
+    assert stage.budget_for("reinforce").total_timesteps == 10
+
+
+def test_stage_problems_are_at_the_stage_lines(tmp_path: Path) -> None:
+    path = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              overrides:
+                scenario.target.radius: -1
+                algorithms.0.kind: sac
+              budgets: {ppoo: {total_timesteps: 3}}
+              search:
+                ppo:
+                  learning_rat: {kind: uniform, low: 1, high: 2}
+                  num_steps: {kind: int, low: 0, high: 64}
+            - name: a
+              eval_episodes: 0
+        """,
+    )
+    found = {(key, line) for key, line, _ in _problems(path)}
+    assert found == {
+        ("scenario.target.radius", 7),
+        ("curriculum.stages.0.overrides.algorithms.0.kind", 8),
+        ("curriculum.stages.0.budgets.ppoo", 9),
+        ("curriculum.stages.0.search.ppo.learning_rat", 12),
+        ("curriculum.stages.0.search.ppo.num_steps.low", 13),
+        ("curriculum.stages.1.name", 14),
+        ("curriculum.stages.1.select.metric", 14),
+    }
+    messages = " ".join(m for _, _, m in _problems(path))
+    assert "did you mean 'learning_rate'?" in messages
+    assert "did you mean 'ppo'?" in messages
+    assert "num_steps: must be >= 1, got 0" in messages
+
+
+def test_stage_that_changes_the_observation_is_rejected(tmp_path: Path) -> None:
+    path = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+            - name: b
+              overrides:
+                sensors: [{kind: imu}]
+        """,
+    )
+    found = {(key, line): message for key, line, message in _problems(path)}
+    # the evaluation starts from the last stage, so it is wrong too (in the base file)
+    lines = QUICKSTART.read_text().splitlines()
+    evaluation_line = lines.index("  overrides:", lines.index("evaluation:")) + 1
+    assert set(found) == {
+        ("curriculum.stages.1.name", 6),
+        ("evaluation.overrides", evaluation_line),
+    }
+    message = found[("curriculum.stages.1.name", 6)]
+    assert "stage 'b' has 10 observations and 4 actions, stage 'a' 19 and 4" in message
+
+
+def test_evaluation_spec_is_relative_to_the_file(tmp_path: Path) -> None:
+    missing = _write(tmp_path, "evaluation: {spec: nothere.yaml}\n")
+    [(key, line, message)] = _problems(missing)
+    assert (key, line) == ("evaluation.spec", 3)
+    assert f"looked for {tmp_path / 'nothere.yaml'}" in message
+    (tmp_path / "other.yaml").write_text(
+        f"extends: {QUICKSTART}\nname: other\noverrides:\n  scenario.target.radius: 2.5\n"
+    )
+    spec = load_spec(_write(tmp_path, "evaluation: {spec: other.yaml, episodes: 7}\n", "ok.yaml"))
+    assert spec.evaluation is not None and spec.evaluation.episodes == 7
+
+
+def test_parameter_schedule_is_validated(tmp_path: Path) -> None:
+    path = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              parameter_schedule:
+                - {path: scenario.world.ceiling, low: -5, high: 3, until_episode: 10}
+                - {path: scenario.world.ceiling, low: 9, high: 12, until_episode: 5}
+                - {path: scenario.world.ceilin, low: 9, high: 12}
+        """,
+    )
+    found = {(key, line) for key, line, _ in _problems(path)}
+    assert found == {
+        ("curriculum.stages.0.parameter_schedule.0.path", 7),
+        ("curriculum.stages.0.parameter_schedule.1.until_episode", 8),
+        ("curriculum.stages.0.parameter_schedule.2.path", 9),
+    }

@@ -1,0 +1,116 @@
+"""The ray sensor's whole reading in one compiled pass (numba), one env at a time.
+
+Per env: the world directions of the sensor-frame rays (heading frame: turned by the yaw
+``psi = atan2(2 (w z + x y), 1 - 2 (y^2 + z^2))``; body frame: by the attitude's rotation
+matrix), the casts of :func:`uavspec.sim._geometry_kernel._cast_env`, and the per-ray encoding
+``[one-hot of the tag ..., miss, distance / max_length]`` of :mod:`uavspec.sensors.rays`. The
+same equations as the numpy path of ``Rays.read`` to rounding (~1e-15 in the directions).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from uavspec.sim._geometry_kernel import _cast_env
+from uavspec.sim._jit import njit
+
+
+@njit()
+def _directions_env(
+    i: int, q: np.ndarray, local: np.ndarray, body_frame: bool, out: np.ndarray
+) -> None:
+    """Row ``i`` of ``out`` (N, R, 3): the local rays (R, 3) in the world frame."""
+    w, x, y, z = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
+    if body_frame:
+        m00, m01, m02 = 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)
+        m10, m11, m12 = 2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)
+        m20, m21, m22 = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
+        for r in range(local.shape[0]):
+            lx, ly, lz = local[r, 0], local[r, 1], local[r, 2]
+            out[i, r, 0] = m00 * lx + m01 * ly + m02 * lz
+            out[i, r, 1] = m10 * lx + m11 * ly + m12 * lz
+            out[i, r, 2] = m20 * lx + m21 * ly + m22 * lz
+        return
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    c, s = math.cos(yaw), math.sin(yaw)
+    for r in range(local.shape[0]):
+        lx, ly = local[r, 0], local[r, 1]
+        out[i, r, 0] = c * lx - s * ly
+        out[i, r, 1] = s * lx + c * ly
+        out[i, r, 2] = local[r, 2]
+
+
+@njit()
+def _encode_env(
+    i: int, dist: np.ndarray, tag: np.ndarray, codes: np.ndarray, max_length: float, out: np.ndarray
+) -> None:
+    """Row ``i`` of ``out`` (N, R * (T + 2)) float32 from the casts' ``dist`` and ``tag``."""
+    t = codes.shape[0]
+    width = t + 2
+    for j in range(tag.shape[1]):
+        base = j * width
+        seen = False
+        for k in range(t):
+            hit = tag[i, j] == codes[k]
+            out[i, base + k] = 1.0 if hit else 0.0
+            seen = seen or hit
+        out[i, base + t] = 0.0 if seen else 1.0
+        out[i, base + t + 1] = dist[i, j] / max_length if seen else 1.0
+
+
+@njit()
+def _read_serial(
+    origins, attitudes, local, body_frame, codes, max_length, ground, cyl, cyl_live, near, box,
+    box_live, sph, sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls,
+    directions, dist, tag, out,
+):  # fmt: skip
+    for i in range(origins.shape[0]):
+        _directions_env(i, attitudes, local, body_frame, directions)
+        _cast_env(
+            i, origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph,
+            sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
+        )  # fmt: skip
+        _encode_env(i, dist, tag, codes, max_length, out)
+
+
+def _f64(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def read_rays(
+    origins: np.ndarray,
+    attitudes: np.ndarray,
+    local: np.ndarray,
+    body_frame: bool,
+    codes: np.ndarray,
+    max_length: float,
+    ground: float,
+    obstacles: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    target: np.ndarray,
+    target_radius: float,
+    ceiling: float | None,
+    walls: tuple[int, np.ndarray],
+) -> np.ndarray:
+    """(N, R * (len(codes) + 2)) float32 readings of rays ``local`` (R, 3) from ``origins``
+    (N, 3) at ``attitudes`` (N, 4); the other arguments as in
+    :func:`uavspec.sim._geometry_kernel.cast_rays`."""
+    cyl, cyl_mask, box, box_mask, sph, sph_mask = obstacles
+    origins = _f64(origins)
+    n, r = origins.shape[0], local.shape[0]
+    out = np.empty((n, r * (codes.shape[0] + 2)), dtype=np.float32)
+    _read_serial(
+        origins, _f64(attitudes), _f64(local), bool(body_frame),
+        np.ascontiguousarray(codes, dtype=np.int8), float(max_length), float(ground),
+        _f64(cyl), np.array(cyl_mask, dtype=np.bool_), np.empty((n, 4, cyl.shape[1])), _f64(box),
+        np.array(box_mask, dtype=np.bool_), _f64(sph), np.array(sph_mask, dtype=np.bool_),
+        _f64(np.broadcast_to(target, (n, 3))), float(target_radius),
+        0.0 if ceiling is None else float(ceiling), ceiling is not None,
+        walls[0], _f64(walls[1]), np.empty((n, r, 3)), np.empty((n, r)),
+        np.empty((n, r), dtype=np.int8), out,
+    )  # fmt: skip
+    return out
+
+
+__all__ = ["read_rays"]

@@ -1,0 +1,121 @@
+"""Terminal output of a study: rich progress bars (stages, trials, steps of the current trial,
+each with an ETA) and the final summary table."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+from typing import Any
+
+from uavspec.study.plan import Plan, Unit
+from uavspec.study.trial import Hooks
+
+
+@contextlib.contextmanager
+def progress_hooks(plan: Plan, enabled: bool, done_units: int, done_trials: int) -> Iterator[Hooks]:
+    """:class:`Hooks` that drive three bars; plain no-op hooks when not ``enabled``."""
+    if not enabled:
+        yield Hooks()
+        return
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    columns = (
+        TextColumn("{task.description:<34}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("eta"),
+        TimeRemainingColumn(),
+    )
+    total_trials = sum(u.trials for u in plan.units)
+    with Progress(*columns, transient=False) as bar:
+        stages = bar.add_task("stages (algorithm x stage)", total=len(plan.units))
+        trials = bar.add_task("trials", total=total_trials)
+        steps = bar.add_task("current trial (env steps)", total=1)
+        bar.update(stages, completed=done_units)
+        bar.update(trials, completed=done_trials)
+        finished_in: dict[tuple[str, int], int] = {}
+
+        def started(unit: Unit, slot: int, total: int) -> None:
+            name = f"{unit.stage.name}/{unit.label} slot {slot}"
+            bar.reset(steps, total=total, description=name)
+
+        def step(value: int) -> None:
+            bar.update(steps, completed=value)
+
+        def finished(unit: Unit, slot: int, state: str) -> None:
+            key = (unit.label, unit.stage_index)
+            finished_in[key] = finished_in.get(key, 0) + 1
+            bar.advance(trials)
+            if finished_in[key] >= unit.trials:
+                bar.advance(stages)
+
+        yield Hooks(started=started, step=step, finished=finished)
+
+
+def _fmt(value: Any, spec: str = ".3g") -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return format(value, spec)
+    return str(value)
+
+
+def print_summary(results: dict[str, Any], run_dir: str) -> None:
+    """Per algorithm and stage: trial states, selected slot and objective; then the final
+    evaluation (success rate with its Wilson interval)."""
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"uavspec run: {results['spec']['name']}")
+    for column in ("algorithm", "stage", "trials (C/P/F)", "selected", "objective", "metric"):
+        table.add_column(column, no_wrap=True)
+    for label, algo in results["algorithms"].items():
+        for stage in algo["stages"]:
+            states = [t["state"] for t in stage["trials"]]
+            counts = "/".join(str(states.count(s)) for s in ("COMPLETE", "PRUNED", "FAIL"))
+            chosen = next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), None)
+            table.add_row(
+                label,
+                stage["name"],
+                f"{len(states)}/{stage['planned_trials']} ({counts})",
+                _fmt(stage["selected_slot"]),
+                _fmt(chosen["objective"] if chosen else None),
+                stage["select"]["metric"],
+            )
+    console = Console()
+    console.print(table)
+    final = Table(title="final evaluation")
+    for column in ("algorithm", "scenario", "successes", "success rate", "95 % interval"):
+        final.add_column(column, no_wrap=column != "scenario")
+    for label, algo in results["algorithms"].items():
+        ev = algo.get("evaluation")
+        if ev:
+            lo, hi = ev["success_interval"]
+            final.add_row(
+                label,
+                ev["scenario"],
+                f"{ev['successes']}/{ev['episodes']}",
+                f"{ev['success_rate']:.0%}",
+                f"[{lo:.2f}, {hi:.2f}]",
+            )
+        repeats = algo.get("seed_repeats")
+        if repeats:
+            interval = repeats["interval"]
+            text = "-" if interval is None else f"[{interval[0]:.2f}, {interval[1]:.2f}]"
+            final.add_row(
+                f"{label} ({len(repeats['seeds'])} seeds)",
+                "",
+                "",
+                f"{repeats['mean']:.0%}",
+                text,
+            )
+    console.print(final)
+    console.print(f"run folder: {run_dir}  (tensorboard --logdir {run_dir}/tb)")

@@ -1,0 +1,267 @@
+"""The study loop: run every planned trial slot of every (algorithm, stage), stage by stage,
+from one process or many; then evaluate, write ``results.json`` and the report.
+
+A worker repeatedly takes the first unit (stage-major: stage 0 of every algorithm first) with
+a free slot whose previous stage is finished, and runs one trial. When the only work left is
+running elsewhere it polls (sleeping ``poll_s``), and gives up after ``max_idle_s`` without
+any trial finishing. Stage ``s + 1`` of an algorithm starts only once every slot of stage
+``s`` is finished, whichever worker finished it.
+
+Resume: in single-process mode (the default SQLite storage in the run folder) every RUNNING
+trial found at start was left by a killed run: it is failed as ``interrupted`` and its slot
+re-run with the same parameters and seed. With ``storage=URL`` the heartbeat decides.
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import optuna
+from optuna.trial import TrialState
+
+from uavspec.errors import UavspecError
+from uavspec.spec.loader import load_spec, load_spec_with_source
+from uavspec.study import storage as store
+from uavspec.study.final import final_evaluation, seed_repeats
+from uavspec.study.objective import select
+from uavspec.study.plan import Plan, Unit, build_plan
+from uavspec.study.progress import print_summary, progress_hooks
+from uavspec.study.results import RESULTS_FILE, build_results, now, write_json, write_manifest
+from uavspec.study.slots import (
+    FAIL_REASON,
+    INTERRUPTED,
+    SLOT,
+    all_done,
+    next_free_slot,
+    slot_states,
+)
+from uavspec.study.trial import Context, Hooks, StudyFailed, run_slot, worker_id
+
+
+def load_plan(
+    spec_file: str | Path, overrides: Mapping[str, Any] | None = None, *, quick: bool = False
+) -> Plan:
+    """Load ``spec_file`` and plan its study; ``evaluation.spec`` is read relative to the
+    file that names it."""
+    spec, info = load_spec_with_source(spec_file, overrides, overrides_origin="--set")
+    base = None
+    if spec.evaluation is not None and spec.evaluation.spec is not None:
+        where = info.sources.problem(("evaluation", "spec"), "")
+        base = load_spec(Path(where.file).parent / spec.evaluation.spec)
+    if spec.curriculum is not None:
+        for stage in spec.curriculum.stages:
+            if stage.parameter_schedule:
+                raise UavspecError(
+                    f"stage {stage.name!r}: parameter_schedule is validated but the simulator "
+                    "cannot sample parameters per episode yet (planned for a later issue); "
+                    "split the schedule into stages with fixed overrides meanwhile"
+                )
+    if not spec.algorithms:
+        raise UavspecError("the spec has no `algorithms` entry: nothing to train")
+    return build_plan(spec, evaluation_base=base, quick=quick)
+
+
+def default_run_dir(plan: Plan) -> Path:
+    return Path("runs") / (plan.spec.name + ("-quick" if plan.quick else ""))
+
+
+@dataclass
+class Scan:
+    """One look at the storage: the next job, whether work runs elsewhere, failed chains."""
+
+    job: tuple[Unit, int] | None
+    waiting: bool
+    failed: dict[str, str]
+    finished: int
+
+
+def scan(ctx: Context) -> Scan:
+    """Find the next (unit, slot) to run (stage-major); mark finished studies' selection."""
+    done: set[tuple[str, int]] = set()
+    failed: dict[str, str] = {}
+    waiting, finished = False, 0
+    for unit in ctx.plan.units:
+        previous = ctx.plan.previous(unit)
+        if unit.label in failed:
+            continue
+        if previous is not None and (previous.label, previous.stage_index) not in done:
+            continue
+        study = store.load(ctx.storage, unit)
+        store.fail_stale(ctx.storage, study)
+        states = slot_states(study.get_trials(deepcopy=False), unit.trials)
+        finished += sum(s.done for s in states)
+        if all_done(states):
+            done.add((unit.label, unit.stage_index))
+            best = select([s.finished for s in states if s.finished], unit.stage.select)
+            if best is None:
+                failed[unit.label] = (
+                    f"stage {unit.stage.name!r} of {unit.label!r}: all {unit.trials} trials "
+                    "failed (see fail_reason in results.json), no policy to carry on"
+                )
+            elif study.user_attrs.get("selected_slot") != best.user_attrs[SLOT]:
+                study.set_user_attr("selected_slot", best.user_attrs[SLOT])
+            continue
+        slot = next_free_slot(states)
+        if slot is not None:
+            return Scan((unit, slot), waiting, failed, finished)
+        waiting = True
+    return Scan(None, waiting, failed, finished)
+
+
+def mark_interrupted(ctx: Context) -> int:
+    """Fail every RUNNING trial as interrupted (single-process resume); remove leftover
+    attempt folders. Returns how many trials were failed."""
+    count = 0
+    for unit in ctx.plan.units:
+        study = store.load(ctx.storage, unit)
+        for trial in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+            ctx.storage.set_trial_user_attr(trial._trial_id, FAIL_REASON, INTERRUPTED)
+            study.tell(trial.number, state=TrialState.FAIL, skip_if_finished=True)
+            count += 1
+        attempts = ctx.run_dir / "tb" / unit.stage.name / unit.label / ".attempts"
+        shutil.rmtree(attempts, ignore_errors=True)
+    return count
+
+
+def work(ctx: Context, *, poll_s: float = 2.0, max_idle_s: float = 6 * 3600) -> dict[str, str]:
+    """Run trials until every unit is finished or blocked by a failed stage; returns the
+    failed chains (label -> message)."""
+    idle_since: float | None = None
+    last_finished = -1
+    while True:
+        found = scan(ctx)
+        if found.job is not None:
+            run_slot(ctx, *found.job)
+            idle_since = None
+            continue
+        if not found.waiting:
+            return found.failed
+        if found.finished != last_finished or idle_since is None:
+            idle_since, last_finished = time.monotonic(), found.finished
+        elif time.monotonic() - idle_since > max_idle_s:
+            raise UavspecError(
+                f"waited {max_idle_s:.0f} s for trials running elsewhere without any finishing; "
+                "check the other workers (a trial without heartbeat is never failed as stale)"
+            )
+        time.sleep(poll_s)
+
+
+def _context(
+    plan: Plan, run_dir: Path, storage: str | None, hooks: Hooks, device: str
+) -> tuple[Context, str]:
+    run_dir.mkdir(parents=True, exist_ok=True)
+    url = storage or store.default_url(run_dir)
+    rdb = store.open_storage(url, heartbeat=storage is not None)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    for unit in plan.units:
+        store.ensure_study(rdb, plan, unit)
+    return Context(plan=plan, storage=rdb, run_dir=run_dir, hooks=hooks, device=device), url
+
+
+def _progress_start(ctx: Context) -> tuple[int, int]:
+    units = trials = 0
+    for unit in ctx.plan.units:
+        states = slot_states(store.load(ctx.storage, unit).get_trials(deepcopy=False), unit.trials)
+        trials += sum(s.done for s in states)
+        units += all_done(states)
+    return units, trials
+
+
+def run_worker(
+    spec_file: str | Path,
+    *,
+    storage: str,
+    out: str | Path | None = None,
+    quick: bool = False,
+    overrides: Mapping[str, Any] | None = None,
+    device: str = "cpu",
+    progress: bool = False,
+    poll_s: float = 2.0,
+    max_idle_s: float = 6 * 3600,
+) -> dict[str, str]:
+    """Run trials of the study in ``storage`` (shared with other workers) until none is left.
+
+    ``out`` is the shared run folder (checkpoints, TensorBoard): the same path for every
+    worker. Returns the failed chains (label -> message)."""
+    plan = load_plan(spec_file, overrides, quick=quick)
+    run_dir = Path(out) if out is not None else default_run_dir(plan)
+    ctx, _ = _context(plan, run_dir, storage, Hooks(), device)
+    units, trials = _progress_start(ctx)
+    with progress_hooks(plan, progress, units, trials) as hooks:
+        ctx.hooks = hooks
+        return work(ctx, poll_s=poll_s, max_idle_s=max_idle_s)
+
+
+def run_study(
+    spec_file: str | Path,
+    *,
+    out: str | Path | None = None,
+    storage: str | None = None,
+    quick: bool = False,
+    overrides: Mapping[str, Any] | None = None,
+    device: str = "cpu",
+    progress: bool = True,
+    render: bool = True,
+    argv: list[str] | None = None,
+    poll_s: float = 2.0,
+    max_idle_s: float = 6 * 3600,
+) -> tuple[Path, dict[str, Any]]:
+    """Run (or resume) the whole study of ``spec_file`` and return (run folder, results).
+
+    Without ``storage`` the study lives in ``RUN/optuna.db`` and this is the only process;
+    with an RDB URL it works as one more worker and waits for the others. Then it evaluates
+    each algorithm's selected policy, writes ``results.json`` and ``manifest.json`` and
+    renders the report (if :mod:`uavspec.report` is installed). Raises
+    :class:`~uavspec.study.trial.StudyFailed` after writing the results when a stage of some
+    algorithm had no usable trial.
+    """
+    started, clock = now(), time.perf_counter()
+    plan = load_plan(spec_file, overrides, quick=quick)
+    run_dir = Path(out) if out is not None else default_run_dir(plan)
+    ctx, url = _context(plan, run_dir, storage, Hooks(), device)
+    session = {"started": started, "finished": None, "argv": argv, "worker": worker_id()}
+    write_manifest(run_dir, plan, spec_file=str(spec_file), storage_url=url, session=session)
+    if storage is None:
+        mark_interrupted(ctx)
+    units, trials = _progress_start(ctx)
+    with progress_hooks(plan, progress, units, trials) as hooks:
+        ctx.hooks = hooks
+        failed = work(ctx, poll_s=poll_s, max_idle_s=max_idle_s)
+    evaluations: dict[str, dict[str, Any] | None] = {}
+    repeats: dict[str, dict[str, Any] | None] = {}
+    for label in plan.labels:
+        if label not in failed:
+            evaluations[label] = final_evaluation(ctx, label)
+            repeats[label] = seed_repeats(ctx, label)
+    finished = now()
+    timing = {"started": started, "finished": finished, "wall_time_s": time.perf_counter() - clock}
+    results = build_results(ctx, evaluations, repeats, timing)
+    write_json(run_dir / RESULTS_FILE, results)
+    session["finished"] = finished
+    write_manifest(run_dir, plan, spec_file=str(spec_file), storage_url=url, session=session)
+    if render:
+        _render(run_dir)
+    if progress:
+        print_summary(results, str(run_dir))
+    if failed:
+        raise StudyFailed("; ".join(failed.values()))
+    return run_dir, results
+
+
+def _render(run_dir: Path) -> None:
+    """Render RUN/report/ when the report package is there; a failure there is a warning
+    (results.json is written already; `uavspec report RUN` renders it again)."""
+    try:
+        from uavspec.report import render_report
+    except ImportError:
+        return
+    try:
+        render_report(run_dir)
+    except Exception as error:
+        print(f"uavspec: warning: the report was not rendered: {error}", file=sys.stderr)

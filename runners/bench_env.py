@@ -165,7 +165,9 @@ def breakdown(spec: Path, n: int, seconds: float) -> tuple[dict[str, float], Rat
     env = uavspec.make_vec_env(spec, n, seed=0)
     env.reset(seed=0)
     sim, timers = env.sim, Timers()
-    sim.dynamics.step = timers.wrap("dynamics", sim.dynamics.step)  # type: ignore[method-assign]
+    sim.dynamics.step_repeated = timers.wrap(  # type: ignore[method-assign]
+        "dynamics", sim.dynamics.step_repeated
+    )
     for sensor in sim.pipeline.sensors:
         part = "rays" if getattr(sensor.config, "kind", "") == "rays" else "other sensors"
         sensor.read = timers.wrap(part, sensor.read)  # type: ignore[method-assign]

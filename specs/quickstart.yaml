@@ -40,10 +40,17 @@ algorithms:
     num_minibatches: 4
     update_epochs: 4
     total_timesteps: 40000
+  - kind: reinforce                    # Monte-Carlo policy gradient with a mean baseline
+    num_envs: 16
+    max_steps: 200
+    baseline: mean
+    norm_adv: true
+    normalize_obs: true
+    total_timesteps: 150000
 
 # Stage 1 is easier (closer targets, no yaw), stage 2 is the full scenario above. Every trial of
-# stage 2 starts from the selected (best) trial of stage 1. REINFORCE is compared with PPO in
-# specs/quickstart_compare.yaml (it learns little in budgets this small, see there).
+# stage 2 starts from the selected (best) trial of stage 1; both algorithms get the same
+# training seed in each trial slot (a controlled comparison, as in the quadrotor paper).
 curriculum:
   stages:
     - name: near
@@ -52,9 +59,12 @@ curriculum:
         actions.locked: [yaw_rate]
       trials: 2
       budget: {total_timesteps: 40000}
+      budgets: {reinforce: {total_timesteps: 100000}}
       search:
         ppo:
           learning_rate: {kind: log_uniform, low: 5.0e-4, high: 2.0e-3}
+        reinforce:
+          learning_rate: {kind: log_uniform, low: 1.0e-3, high: 3.0e-3}
       eval_every: 8192
       eval_episodes: 32
       select: {metric: eval/success_rate, mode: max, last_k: 2}
@@ -62,9 +72,12 @@ curriculum:
     - name: full
       trials: 2
       budget: {total_timesteps: 40000}
+      budgets: {reinforce: {total_timesteps: 100000}}
       search:
         ppo:
           learning_rate: {kind: log_uniform, low: 3.0e-4, high: 1.0e-3}
+        reinforce:
+          learning_rate: {kind: log_uniform, low: 5.0e-4, high: 2.0e-3}
       eval_every: 8192
       eval_episodes: 32
       select: {metric: eval/success_rate, mode: max, last_k: 2}

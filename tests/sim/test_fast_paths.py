@@ -104,6 +104,23 @@ def test_quadrotor_kernel_results_do_not_depend_on_n(mode: str, threads: int) ->
         np.testing.assert_array_equal(batch[key][rows], np.concatenate([s[key] for s in singles]))
 
 
+@pytest.mark.parametrize("backend", _jit.BACKENDS)
+@pytest.mark.parametrize("mode", MODES)
+def test_quadrotor_step_repeated_equals_repeated_steps(mode: str, backend: str) -> None:
+    model = Quadrotor(QuadrotorConfig(control=mode))
+    rng = np.random.default_rng(5)
+    n = 40
+    state = random_state(model, n, rng)
+    action, winds = rng.uniform(-1, 1, (n, 4)), rng.normal(0, 2, (5, n, 3))
+    with _jit.use_backend(backend):
+        fused = model.step_repeated(state, action, winds, 0.02)
+        looped = state
+        for wind in winds:
+            looped = model.step(looped, action, wind, 0.02)
+    for key in looped:
+        np.testing.assert_array_equal(fused[key], looped[key], err_msg=key)
+
+
 def test_quadrotor_kernel_does_not_mutate_inputs() -> None:
     model = Quadrotor(QuadrotorConfig(control="velocity"))
     rng = np.random.default_rng(0)

@@ -1,5 +1,5 @@
 """Distributed: two `uavspec worker` processes share the quickstart study (PPO and REINFORCE,
-``specs/quickstart_compare.yaml``, reduced with --quick: 8 trials of 1-2 s) through
+``specs/quickstart.yaml``, reduced with --quick: 8 trials of 1-2 s) through
 PostgreSQL, then `uavspec run` finishes it. Needs UAVSPEC_TEST_POSTGRES_URL (``.ci/run``
 starts a server on loopback and sets it)."""
 
@@ -18,7 +18,7 @@ from study_helpers import cli, cli_env, read_results, run_cli
 from uavspec.study.storage import open_storage
 
 ROOT = Path(__file__).resolve().parents[2]
-QUICKSTART = ROOT / "specs" / "quickstart_compare.yaml"
+QUICKSTART = ROOT / "specs" / "quickstart.yaml"
 URL = os.environ.get("UAVSPEC_TEST_POSTGRES_URL")
 
 pytestmark = [

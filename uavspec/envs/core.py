@@ -182,11 +182,11 @@ class BatchedSim:
         before = self.frame
         physics = self.spec.scenario.physics
         wind_cfg = self.spec.scenario.wind
-        for _ in range(physics.action_repeat):
+        winds = np.empty((physics.action_repeat, self.num_envs, 3))
+        for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
             self.gust = wind_step(self.gust, wind_cfg, physics.dt, self._rng_wind)
-            self.state = self.dynamics.step(
-                self.state, action, air_velocity(wind_cfg, self.gust), physics.dt
-            )
+            winds[k] = air_velocity(wind_cfg, self.gust)
+        self.state = self.dynamics.step_repeated(self.state, action, winds, physics.dt)
         self.action = action
         self.steps = self.steps + 1
         after = self._frame(action, self.steps)

@@ -175,7 +175,8 @@ def _env_step(
     s_in: tuple,
     s_out: tuple,
 ) -> None:
-    """``n_inner`` inner steps of env ``i``: reads row ``i`` of ``s_in``, writes ``s_out``."""
+    """``wind.shape[0]`` steps of ``n_inner`` inner steps each of env ``i``, step ``k`` under the
+    air velocity ``wind[k]``: reads row ``i`` of ``s_in``, writes ``s_out``."""
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_in
     px, py, pz = pos[i, 0], pos[i, 1], pos[i, 2]
     vx, vy, vz = vel[i, 0], vel[i, 1], vel[i, 2]
@@ -190,7 +191,6 @@ def _env_step(
     u1 = _clip(action[i, 1], -1.0, 1.0)
     u2 = _clip(action[i, 2], -1.0, 1.0)
     u3 = _clip(action[i, 3], -1.0, 1.0)
-    gx, gy, gz = wind[i, 0], wind[i, 1], wind[i, 2]
     # attitude mode: the thrust axis asked for in the heading frame (held over the inner steps)
     roll, pitch = u1 * p[MAX_TILT], u2 * p[MAX_TILT]
     h0 = math.cos(roll) * math.sin(pitch)
@@ -203,133 +203,137 @@ def _env_step(
     arm_share = 0.25 / p[HALF_ARM]
     yaw_share = -0.25 / p[KAPPA]
     step = h / p[MASS]
-    for _ in range(n_inner):
-        r = (
-            1 - 2 * (qy * qy + qz * qz),
-            2 * (qx * qy - qw * qz),
-            2 * (qx * qz + qw * qy),
-            2 * (qx * qy + qw * qz),
-            1 - 2 * (qx * qx + qz * qz),
-            2 * (qy * qz - qw * qx),
-            2 * (qx * qz - qw * qy),
-            2 * (qy * qz + qw * qx),
-            1 - 2 * (qx * qx + qy * qy),
-        )
-        # --- controller: rotor speed commands c0..c3 ---------------------------------
-        if mode == 3:
-            c0 = 0.5 * (u0 + 1.0) * p[MAX_ROTOR_SPEED]
-            c1 = 0.5 * (u1 + 1.0) * p[MAX_ROTOR_SPEED]
-            c2 = 0.5 * (u2 + 1.0) * p[MAX_ROTOR_SPEED]
-            c3 = 0.5 * (u3 + 1.0) * p[MAX_ROTOR_SPEED]
-        else:
-            if mode == 1:  # velocity
-                sx, sy = u0 * p[MAX_SPEED_XY], u1 * p[MAX_SPEED_XY]
-                norm = math.sqrt(sx * sx + sy * sy)
-                k = min(norm, p[MAX_SPEED_XY]) / max(norm, 1e-12)
-                sx, sy = _heading(r, sx * k, sy * k)
-                sz = u2 * p[MAX_SPEED_Z]
-                tau = p[REFERENCE_TAU]
-                if tau == 0.0:
-                    rx, ry, rz, bx, by, bz = sx, sy, sz, 0.0, 0.0, 0.0
-                else:
-                    t = max(tau, h)
-                    bx, by, bz = (sx - rx) / t, (sy - ry) / t, (sz - rz) / t
-                    norm = math.sqrt(bx * bx + by * by + bz * bz)
-                    k = min(norm, p[REFERENCE_ACCEL]) / max(norm, 1e-12)
-                    bx, by, bz = bx * k, by * k, bz * k
-                    rx, ry, rz = rx + bx * h, ry + by * h, rz + bz * h
-                vp, vi, lim = VELOCITY_P, VELOCITY_I, p[VELOCITY_I_LIMIT]
-                ex, ey, ez = rx - vx, ry - vy, rz - vz
-                ix = _clip(ix + p[vi] * ex * h, -lim, lim)
-                iy = _clip(iy + p[vi + 1] * ey * h, -lim, lim)
-                iz = _clip(iz + p[vi + 2] * ez * h, -lim, lim)
-                dx, dy, dz = _drag(p, r, vx, vy, vz)
-                ff = p[DRAG_FF_PER_MASS]
-                fx = p[vp] * ex + ix + bx + ff * dx
-                fy = p[vp + 1] * ey + iy + by + ff * dy
-                fz = max(p[vp + 2] * ez + iz + bz + ff * dz + p[GRAVITY], p[MIN_LIFT])
-                norm = math.sqrt(fx * fx + fy * fy)
-                k = min(norm, fz * p[TAN_MAX_TILT]) / max(norm, 1e-12)
-                fx, fy = fx * k, fy * k
-                norm = math.sqrt(fx * fx + fy * fy + fz * fz)
-                sp0, sp1, sp2 = _tilt_rate(r, fx / norm, fy / norm, fz / norm, p[ATTITUDE_P])
-                collective = p[MASS] * max(fx * r[2] + fy * r[5] + fz * r[8], 0.0)
+    for j in range(wind.shape[0]):
+        gx, gy, gz = wind[j, i, 0], wind[j, i, 1], wind[j, i, 2]
+        for _ in range(n_inner):
+            r = (
+                1 - 2 * (qy * qy + qz * qz),
+                2 * (qx * qy - qw * qz),
+                2 * (qx * qz + qw * qy),
+                2 * (qx * qy + qw * qz),
+                1 - 2 * (qx * qx + qz * qz),
+                2 * (qy * qz - qw * qx),
+                2 * (qx * qz - qw * qy),
+                2 * (qy * qz + qw * qx),
+                1 - 2 * (qx * qx + qy * qy),
+            )
+            # --- controller: rotor speed commands c0..c3 ---------------------------------
+            if mode == 3:
+                c0 = 0.5 * (u0 + 1.0) * p[MAX_ROTOR_SPEED]
+                c1 = 0.5 * (u1 + 1.0) * p[MAX_ROTOR_SPEED]
+                c2 = 0.5 * (u2 + 1.0) * p[MAX_ROTOR_SPEED]
+                c3 = 0.5 * (u3 + 1.0) * p[MAX_ROTOR_SPEED]
             else:
-                cos_tilt = max(r[8], p[MIN_TILT_COS])
-                collective = p[HOVER_THRUST] * (1.0 + u0 * p[THROTTLE_RANGE]) / cos_tilt
-                if mode == 0:  # attitude
-                    z0, z1 = _heading(r, h0, h1)
-                    sp0, sp1, sp2 = _tilt_rate(r, z0, z1, h2, p[ATTITUDE_P])
-                else:  # rates
-                    rs = RATE_SCALE
-                    sp0, sp1, sp2 = u1 * p[rs], u2 * p[rs + 1], u3 * p[rs + 2]
-            if mode != 2:
-                yaw_rate = u3 * p[YAW_RATE_SCALE]
-                sp0, sp1, sp2 = sp0 + r[6] * yaw_rate, sp1 + r[7] * yaw_rate, sp2 + r[8] * yaw_rate
-            # rate loop and torque command
-            kp, ki, kd, lim = RATE_P, RATE_I, RATE_D, p[RATE_I_LIMIT]
-            ex, ey, ez = sp0 - wx, sp1 - wy, sp2 - wz
-            jx = _clip(jx + p[ki] * ex * h, -lim, lim)
-            jy = _clip(jy + p[ki + 1] * ey * h, -lim, lim)
-            jz = _clip(jz + p[ki + 2] * ez * h, -lim, lim)
-            al0 = p[kp] * ex + jx - p[kd] * ax
-            al1 = p[kp + 1] * ey + jy - p[kd + 1] * ay
-            al2 = p[kp + 2] * ez + jz - p[kd + 2] * az
+                if mode == 1:  # velocity
+                    sx, sy = u0 * p[MAX_SPEED_XY], u1 * p[MAX_SPEED_XY]
+                    norm = math.sqrt(sx * sx + sy * sy)
+                    k = min(norm, p[MAX_SPEED_XY]) / max(norm, 1e-12)
+                    sx, sy = _heading(r, sx * k, sy * k)
+                    sz = u2 * p[MAX_SPEED_Z]
+                    tau = p[REFERENCE_TAU]
+                    if tau == 0.0:
+                        rx, ry, rz, bx, by, bz = sx, sy, sz, 0.0, 0.0, 0.0
+                    else:
+                        t = max(tau, h)
+                        bx, by, bz = (sx - rx) / t, (sy - ry) / t, (sz - rz) / t
+                        norm = math.sqrt(bx * bx + by * by + bz * bz)
+                        k = min(norm, p[REFERENCE_ACCEL]) / max(norm, 1e-12)
+                        bx, by, bz = bx * k, by * k, bz * k
+                        rx, ry, rz = rx + bx * h, ry + by * h, rz + bz * h
+                    vp, vi, lim = VELOCITY_P, VELOCITY_I, p[VELOCITY_I_LIMIT]
+                    ex, ey, ez = rx - vx, ry - vy, rz - vz
+                    ix = _clip(ix + p[vi] * ex * h, -lim, lim)
+                    iy = _clip(iy + p[vi + 1] * ey * h, -lim, lim)
+                    iz = _clip(iz + p[vi + 2] * ez * h, -lim, lim)
+                    dx, dy, dz = _drag(p, r, vx, vy, vz)
+                    ff = p[DRAG_FF_PER_MASS]
+                    fx = p[vp] * ex + ix + bx + ff * dx
+                    fy = p[vp + 1] * ey + iy + by + ff * dy
+                    fz = max(p[vp + 2] * ez + iz + bz + ff * dz + p[GRAVITY], p[MIN_LIFT])
+                    norm = math.sqrt(fx * fx + fy * fy)
+                    k = min(norm, fz * p[TAN_MAX_TILT]) / max(norm, 1e-12)
+                    fx, fy = fx * k, fy * k
+                    norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+                    sp0, sp1, sp2 = _tilt_rate(r, fx / norm, fy / norm, fz / norm, p[ATTITUDE_P])
+                    collective = p[MASS] * max(fx * r[2] + fy * r[5] + fz * r[8], 0.0)
+                else:
+                    cos_tilt = max(r[8], p[MIN_TILT_COS])
+                    collective = p[HOVER_THRUST] * (1.0 + u0 * p[THROTTLE_RANGE]) / cos_tilt
+                    if mode == 0:  # attitude
+                        z0, z1 = _heading(r, h0, h1)
+                        sp0, sp1, sp2 = _tilt_rate(r, z0, z1, h2, p[ATTITUDE_P])
+                    else:  # rates
+                        rs = RATE_SCALE
+                        sp0, sp1, sp2 = u1 * p[rs], u2 * p[rs + 1], u3 * p[rs + 2]
+                if mode != 2:
+                    yaw_rate = u3 * p[YAW_RATE_SCALE]
+                    sp0 = sp0 + r[6] * yaw_rate
+                    sp1 = sp1 + r[7] * yaw_rate
+                    sp2 = sp2 + r[8] * yaw_rate
+                # rate loop and torque command
+                kp, ki, kd, lim = RATE_P, RATE_I, RATE_D, p[RATE_I_LIMIT]
+                ex, ey, ez = sp0 - wx, sp1 - wy, sp2 - wz
+                jx = _clip(jx + p[ki] * ex * h, -lim, lim)
+                jy = _clip(jy + p[ki + 1] * ey * h, -lim, lim)
+                jz = _clip(jz + p[ki + 2] * ez * h, -lim, lim)
+                al0 = p[kp] * ex + jx - p[kd] * ax
+                al1 = p[kp + 1] * ey + jy - p[kd + 1] * ay
+                al2 = p[kp + 2] * ez + jz - p[kd + 2] * az
+                g0, g1, g2 = _cross(wx, wy, wz, p[ine] * wx, p[ine + 1] * wy, p[ine + 2] * wz)
+                tx = p[ine] * al0 + g0
+                ty = p[ine + 1] * al1 + g1
+                tz = p[ine + 2] * al2 + g2
+                # mixer (allocate): rotors 0, 1 spin +1, rotors 2, 3 spin -1
+                cq, tq_x, tq_y = 0.25 * collective, arm_share * tx, arm_share * ty
+                b0 = cq + tq_x * -1.0 - tq_y * 1.0
+                b1 = cq + tq_x * 1.0 - tq_y * -1.0
+                b2 = cq + tq_x * 1.0 - tq_y * 1.0
+                b3 = cq + tq_x * -1.0 - tq_y * -1.0
+                top = p[MAX_THRUST]
+                room_pos = min(min(top - b0, top - b1), min(b2, b3))
+                room_neg = min(min(b0, b1), min(top - b2, top - b3))
+                yaw = _clip(yaw_share * tz, -max(room_neg, 0.0), max(room_pos, 0.0))
+                c0 = math.sqrt(_clip(b0 + yaw, 0.0, top) * inv_kf)
+                c1 = math.sqrt(_clip(b1 + yaw, 0.0, top) * inv_kf)
+                c2 = math.sqrt(_clip(b2 - yaw, 0.0, top) * inv_kf)
+                c3 = math.sqrt(_clip(b3 - yaw, 0.0, top) * inv_kf)
+            # --- rotors: motor lag, thrusts, wrench ------------------------------------------
+            o0 = c0 + (o0 - c0) * decay
+            o1 = c1 + (o1 - c1) * decay
+            o2 = c2 + (o2 - c2) * decay
+            o3 = c3 + (o3 - c3) * decay
+            kf = p[K_F]
+            t0, t1, t2, t3 = kf * (o0 * o0), kf * (o1 * o1), kf * (o2 * o2), kf * (o3 * o3)
+            collective = t0 + t1 + t2 + t3
+            d, kappa = p[HALF_ARM], p[KAPPA]
+            tx = -d * t0 + d * t1 + d * t2 - d * t3
+            ty = -d * t0 + d * t1 - d * t2 + d * t3
+            tz = -kappa * t0 - kappa * t1 + kappa * t2 + kappa * t3
+            # --- forces, torques, rigid body -------------------------------------------------
+            dx, dy, dz = _drag(p, r, vx - gx, vy - gy, vz - gz)
+            fx = r[2] * collective - dx
+            fy = r[5] * collective - dy
+            fz = r[8] * collective - dz - p[HOVER_THRUST]
+            dr = DRAG_ROTATIONAL
+            tx, ty, tz = tx - p[dr] * wx, ty - p[dr + 1] * wy, tz - p[dr + 2] * wz
+            vx, vy, vz = vx + fx * step, vy + fy * step, vz + fz * step
             g0, g1, g2 = _cross(wx, wy, wz, p[ine] * wx, p[ine + 1] * wy, p[ine + 2] * wz)
-            tx = p[ine] * al0 + g0
-            ty = p[ine + 1] * al1 + g1
-            tz = p[ine + 2] * al2 + g2
-            # mixer (allocate): rotors 0, 1 spin +1, rotors 2, 3 spin -1
-            cq, tq_x, tq_y = 0.25 * collective, arm_share * tx, arm_share * ty
-            b0 = cq + tq_x * -1.0 - tq_y * 1.0
-            b1 = cq + tq_x * 1.0 - tq_y * -1.0
-            b2 = cq + tq_x * 1.0 - tq_y * 1.0
-            b3 = cq + tq_x * -1.0 - tq_y * -1.0
-            top = p[MAX_THRUST]
-            room_pos = min(min(top - b0, top - b1), min(b2, b3))
-            room_neg = min(min(b0, b1), min(top - b2, top - b3))
-            yaw = _clip(yaw_share * tz, -max(room_neg, 0.0), max(room_pos, 0.0))
-            c0 = math.sqrt(_clip(b0 + yaw, 0.0, top) * inv_kf)
-            c1 = math.sqrt(_clip(b1 + yaw, 0.0, top) * inv_kf)
-            c2 = math.sqrt(_clip(b2 - yaw, 0.0, top) * inv_kf)
-            c3 = math.sqrt(_clip(b3 - yaw, 0.0, top) * inv_kf)
-        # --- rotors: motor lag, thrusts, wrench ------------------------------------------
-        o0 = c0 + (o0 - c0) * decay
-        o1 = c1 + (o1 - c1) * decay
-        o2 = c2 + (o2 - c2) * decay
-        o3 = c3 + (o3 - c3) * decay
-        kf = p[K_F]
-        t0, t1, t2, t3 = kf * (o0 * o0), kf * (o1 * o1), kf * (o2 * o2), kf * (o3 * o3)
-        collective = t0 + t1 + t2 + t3
-        d, kappa = p[HALF_ARM], p[KAPPA]
-        tx = -d * t0 + d * t1 + d * t2 - d * t3
-        ty = -d * t0 + d * t1 - d * t2 + d * t3
-        tz = -kappa * t0 - kappa * t1 + kappa * t2 + kappa * t3
-        # --- forces, torques, rigid body -------------------------------------------------
-        dx, dy, dz = _drag(p, r, vx - gx, vy - gy, vz - gz)
-        fx = r[2] * collective - dx
-        fy = r[5] * collective - dy
-        fz = r[8] * collective - dz - p[HOVER_THRUST]
-        dr = DRAG_ROTATIONAL
-        tx, ty, tz = tx - p[dr] * wx, ty - p[dr + 1] * wy, tz - p[dr + 2] * wz
-        vx, vy, vz = vx + fx * step, vy + fy * step, vz + fz * step
-        g0, g1, g2 = _cross(wx, wy, wz, p[ine] * wx, p[ine + 1] * wy, p[ine + 2] * wz)
-        ax = (tx - g0) * inv_j0
-        ay = (ty - g1) * inv_j1
-        az = (tz - g2) * inv_j2
-        wx, wy, wz = wx + ax * h, wy + ay * h, wz + az * h
-        px, py, pz = px + vx * h, py + vy * h, pz + vz * h
-        # q' = normalize(q ⊗ exp(ω h / 2))
-        e0, e1, e2 = wx * h, wy * h, wz * h
-        theta = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-        dw, k = _half_angle(theta)
-        dx, dy, dz = e0 * k, e1 * k, e2 * k
-        nw = qw * dw - qx * dx - qy * dy - qz * dz
-        nx = qw * dx + qx * dw + qy * dz - qz * dy
-        ny = qw * dy - qx * dz + qy * dw + qz * dx
-        nz = qw * dz + qx * dy - qy * dx + qz * dw
-        inv = 1.0 / math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
-        qw, qx, qy, qz = nw * inv, nx * inv, ny * inv, nz * inv
+            ax = (tx - g0) * inv_j0
+            ay = (ty - g1) * inv_j1
+            az = (tz - g2) * inv_j2
+            wx, wy, wz = wx + ax * h, wy + ay * h, wz + az * h
+            px, py, pz = px + vx * h, py + vy * h, pz + vz * h
+            # q' = normalize(q ⊗ exp(ω h / 2))
+            e0, e1, e2 = wx * h, wy * h, wz * h
+            theta = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+            dw, k = _half_angle(theta)
+            dx, dy, dz = e0 * k, e1 * k, e2 * k
+            nw = qw * dw - qx * dx - qy * dy - qz * dz
+            nx = qw * dx + qx * dw + qy * dz - qz * dy
+            ny = qw * dy - qx * dz + qy * dw + qz * dx
+            nz = qw * dz + qx * dy - qy * dx + qz * dw
+            inv = 1.0 / math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
+            qw, qx, qy, qz = nw * inv, nx * inv, ny * inv, nz * inv
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_out
     pos[i, 0], pos[i, 1], pos[i, 2] = px, py, pz
     vel[i, 0], vel[i, 1], vel[i, 2] = vx, vy, vz
@@ -379,12 +383,16 @@ def quadrotor_step(
     motor_decay: float,
 ) -> dict[str, np.ndarray]:
     """A new state dict after ``n_inner`` inner steps of ``h`` s (inputs are not modified);
-    ``motor_decay = exp(-h / motor_time_constant)``, the rotor lag factor of one inner step."""
+    ``motor_decay = exp(-h / motor_time_constant)``, the rotor lag factor of one inner step.
+    ``wind`` is (N, 3) (or broadcasts to it), or (R, N, 3) for ``R`` consecutive steps of
+    ``n_inner`` inner steps, step ``k`` under ``wind[k]`` (the same numbers as ``R`` calls)."""
     s_in = tuple(np.ascontiguousarray(state[k], dtype=np.float64) for k in STATE_KEYS)
     s_out = tuple(np.empty_like(a) for a in s_in)
     action = np.ascontiguousarray(action, dtype=np.float64)
-    wind = np.ascontiguousarray(np.broadcast_to(wind, (action.shape[0], 3)), dtype=np.float64)
-    kernel = _step_parallel if use_parallel(action.shape[0]) else _step_serial
+    n = action.shape[0]
+    shape = wind.shape if np.ndim(wind) == 3 else (1, n, 3)
+    wind = np.ascontiguousarray(np.broadcast_to(wind, shape), dtype=np.float64)
+    kernel = _step_parallel if use_parallel(n) else _step_serial
     kernel(params, MODES.index(mode), n_inner, h, motor_decay, action, wind, s_in, s_out)
     return dict(zip(STATE_KEYS, s_out, strict=True))
 

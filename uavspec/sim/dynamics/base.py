@@ -45,6 +45,16 @@ class Dynamics(ABC, Generic[ConfigT]):
         """One integration step of ``dt`` seconds; ``action`` (N, A) in [-1, 1], ``wind`` (N, 3)
         air velocity in m/s (world). Returns a new state dict."""
 
+    def step_repeated(
+        self, state: State, action: np.ndarray, winds: np.ndarray, dt: float
+    ) -> State:
+        """``winds.shape[0]`` consecutive :meth:`step` calls of ``dt`` s under a held
+        ``action``, call ``k`` with air velocity ``winds[k]`` (R, N, 3). Models may override
+        it with a fused version that gives the same numbers."""
+        for wind in winds:
+            state = self.step(state, action, wind, dt)
+        return state
+
     @abstractmethod
     def body(self, state: State) -> BodyState:
         """Rigid-body view of ``state``."""

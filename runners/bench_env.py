@@ -490,10 +490,11 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         "1. Dynamics: the kernel is scalar per env and latency bound (a chain of divisions, "
         "square roots and trigonometric calls per inner step). Laying the state out as "
         "structure-of-arrays and stepping 8 envs per AVX-512 lane group would give several x; "
-        "float32 doubles the lanes. A coarser `inner_dt` (0.01 s: half the inner steps) "
-        "halves it; with it the closed-loop tests (settling, overshoot, hover) still pass, but "
-        "two tests pin the 0.005 s default (free fall counted in inner steps, a 0.02 s step as "
-        "four inner steps), so the default stays and a spec may set `inner_dt: 0.01`.",
+        "float32 doubles the lanes. All `action_repeat` physics steps of a decision already "
+        "run in one kernel call (`Dynamics.step_repeated`, the wind of each physics step "
+        "passed along), so the per-call array traffic is paid once per decision. Trading "
+        "the atan2 of the tilt error and the rotor square roots for cheaper forms would "
+        "change the documented model (and its numpy reference) beyond rounding.",
         "2. Rays: every ray tests every live tree (after a distance cull). A per-env uniform "
         "grid or a sort of trees by bearing would test only the few trees near each ray; the "
         "cost would then scale with hits, not with trees x rays.",

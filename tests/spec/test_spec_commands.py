@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from uavspec.cli import main
-from uavspec.commands.validate import parse_overrides
+from uavspec.commands._options import parse_overrides
 from uavspec.errors import SpecError
 
 TINY = Path(__file__).parent / "valid" / "tiny.yaml"

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from uavspec.commands._options import add_set_argument
 from uavspec.errors import CompatibilityError, UavspecError
 
 
@@ -34,14 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--num-envs", type=int, default=None, help="envs stepped at once (default min(N, 100))"
     )
     p.add_argument("--stochastic", action="store_true", help="sample actions (default: mean)")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="PATH=VALUE",
-        help="override one spec value by dotted path (repeatable)",
-    )
+    add_set_argument(p)
     p.add_argument("--json", default=None, metavar="FILE", help="also save the table as JSON")
     p.set_defaults(func=run)
 
@@ -114,7 +108,7 @@ def print_evaluation(record: dict[str, Any], title: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from uavspec.algos import load_policy
-    from uavspec.commands.validate import parse_overrides
+    from uavspec.commands._options import parse_overrides
     from uavspec.envs.factory import make_vec_env
     from uavspec.spec.loader import load_spec
     from uavspec.study.evaluate import evaluate

@@ -13,6 +13,8 @@ import signal
 import sys
 from types import FrameType
 
+from uavspec.commands._options import add_set_argument
+
 # numpy must stay single-threaded (determinism, and the envs are batched already)
 for _name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
@@ -33,14 +35,7 @@ def add_study_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default=None, metavar="DIR", help="run folder (default runs/NAME)")
     p.add_argument("--quick", action="store_true", help="reduced smoke-run budget (see below)")
     p.add_argument("--device", default="cpu", help="torch device: cpu, cuda or auto")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="PATH=VALUE",
-        help="override one spec value by dotted path (repeatable)",
-    )
+    add_set_argument(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bars or summary")
     p.add_argument("--poll", type=float, default=2.0, metavar="S", help="wait between polls")
     p.add_argument(
@@ -83,7 +78,7 @@ def sigterm_as_interrupt() -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from uavspec.commands.validate import parse_overrides
+    from uavspec.commands._options import parse_overrides
     from uavspec.study.runner import run_study
     from uavspec.study.trial import StudyFailed
 

@@ -7,9 +7,8 @@ one per line (``file:line:column: key.path: message``), to stderr and exits 2.
 from __future__ import annotations
 
 import argparse
-from typing import Any
 
-from uavspec.errors import Problem, SpecError
+from uavspec.commands._options import add_set_argument
 
 _EPILOG = """\
 --set values are YAML: --set termination.max_steps=200 --set actions.locked=[vz]
@@ -28,14 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("spec", help="spec YAML file")
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="PATH=VALUE",
-        help="override one value by dotted path (repeatable; applied in order)",
-    )
+    add_set_argument(p)
     p.add_argument(
         "--layout",
         action="store_true",
@@ -44,25 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def parse_overrides(assignments: list[str]) -> dict[str, Any]:
-    """``["a.b=1", "c=[x, y]"]`` -> ``{"a.b": 1, "c": ["x", "y"]}`` (values parsed as YAML)."""
-    from uavspec.spec.loader import parse_assignment
-
-    overrides: dict[str, Any] = {}
-    problems: list[Problem] = []
-    for index, text in enumerate(assignments, start=1):
-        try:
-            key, value = parse_assignment(text, origin="--set", index=index)
-        except SpecError as error:
-            problems += error.problems
-        else:
-            overrides[key] = value
-    if problems:
-        raise SpecError(problems)
-    return overrides
-
-
 def run(args: argparse.Namespace) -> int:
+    from uavspec.commands._options import parse_overrides
     from uavspec.spec.loader import load_spec_with_source
 
     overrides = parse_overrides(args.overrides)

@@ -33,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from uavspec.commands.validate import parse_overrides
+    from uavspec.commands._options import parse_overrides
     from uavspec.study.runner import run_worker
 
     sigterm_as_interrupt()

@@ -13,15 +13,15 @@ import math
 
 import numpy as np
 
-from uavspec.sim._geometry_kernel import _cast_env
+from uavspec.sim._geometry_kernel import _bool, _cast_env, cast_scratch, ray_groups
 from uavspec.sim._jit import njit
 
 
-@njit()
+@njit(inline=True)
 def _directions_env(
     i: int, q: np.ndarray, local: np.ndarray, body_frame: bool, out: np.ndarray
 ) -> None:
-    """Row ``i`` of ``out`` (N, R, 3): the local rays (R, 3) in the world frame."""
+    """``out`` (R, 3): the local rays (R, 3) in the world frame at env ``i``'s attitude."""
     w, x, y, z = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
     if body_frame:
         m00, m01, m02 = 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)
@@ -29,48 +29,55 @@ def _directions_env(
         m20, m21, m22 = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
         for r in range(local.shape[0]):
             lx, ly, lz = local[r, 0], local[r, 1], local[r, 2]
-            out[i, r, 0] = m00 * lx + m01 * ly + m02 * lz
-            out[i, r, 1] = m10 * lx + m11 * ly + m12 * lz
-            out[i, r, 2] = m20 * lx + m21 * ly + m22 * lz
+            out[r, 0] = m00 * lx + m01 * ly + m02 * lz
+            out[r, 1] = m10 * lx + m11 * ly + m12 * lz
+            out[r, 2] = m20 * lx + m21 * ly + m22 * lz
         return
     yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
     c, s = math.cos(yaw), math.sin(yaw)
     for r in range(local.shape[0]):
         lx, ly = local[r, 0], local[r, 1]
-        out[i, r, 0] = c * lx - s * ly
-        out[i, r, 1] = s * lx + c * ly
-        out[i, r, 2] = local[r, 2]
+        out[r, 0] = c * lx - s * ly
+        out[r, 1] = s * lx + c * ly
+        out[r, 2] = local[r, 2]
 
 
-@njit()
+@njit(inline=True)
 def _encode_env(
     i: int, dist: np.ndarray, tag: np.ndarray, codes: np.ndarray, max_length: float, out: np.ndarray
 ) -> None:
-    """Row ``i`` of ``out`` (N, R * (T + 2)) float32 from the casts' ``dist`` and ``tag``."""
+    """Row ``i`` of ``out`` (N, R * (T + 2)) float32 from the casts' ``dist`` and ``tag`` (R,)."""
     t = codes.shape[0]
     width = t + 2
-    for j in range(tag.shape[1]):
+    for j in range(tag.shape[0]):
         base = j * width
         seen = False
         for k in range(t):
-            hit = tag[i, j] == codes[k]
+            hit = tag[j] == codes[k]
             out[i, base + k] = 1.0 if hit else 0.0
             seen = seen or hit
         out[i, base + t] = 0.0 if seen else 1.0
-        out[i, base + t + 1] = dist[i, j] / max_length if seen else 1.0
+        out[i, base + t + 1] = dist[j] / max_length if seen else 1.0
 
 
 @njit()
 def _read_serial(
-    origins, attitudes, local, body_frame, codes, max_length, ground, cyl, cyl_live, near, box,
-    box_live, sph, sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls,
-    directions, dist, tag, out,
+    origins, attitudes, local, body_frame, codes, max_length, ground, cyl, cyl_mask, box,
+    box_mask, sph, sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls,
+    groups, out,
 ):  # fmt: skip
+    # per-env work arrays, reused from env to env (they stay in L1 cache)
+    n_rays = local.shape[0]
+    directions = np.empty((n_rays, 3))
+    dist = np.empty(n_rays)
+    tag = np.empty(n_rays, dtype=np.int8)
+    scratch = cast_scratch(n_rays, cyl, box, sph)
     for i in range(origins.shape[0]):
         _directions_env(i, attitudes, local, body_frame, directions)
         _cast_env(
-            i, origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph,
-            sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
+            i, origins, directions, max_length, ground, cyl, cyl_mask, box, box_mask, sph,
+            sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups,
+            scratch, dist, tag,
         )  # fmt: skip
         _encode_env(i, dist, tag, codes, max_length, out)
 
@@ -92,10 +99,13 @@ def read_rays(
     target_radius: float,
     ceiling: float | None,
     walls: tuple[int, np.ndarray],
+    groups: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """(N, R * (len(codes) + 2)) float32 readings of rays ``local`` (R, 3) from ``origins``
     (N, 3) at ``attitudes`` (N, 4); the other arguments as in
-    :func:`uavspec.sim._geometry_kernel.cast_rays`."""
+    :func:`uavspec.sim._geometry_kernel.cast_rays`. ``groups``: rays sharing a horizontal
+    direction (:func:`~uavspec.sim._geometry_kernel.ray_groups` of ``local``; only for the
+    heading frame, where the rays turn about z alone); default one group per ray."""
     cyl, cyl_mask, box, box_mask, sph, sph_mask = obstacles
     origins = _f64(origins)
     n, r = origins.shape[0], local.shape[0]
@@ -103,12 +113,10 @@ def read_rays(
     _read_serial(
         origins, _f64(attitudes), _f64(local), bool(body_frame),
         np.ascontiguousarray(codes, dtype=np.int8), float(max_length), float(ground),
-        _f64(cyl), np.array(cyl_mask, dtype=np.bool_), np.empty((n, 4, cyl.shape[1])), _f64(box),
-        np.array(box_mask, dtype=np.bool_), _f64(sph), np.array(sph_mask, dtype=np.bool_),
+        _f64(cyl), _bool(cyl_mask), _f64(box), _bool(box_mask), _f64(sph), _bool(sph_mask),
         _f64(np.broadcast_to(target, (n, 3))), float(target_radius),
         0.0 if ceiling is None else float(ceiling), ceiling is not None,
-        walls[0], _f64(walls[1]), np.empty((n, r, 3)), np.empty((n, r)),
-        np.empty((n, r), dtype=np.int8), out,
+        walls[0], _f64(walls[1]), ray_groups(None, r) if groups is None else groups, out,
     )  # fmt: skip
     return out
 

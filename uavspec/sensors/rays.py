@@ -114,6 +114,10 @@ class Rays(Sensor):
         boundary = "boundary" in cfg.tags
         self.ceiling = scene.ground + scene.ceiling if boundary else None
         self.walls = Walls.from_scene(scene) if boundary else None
+        # rays sharing a horizontal direction share the trunks' line test (heading frame only)
+        self._groups = _geometry_kernel.ray_groups(
+            self.local if cfg.frame == "heading" else None, len(self.local)
+        )
         self._walls_code = (
             (_geometry_kernel.WALLS_NONE, np.zeros(4))
             if self.walls is None
@@ -158,6 +162,7 @@ class Rays(Sensor):
                 self.scene.target_radius,
                 self.ceiling,
                 self._walls_code,
+                self._groups,
             )  # fmt: skip
         dist, tag = cast_rays(
             frame.body.position,

@@ -4,7 +4,8 @@ The same tests as the numpy reference in :mod:`uavspec.sim.geometry`, written pe
 obstacle: an obstacle is examined by a ray only when it is live (masked in and within the ray
 length of the origin) and the reference's pre-test passes (the ray's horizontal line within
 the trunk radius for cylinders, the bounding sphere for boxes, a real root for spheres).
-Distances and tags agree with the reference to rounding (~1e-12); each env is computed from
+Distances and tags agree with the reference to rounding (~1e-12; ``sqrt(x² + y²)`` stands for
+numpy's ``hypot``, ~1 ulp apart at these scales); each env is computed from
 its own row, so results do not depend on N.
 """
 
@@ -19,6 +20,30 @@ from uavspec.sim._jit import njit, prange, use_parallel
 EPS = 1e-12
 TAG_NONE, TAG_GROUND, TAG_OBSTACLE, TAG_TARGET, TAG_BOUNDARY = 0, 1, 2, 3, 4
 WALLS_NONE, WALLS_BOX, WALLS_CYLINDER = 0, 1, 2
+GROUP_MARGIN = 1e-9
+"""Relative slack of a ray group's shared line test [m per m of offset]: rays of one group
+differ in their horizontal normals by rounding (~1e-16), a million times less."""
+
+
+def ray_groups(directions: np.ndarray | None, n_rays: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(members, starts)`` (int64) grouping rays (R, 3) by their horizontal direction: rays
+    whose unit ``(x, y)`` agree to 1e-12 (e.g. one azimuth at several elevations, turned about
+    the vertical together) form a group; vertical rays and ``directions=None`` give one group
+    per ray. Valid for world directions only while every env turns the rays about z alone."""
+    if directions is None:
+        return np.arange(n_rays), np.arange(n_rays + 1)
+    xy = np.asarray(directions, dtype=np.float64)[:, :2]
+    norm = np.hypot(xy[:, 0], xy[:, 1])
+    keys: dict[tuple[float, float] | int, list[int]] = {}
+    for j in range(n_rays):
+        key: tuple[float, float] | int = j
+        if norm[j] > 1e-6:
+            ux, uy = xy[j] / norm[j]
+            key = (round(float(ux), 12), round(float(uy), 12))
+        keys.setdefault(key, []).append(j)
+    members = np.array([j for group in keys.values() for j in group], dtype=np.int64)
+    starts = np.cumsum([0, *(len(group) for group in keys.values())]).astype(np.int64)
+    return members, starts
 
 
 @njit()
@@ -120,7 +145,7 @@ def _walls_t(ox: float, oy: float, dx: float, dy: float, kind: int, walls: np.nd
     return (-b + math.sqrt(max(b * b - a * c, 0.0))) / max(a, EPS)
 
 
-@njit()
+@njit(inline=True)
 def _cast_env(
     i: int,
     origins: np.ndarray,
@@ -128,49 +153,88 @@ def _cast_env(
     max_length: float,
     ground: float,
     cyl: np.ndarray,
-    cyl_live: np.ndarray,
-    near: np.ndarray,
+    cyl_mask: np.ndarray,
     box: np.ndarray,
-    box_live: np.ndarray,
+    box_mask: np.ndarray,
     sph: np.ndarray,
-    sph_live: np.ndarray,
+    sph_mask: np.ndarray,
     target: np.ndarray,
     target_radius: float,
     ceiling: float,
     has_ceiling: bool,
     walls_kind: int,
     walls: np.ndarray,
+    groups: tuple,
+    scratch: tuple,
     dist: np.ndarray,
     tag: np.ndarray,
 ) -> None:
-    """All rays of env ``i``: fills row ``i`` of ``dist`` and ``tag``; marks live obstacles.
+    """All rays ``directions`` (R, 3) of env ``i`` (row ``i`` of the other arrays): fills
+    ``dist`` (R,) and ``tag`` (R,).
 
-    The live cylinders are gathered first into ``near[i]`` = (rx, ry, radius, top) columns,
-    with ``(rx, ry)`` the origin minus the axis, so each ray's line test reads four numbers."""
+    ``scratch`` = ``(near, lines, box_live, sph_live)``, per-env work arrays reused from env to
+    env (so they stay in L1 cache): the live cylinders are gathered first into ``near`` (4, K)
+    = (rx, ry, radius, top) columns, ``(rx, ry)`` the origin minus the axis, and each ray's
+    horizontal line into ``lines`` (3, R) = (unit normal x, y, ``max(dx² + dy², 1e-12)``);
+    then every live cylinder is tested against every ray (the nearest entry so far kept in
+    ``dist``: a min, so the order does not change it), then boxes, spheres, target, ground and
+    boundary.
+
+    ``groups`` = ``(members, starts)``: the rays ``members[starts[g]:starts[g + 1]]`` share one
+    horizontal direction (to rounding; see :func:`ray_groups`), so a trunk whose line test
+    fails for the group's first ray, with a margin far above rounding, fails for all of them
+    and they are skipped together."""
+    near, lines, box_live, sph_live = scratch
+    members, starts = groups
     ox, oy, oz = origins[i, 0], origins[i, 1], origins[i, 2]
     live = 0
     for k in range(cyl.shape[1]):
         c0, c1, c2, c3 = cyl[i, k, 0], cyl[i, k, 1], cyl[i, k, 2], cyl[i, k, 3]
-        rho = math.hypot(ox - c0, oy - c1) - c2
-        gap = math.hypot(max(rho, 0.0), max(oz - ground - c3, 0.0))
-        if cyl_live[i, k] and gap <= max_length:
-            near[i, 0, live], near[i, 1, live] = ox - c0, oy - c1
-            near[i, 2, live], near[i, 3, live] = c2, ground + c3
-            live += 1
-    crx, cry, crad, ctop = near[i, 0], near[i, 1], near[i, 2], near[i, 3]
+        ex, ey = ox - c0, oy - c1
+        rho = math.sqrt(ex * ex + ey * ey) - c2  # hypot without its scaling: ~4x cheaper
+        ez = max(oz - ground - c3, 0.0)
+        rho = max(rho, 0.0)
+        gap = math.sqrt(rho * rho + ez * ez)
+        # branch-free: always write slot `live`, keep it only when the cylinder is live
+        near[0, live], near[1, live], near[2, live], near[3, live] = ex, ey, c2, ground + c3
+        live += 1 if cyl_mask[i, k] and gap <= max_length else 0
     for k in range(box.shape[1]):
-        b = box[i, k]
-        q0 = max(abs(ox - b[0]) - b[3], 0.0)
-        q1 = max(abs(oy - b[1]) - b[4], 0.0)
-        q2 = max(abs(oz - b[2]) - b[5], 0.0)
-        box_live[i, k] = box_live[i, k] and math.sqrt(q0 * q0 + q1 * q1 + q2 * q2) <= max_length
+        q0 = max(abs(ox - box[i, k, 0]) - box[i, k, 3], 0.0)
+        q1 = max(abs(oy - box[i, k, 1]) - box[i, k, 4], 0.0)
+        q2 = max(abs(oz - box[i, k, 2]) - box[i, k, 5], 0.0)
+        box_live[k] = box_mask[i, k] and math.sqrt(q0 * q0 + q1 * q1 + q2 * q2) <= max_length
     for k in range(sph.shape[1]):
-        s = sph[i, k]
-        px, py, pz = ox - s[0], oy - s[1], oz - s[2]
-        gap = math.sqrt(px * px + py * py + pz * pz) - s[3]
-        sph_live[i, k] = sph_live[i, k] and gap <= max_length
-    for j in range(directions.shape[1]):
-        dx, dy, dz = directions[i, j, 0], directions[i, j, 1], directions[i, j, 2]
+        px, py, pz = ox - sph[i, k, 0], oy - sph[i, k, 1], oz - sph[i, k, 2]
+        gap = math.sqrt(px * px + py * py + pz * pz) - sph[i, k, 3]
+        sph_live[k] = sph_mask[i, k] and gap <= max_length
+    n_rays = directions.shape[0]
+    for j in range(n_rays):
+        dx, dy = directions[j, 0], directions[j, 1]
+        aa = max(dx * dx + dy * dy, EPS)
+        inv = 1.0 / math.sqrt(aa)
+        lines[0, j], lines[1, j], lines[2, j] = dy * inv, dx * -inv, aa
+        dist[j] = math.inf
+    for k in range(live):
+        rx, ry, radius, top = near[0, k], near[1, k], near[2, k], near[3, k]
+        # From outside the trunk's circle, a trunk behind the ray (``b = r.d > 0``) is a miss
+        # (``sqrt(disc) < b``: it leaves before it enters), so those are skipped too.
+        outside = rx * rx + ry * ry > radius * radius
+        reach = radius + GROUP_MARGIN * (abs(rx) + abs(ry) + 1.0)
+        for g in range(starts.shape[0] - 1):
+            first = members[starts[g]]
+            if not abs(lines[0, first] * rx + lines[1, first] * ry) <= reach:
+                continue
+            for m in range(starts[g], starts[g + 1]):
+                j = members[m]
+                if not abs(lines[0, j] * rx + lines[1, j] * ry) <= radius or (
+                    outside and rx * directions[j, 0] + ry * directions[j, 1] > 0.0
+                ):
+                    continue
+                dx, dy, dz = directions[j, 0], directions[j, 1], directions[j, 2]
+                t = _cylinder_t(rx, ry, oz, dx, dy, dz, lines[2, j], radius, top, ground)
+                dist[j] = min(dist[j], t)
+    for j in range(n_rays):
+        dx, dy, dz = directions[j, 0], directions[j, 1], directions[j, 2]
         # ground: the solid half-space below z = ground
         if oz <= ground:
             best, code = 0.0, TAG_GROUND
@@ -178,22 +242,14 @@ def _cast_env(
             best = (ground - oz) / _nonzero(dz) if dz < 0 else math.inf
             code = TAG_GROUND
         # obstacles: the nearest entry over every live one
-        hit = math.inf
-        a = dx * dx + dy * dy
-        aa = max(a, EPS)
-        inv = 1.0 / math.sqrt(aa)
-        nx, ny = dy * inv, dx * -inv
-        for k in range(live):
-            rx, ry = crx[k], cry[k]
-            if abs(nx * rx + ny * ry) <= crad[k]:
-                hit = min(hit, _cylinder_t(rx, ry, oz, dx, dy, dz, aa, crad[k], ctop[k], ground))
+        hit = dist[j]
         for k in range(box.shape[1]):
-            if box_live[i, k]:
+            if box_live[k]:
                 hit = min(hit, _box_t(ox, oy, oz, dx, dy, dz, box[i, k]))
         for k in range(sph.shape[1]):
-            if sph_live[i, k]:
-                s = sph[i, k]
-                hit = min(hit, _sphere_t(ox, oy, oz, dx, dy, dz, s[0], s[1], s[2], s[3]))
+            if sph_live[k]:
+                c = sph[i, k]
+                hit = min(hit, _sphere_t(ox, oy, oz, dx, dy, dz, c[0], c[1], c[2], c[3]))
         if hit < best:
             best, code = hit, TAG_OBSTACLE
         t = _sphere_t(
@@ -213,36 +269,59 @@ def _cast_env(
                 best, code = t, TAG_BOUNDARY
         if best > max_length:
             best, code = max_length, TAG_NONE
-        dist[i, j] = best
-        tag[i, j] = code
+        dist[j] = best
+        tag[j] = code
+
+
+@njit()
+def cast_scratch(n_rays: int, cyl: np.ndarray, box: np.ndarray, sph: np.ndarray) -> tuple:
+    """Fresh per-env work arrays for :func:`_cast_env`."""
+    return (
+        np.empty((4, cyl.shape[1])),
+        np.empty((3, n_rays)),
+        np.empty(box.shape[1], dtype=np.bool_),
+        np.empty(sph.shape[1], dtype=np.bool_),
+    )
 
 
 @njit()
 def _cast_serial(
-    origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph, sph_live,
-    target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
+    origins, directions, max_length, ground, cyl, cyl_mask, box, box_mask, sph, sph_mask,
+    target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups, dist, tag,
 ):  # fmt: skip
+    scratch = cast_scratch(directions.shape[1], cyl, box, sph)
     for i in range(origins.shape[0]):
         _cast_env(
-            i, origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph,
-            sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
+            i, origins, directions[i], max_length, ground, cyl, cyl_mask, box, box_mask, sph,
+            sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups,
+            scratch, dist[i], tag[i],
         )  # fmt: skip
+
+
+# a prange body calls the plain (not inlined) function: numba's inlining and parfors do not mix
+_cast_env_call = njit()(getattr(_cast_env, "py_func", _cast_env))
 
 
 @njit(parallel=True)
 def _cast_parallel(
-    origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph, sph_live,
-    target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
+    origins, directions, max_length, ground, cyl, cyl_mask, box, box_mask, sph, sph_mask,
+    target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups, dist, tag,
 ):  # fmt: skip
     for i in prange(origins.shape[0]):
-        _cast_env(
-            i, origins, directions, max_length, ground, cyl, cyl_live, near, box, box_live, sph,
-            sph_live, target, target_radius, ceiling, has_ceiling, walls_kind, walls, dist, tag,
+        scratch = cast_scratch(directions.shape[1], cyl, box, sph)
+        _cast_env_call(
+            i, origins, directions[i], max_length, ground, cyl, cyl_mask, box, box_mask, sph,
+            sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups,
+            scratch, dist[i], tag[i],
         )  # fmt: skip
 
 
 def _f64(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _bool(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a, dtype=np.bool_)
 
 
 def cast_rays(
@@ -268,11 +347,10 @@ def cast_rays(
     kernel = _cast_parallel if use_parallel(n) else _cast_serial
     kernel(
         origins, directions, float(max_length), float(ground),
-        _f64(cyl), np.array(cyl_mask, dtype=np.bool_), np.empty((n, 4, cyl.shape[1])), _f64(box),
-        np.array(box_mask, dtype=np.bool_), _f64(sph), np.array(sph_mask, dtype=np.bool_),
+        _f64(cyl), _bool(cyl_mask), _f64(box), _bool(box_mask), _f64(sph), _bool(sph_mask),
         _f64(np.broadcast_to(target, (n, 3))), float(target_radius),
         0.0 if ceiling is None else float(ceiling), ceiling is not None,
-        walls[0], _f64(walls[1]), dist, tag,
+        walls[0], _f64(walls[1]), ray_groups(None, r), dist, tag,
     )  # fmt: skip
     return dist, tag
 
@@ -284,7 +362,7 @@ def _box_sdf(q0: float, q1: float, q2: float) -> float:
     return math.sqrt(a * a + b * b + c * c) + min(max(max(q0, q1), q2), 0.0)
 
 
-@njit()
+@njit(inline=True)
 def _clearance_env(
     i: int,
     points: np.ndarray,
@@ -301,9 +379,9 @@ def _clearance_env(
     best = math.inf
     for k in range(cyl.shape[1]):
         if cyl_mask[i, k]:
-            c = cyl[i, k]
-            half = 0.5 * c[3]
-            q0 = math.hypot(px - c[0], py - c[1]) - c[2]
+            ex, ey = px - cyl[i, k, 0], py - cyl[i, k, 1]
+            half = 0.5 * cyl[i, k, 3]
+            q0 = math.sqrt(ex * ex + ey * ey) - cyl[i, k, 2]  # hypot without its scaling
             q1 = abs(pz - ground - half) - half
             a, b = max(q0, 0.0), max(q1, 0.0)
             best = min(best, math.sqrt(a * a + b * b) + min(max(q0, q1), 0.0))
@@ -344,4 +422,11 @@ def obstacle_clearance(
     return out
 
 
-__all__ = ["WALLS_BOX", "WALLS_CYLINDER", "WALLS_NONE", "cast_rays", "obstacle_clearance"]
+__all__ = [
+    "WALLS_BOX",
+    "WALLS_CYLINDER",
+    "WALLS_NONE",
+    "cast_rays",
+    "obstacle_clearance",
+    "ray_groups",
+]

@@ -101,16 +101,27 @@ def use_parallel(n: int) -> bool:
     )
 
 
-def njit(parallel: bool = False) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+def njit(
+    parallel: bool = False, inline: bool = False
+) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """``numba.njit`` with the project's flags: cached, IEEE arithmetic (no fastmath), numpy's
     error model (``x / 0`` gives inf or nan, as in numpy, instead of raising), no bounds checks;
-    the identity without numba (the function then runs as Python)."""
+    the identity without numba (the function then runs as Python).
+
+    ``inline``: inline the function into its callers at numba's level (``inline="always"``).
+    Use it for per-env bodies that take many arrays: an array argument of a call that LLVM
+    does not inline is passed as a struct of ~7 words, which costs hundreds of ns per call."""
 
     def wrap(fn: Callable[..., Any]) -> Callable[..., Any]:
         if numba is None:  # pragma: no cover
             return fn
         return numba.njit(
-            cache=True, fastmath=False, parallel=parallel, nogil=True, error_model="numpy"
+            cache=True,
+            fastmath=False,
+            parallel=parallel,
+            nogil=True,
+            error_model="numpy",
+            inline="always" if inline else "never",
         )(fn)
 
     return wrap

@@ -162,7 +162,7 @@ def _half_angle(theta: float) -> tuple:
     return math.cos(0.5 * theta), math.sin(0.5 * theta) / theta
 
 
-@njit()
+@njit(inline=True)
 def _env_step(
     i: int,
     p: np.ndarray,
@@ -352,10 +352,14 @@ def _step_serial(p, mode, n_inner, h, decay, action, wind, s_in, s_out):
         _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out)
 
 
+# numba's inlining breaks a prange body that writes through a tuple of arrays: a plain call
+_env_step_call = njit()(getattr(_env_step, "py_func", _env_step))
+
+
 @njit(parallel=True)
 def _step_parallel(p, mode, n_inner, h, decay, action, wind, s_in, s_out):
     for i in prange(action.shape[0]):
-        _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out)
+        _env_step_call(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out)
 
 
 STATE_KEYS = (

@@ -487,17 +487,22 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         "",
         "What would close the distance to the practical limit (millions of env-steps/s here):",
         "",
-        "1. Dynamics: the kernel is scalar per env and latency bound (a chain of divisions, "
-        "square roots and trigonometric calls per inner step). Laying the state out as "
-        "structure-of-arrays and stepping 8 envs per AVX-512 lane group would give several x; "
+        "1. Dynamics: the kernel is scalar per env and bound by its instruction count, not "
+        "by latency (stepping a block of envs inner step by inner step, so that independent "
+        "envs overlap, measured no faster): per inner step seven square roots, a few "
+        "divisions, an atan2 and some 300 other operations. Laying the state out as "
+        "structure-of-arrays and stepping 4-8 envs per SIMD register would give several x; "
         "float32 doubles the lanes. All `action_repeat` physics steps of a decision already "
         "run in one kernel call (`Dynamics.step_repeated`, the wind of each physics step "
-        "passed along), so the per-call array traffic is paid once per decision. Trading "
-        "the atan2 of the tilt error and the rotor square roots for cheaper forms would "
-        "change the documented model (and its numpy reference) beyond rounding.",
-        "2. Rays: every ray tests every live tree (after a distance cull). A per-env uniform "
-        "grid or a sort of trees by bearing would test only the few trees near each ray; the "
-        "cost would then scale with hits, not with trees x rays.",
+        "passed along), and the quaternion update takes its half-angle series in θ² (no "
+        "square root). Trading the atan2 of the tilt error or the rotor square roots for "
+        "cheaper forms would change the documented model (and its numpy reference) beyond "
+        "rounding.",
+        "2. Rays: every live tree (after a distance cull) is tested against every ray's "
+        "horizontal line, but the rays of one azimuth (the elevation layers, heading frame) "
+        "share one test and trunks behind a ray are skipped. A per-env uniform grid or a sort "
+        "of trees by bearing would test only the few trees near each ray; the cost would then "
+        "scale with hits, not with trees x azimuths.",
         "3. Python overhead: the rest of the step is many small numpy calls over (N, k) arrays "
         "(sensors, events, the reward terms, autoreset and `infos`). Fusing sensors, events "
         "and rewards of a compiled spec into one kernel, and building `infos` lazily, would "

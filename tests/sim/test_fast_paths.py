@@ -9,9 +9,12 @@ import pytest
 
 from uavspec.sensors._pipeline import ObservationPipeline, build_sensors
 from uavspec.sensors.altitude import AltitudeConfig
-from uavspec.sensors.rays import RaysConfig
+from uavspec.sensors.base import SensorConfig
+from uavspec.sensors.imu import ImuConfig
+from uavspec.sensors.rays import RaysConfig, ray_directions
 from uavspec.sensors.target_relative import TargetRelativeConfig
 from uavspec.sim import _jit
+from uavspec.sim._geometry_kernel import ray_groups
 from uavspec.sim.dynamics.quadrotor import Control, Quadrotor, QuadrotorConfig
 from uavspec.sim.geometry import Walls, cast_rays, obstacle_clearance
 from uavspec.sim.rotation import quat_from_yaw
@@ -193,6 +196,67 @@ def test_clearance_kernel_matches_numpy_reference() -> None:
         ref = obstacle_clearance(points, obstacles, ground=0.5)
     np.testing.assert_allclose(fast, ref, rtol=1e-12, atol=1e-12)
     np.testing.assert_array_equal(none, np.full(3, np.inf))
+
+
+def test_ray_groups_join_one_azimuth_at_every_elevation() -> None:
+    local = ray_directions((0.0, -30.0, 30.0), (-20.0, 0.0, 20.0))  # layer by layer
+    local = np.concatenate([local, [[0.0, 0.0, 1.0]]])  # straight up: its own group
+    members, starts = ray_groups(local, len(local))
+    np.testing.assert_array_equal(members, [0, 3, 6, 1, 4, 7, 2, 5, 8, 9])
+    np.testing.assert_array_equal(starts, [0, 3, 6, 9, 10])
+    members, starts = ray_groups(None, 4)
+    np.testing.assert_array_equal(members, [0, 1, 2, 3])
+    np.testing.assert_array_equal(starts, [0, 1, 2, 3, 4])
+
+
+@pytest.mark.parametrize("ray_frame", ["heading", "body"])
+def test_ray_sensor_kernel_matches_numpy_reference(ray_frame: str) -> None:
+    """Several elevations per azimuth among many trunks: the grouped line tests (heading
+    frame) give the reference's readings."""
+    config = RaysConfig(
+        rays_per_direction=3, elevations_deg=(-20.0, 0.0, 20.0), frame=ray_frame, max_length=20.0
+    )
+    (sensor,) = build_sensors([config], scene())
+    f = frame(300, np.random.default_rng(8))
+    if ray_frame == "body":  # tilted bodies
+        q = np.random.default_rng(1).normal(size=(300, 4))
+        body = BodyState(
+            f.body.position, f.body.velocity, q / np.linalg.norm(q, axis=1, keepdims=True),
+            f.body.angular_velocity,
+        )  # fmt: skip
+        f = Frame(body, f.target, f.obstacles, f.action, f.step)
+    with _jit.use_backend("numba"):
+        fast = sensor.read(f)
+    with _jit.use_backend("numpy"):
+        ref = sensor.read(f)
+    width = len(config.tags) + 2
+    hits = fast.reshape(300, -1, width)[..., 1]  # the obstacle column of each ray
+    assert hits.sum() > 500  # many rays end on a trunk, box or sphere
+    np.testing.assert_allclose(fast, ref, rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "config",
+    [ImuConfig(), ImuConfig(include_yaw=False), TargetRelativeConfig(),
+     TargetRelativeConfig(frame="body", scale=7.0)],
+    ids=["imu", "imu_no_yaw", "target_heading", "target_body"],
+)  # fmt: skip
+def test_body_sensor_kernels_match_numpy_reference(config: SensorConfig) -> None:
+    (sensor,) = build_sensors([config], scene())
+    rng = np.random.default_rng(12)
+    f = frame(500, rng)
+    q = rng.normal(size=(500, 4))  # any attitude, pitch up to +-90 deg
+    f = Frame(
+        BodyState(f.body.position, 5 * f.body.velocity, q / np.linalg.norm(q, axis=1, keepdims=True),
+                  f.body.angular_velocity),
+        2 * f.target, f.obstacles, f.action, f.step,
+    )  # fmt: skip
+    with _jit.use_backend("numba"):
+        fast = sensor.read(f)
+    with _jit.use_backend("numpy"):
+        ref = sensor.read(f)
+    assert fast.dtype == ref.dtype == np.float32 and fast.shape == ref.shape
+    np.testing.assert_allclose(fast, ref, rtol=1e-6, atol=1e-7)
 
 
 def test_backend_names_are_checked() -> None:

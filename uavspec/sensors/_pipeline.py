@@ -42,6 +42,7 @@ class ObservationPipeline:
         self._history = [
             np.zeros((num_envs, s.config.stack, s.width), dtype=np.float32) for s in sensors
         ]
+        self._widths = {s.name: s.width for s in sensors}  # `width` walks the components
         self.layout = self._layout()
         self.size = sum(s.width * s.config.stack for s in sensors)
 
@@ -65,12 +66,13 @@ class ObservationPipeline:
         sub = frame if rows is None else _take(frame, rows)
         m = self.num_envs if rows is None else rows.shape[0]
         x = np.asarray(sensor.read(sub), dtype=np.float32)
-        if x.shape != (m, sensor.width):
+        width = self._widths[sensor.name]
+        if x.shape != (m, width):
             raise ValueError(
-                f"sensor {sensor.name!r} must read shape {(m, sensor.width)}, but got {x.shape}"
+                f"sensor {sensor.name!r} must read shape {(m, width)}, but got {x.shape}"
             )
         cfg = sensor.config
-        full = (self.num_envs, sensor.width)
+        full = (self.num_envs, width)
         if cfg.noise_std > 0:
             noise = self.rng.normal(0.0, cfg.noise_std, full)
             x = x + (noise if rows is None else noise[rows]).astype(np.float32)

@@ -8,8 +8,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
+from uavspec.sensors._body_kernel import imu_reading
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim import _jit
 from uavspec.sim.rotation import quat_to_euler, world_to_body
 from uavspec.sim.types import Frame
 from uavspec.spec.base import PositiveFloat
@@ -37,6 +39,11 @@ class Imu(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         body, cfg = frame.body, self.config
+        if _jit.backend() == "numba":
+            return imu_reading(
+                body.velocity, body.attitude, body.angular_velocity, cfg.velocity_scale,
+                cfg.rate_scale, cfg.include_yaw,
+            )  # fmt: skip
         euler = quat_to_euler(body.attitude)
         parts = [
             world_to_body(body.velocity, body.attitude) / cfg.velocity_scale,

@@ -7,9 +7,11 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
+from uavspec.sensors._body_kernel import target_relative_reading
 from uavspec.sensors._frames import to_frame
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim import _jit
 from uavspec.sim.types import Frame
 from uavspec.spec.base import PositiveFloat
 
@@ -40,6 +42,11 @@ class TargetRelative(Sensor):
         return [("offset", 3), ("distance", 1)]
 
     def read(self, frame: Frame) -> np.ndarray:
+        if _jit.backend() == "numba":
+            return target_relative_reading(
+                frame.body.position, frame.body.attitude, frame.target, self.scale,
+                self.config.frame,
+            )  # fmt: skip
         rel = to_frame(frame.target - frame.body.position, frame.body.attitude, self.config.frame)
         rel = rel / self.scale
         dist = np.minimum(np.linalg.norm(rel, axis=1, keepdims=True), 1.0)

@@ -4,9 +4,11 @@ The same tests as the numpy reference in :mod:`uavspec.sim.geometry`, written pe
 obstacle: an obstacle is examined by a ray only when it is live (masked in and within the ray
 length of the origin) and the reference's pre-test passes (the ray's horizontal line within
 the trunk radius for cylinders, the bounding sphere for boxes, a real root for spheres).
+Two more culls skip only sure misses: a trunk behind a ray cast from outside it, and the line
+test of a whole group of rays that share one horizontal direction (:func:`ray_groups`).
 Distances and tags agree with the reference to rounding (~1e-12; ``sqrt(x² + y²)`` stands for
-numpy's ``hypot``, ~1 ulp apart at these scales); each env is computed from
-its own row, so results do not depend on N.
+numpy's ``hypot``, ~1 ulp apart at these scales); each env is computed from its own row, so
+results do not depend on N.
 """
 
 from __future__ import annotations

@@ -146,19 +146,23 @@ def _heading(r: tuple, v0: float, v1: float) -> tuple:
 SERIES_MAX_ANGLE = 0.05
 """Below this rotation per inner step [rad] the half-angle functions use their series."""
 
+# Taylor coefficients in x = θ² of cos(θ/2) and sin(θ/2)/θ: (-1)^n / (4^n (2n)!) and
+# (-1)^n / (2^(2n+1) (2n+1)!), n = 1..4 (the constant terms are 1 and 1/2)
+_COS_1, _COS_2, _COS_3, _COS_4 = -1.0 / 8.0, 1.0 / 384.0, -1.0 / 46080.0, 1.0 / 10321920.0
+_SINC_1, _SINC_2, _SINC_3, _SINC_4 = -1.0 / 48.0, 1.0 / 3840.0, -1.0 / 645120.0, 1.0 / 185794560.0
+
 
 @njit()
-def _half_angle(theta: float) -> tuple:
-    """``(cos(θ/2), sin(θ/2) / θ)`` of a rotation angle ``θ`` [rad] (``1/2 - θ²/48`` below
-    1e-4 as in the reference). Below ``SERIES_MAX_ANGLE`` both come from their Taylor series
-    to θ⁸ (truncation < 1e-20, under rounding), which saves the two library calls."""
-    if theta < 1e-4:
-        return math.cos(0.5 * theta), 0.5 - theta * theta / 48.0
-    if theta < SERIES_MAX_ANGLE:
-        x = theta * theta
-        c = 1.0 - x / 8.0 * (1.0 - x / 48.0 * (1.0 - x / 120.0 * (1.0 - x / 224.0)))
-        k = 0.5 * (1.0 - x / 24.0 * (1.0 - x / 80.0 * (1.0 - x / 168.0 * (1.0 - x / 288.0))))
+def _half_angle(x: float) -> tuple:
+    """``(cos(θ/2), sin(θ/2) / θ)`` of a rotation angle ``θ = sqrt(x)`` [rad], from ``x = θ²``.
+    Below ``SERIES_MAX_ANGLE`` both come from their Taylor series in ``x`` to θ⁸ (truncation
+    < 1e-20, under rounding; the reference's ``1/2 - θ²/48`` below 1e-4 is its first two
+    terms), which saves the square root and the two library calls."""
+    if x < SERIES_MAX_ANGLE * SERIES_MAX_ANGLE:
+        c = 1.0 + x * (_COS_1 + x * (_COS_2 + x * (_COS_3 + x * _COS_4)))
+        k = 0.5 + x * (_SINC_1 + x * (_SINC_2 + x * (_SINC_3 + x * _SINC_4)))
         return c, k
+    theta = math.sqrt(x)
     return math.cos(0.5 * theta), math.sin(0.5 * theta) / theta
 
 
@@ -325,8 +329,7 @@ def _env_step(
             px, py, pz = px + vx * h, py + vy * h, pz + vz * h
             # q' = normalize(q ⊗ exp(ω h / 2))
             e0, e1, e2 = wx * h, wy * h, wz * h
-            theta = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
-            dw, k = _half_angle(theta)
+            dw, k = _half_angle(e0 * e0 + e1 * e1 + e2 * e2)
             dx, dy, dz = e0 * k, e1 * k, e2 * k
             nw = qw * dw - qx * dx - qy * dy - qz * dz
             nx = qw * dx + qx * dw + qy * dz - qz * dy

@@ -1,0 +1,135 @@
+# Sujecki & Frąszczak (Sensors 2026): the whole study in one command.
+#   uavspec run specs/sujecki2026/study.yaml            (--quick: a smoke run, budgets / 10)
+# REINFORCE vs PPO through three curriculum stages (open field -> vertical axis -> trees), 4, 4
+# and 2 Optuna candidates per stage, the selected (best) policy of a stage initialising every
+# candidate of the next, then 100 deterministic attempts in the unseen test scenario, repeated
+# over 3 training seeds. The stage overrides are copies of open_field.yaml, vertical.yaml and
+# trees.yaml (which stay standalone scenario specs); the test scenario is test_unseen.yaml.
+extends: base.yaml
+name: sujecki2026
+description: >
+  REINFORCE (actor 147-64-32-16-4) vs PPO (actor 147-64-32-16-4, critic 147-64-32-16-1), ReLU,
+  in three curriculum stages with Optuna candidates and best-policy carry-over; final test in an
+  unseen tree layout with an unseen target region and varied start positions.
+
+algorithms:
+  - kind: ppo
+    actor: {hidden: [64, 32, 16], activation: relu}
+    critic: {hidden: [64, 32, 16], activation: relu}
+    num_envs: 16
+    num_steps: 150                    # the paper's rollout length in stage 1 (200 in stages 2-3)
+    num_minibatches: 5                # the paper: 5 in every test
+    update_epochs: 4
+    total_timesteps: 50000
+  - kind: reinforce                   # Monte-Carlo policy gradient, single policy network
+    actor: {hidden: [64, 32, 16], activation: relu}
+    num_envs: 10                      # episodes per update
+    max_steps: 200                    # the paper: 200 (stage 1), 250 (stages 2-3)
+    num_episodes: 250
+    baseline: mean
+    norm_adv: true
+    normalize_obs: true
+    std: 0.3
+
+curriculum:
+  stages:
+    # Stage 1 (Tables 2-6): forward/backward only, target straight ahead.
+    - name: open_field
+      overrides:
+        actions.locked: [throttle, roll, yaw_rate]
+        scenario.target.spawn: {kind: uniform_box, low: [12, 0, 5], high: [24, 0, 5]}
+        termination.max_steps: 200
+      trials: 4
+      budgets:
+        ppo: {total_timesteps: 50000}         # the paper: 50,000
+        reinforce: {num_episodes: 250}        # the paper: 250 episodes of <= 200 steps
+      search:
+        ppo: &ppo_search                      # covers Tables 4, 9 and 14
+          num_steps: {kind: fixed, value: 150}
+          learning_rate: {kind: log_uniform, low: 3.5e-5, high: 8.0e-4}
+          gamma: {kind: uniform, low: 0.85, high: 0.99}
+          gae_lambda: {kind: uniform, low: 0.80, high: 0.98}
+          clip_coef: {kind: uniform, low: 0.12, high: 0.28}
+          ent_coef: {kind: uniform, low: 0.01, high: 0.08}
+          vf_coef: {kind: uniform, low: 0.44, high: 1.0}
+          max_grad_norm: {kind: uniform, low: 0.14, high: 0.76}
+          num_minibatches: {kind: fixed, value: 5}
+        reinforce: &reinforce_search          # covers Tables 2, 7 and 12
+          max_steps: {kind: fixed, value: 200}
+          learning_rate: {kind: log_uniform, low: 1.7e-4, high: 9.6e-4}
+          gamma: {kind: uniform, low: 0.82, high: 0.98}
+          std: {kind: uniform, low: 0.1, high: 0.92}
+      eval_every: 10000
+      eval_episodes: 20
+      select: {metric: eval/success_rate, mode: max, last_k: 2}   # performance and stability
+      carry: best
+    # Stage 2 (Tables 7-11): adds the vertical axis, target ahead at a varying height.
+    - name: vertical
+      overrides:
+        actions.locked: [roll, yaw_rate]
+        scenario.target.spawn: {kind: uniform_box, low: [12, 0, 2], high: [24, 0, 10]}
+      trials: 4
+      budgets:
+        ppo: {total_timesteps: 65000}         # the paper: 65,000
+        reinforce: {num_episodes: 260}        # the paper: 260 episodes of <= 250 steps
+      search:
+        ppo:
+          <<: *ppo_search
+          num_steps: {kind: fixed, value: 200}
+        reinforce:
+          <<: *reinforce_search
+          max_steps: {kind: fixed, value: 250}
+      eval_every: 13000
+      eval_episodes: 20
+      select: {metric: eval/success_rate, mode: max, last_k: 2}
+      carry: best
+    # Stage 3 (Tables 12-16): trees in a new random layout every episode, all four channels.
+    - name: trees
+      overrides:
+        scenario.obstacles.count: [4, 10]
+        scenario.obstacles.region_x: [4, 30]
+        scenario.obstacles.region_y: [-12, 12]
+        scenario.target.spawn: {kind: uniform_box, low: [14, -10, 2], high: [28, 10, 10]}
+        scenario.agents.uav.spawn: {kind: uniform_box, low: [-2, -3, 3], high: [2, 3, 7]}
+        scenario.agents.uav.face_target: true
+        scenario.agents.uav.yaw_deg: [-20, 20]
+      trials: 2
+      budgets:
+        ppo: {total_timesteps: 65000}         # the paper: 65,000
+        reinforce: {num_episodes: 260}        # the paper: 260
+      search:
+        ppo:
+          <<: *ppo_search
+          num_steps: {kind: fixed, value: 200}
+        reinforce:
+          <<: *reinforce_search
+          max_steps: {kind: fixed, value: 250}
+      eval_every: 13000
+      eval_episodes: 20
+      select: {metric: eval/success_rate, mode: max, last_k: 2}
+
+# Table 17: 100 attempts in the unseen scenario; and the selected chain retrained with 3 seeds.
+evaluation:
+  spec: test_unseen.yaml
+  episodes: 100
+  deterministic: true
+  repeat_seeds: [1, 2, 3]
+
+report:
+  title: "Sujecki & Frąszczak (Sensors 2026) reproduced: REINFORCE vs PPO, three stages"
+  paper:
+    source: "Sujecki & Frąszczak, Sensors 26(8) 2436 (2026), Tables 3, 5, 6, 8, 10, 11, 13, 15-17"
+    evaluation:
+      ppo: {successes: 71, success_rate: 0.71}
+      reinforce: {successes: 10, success_rate: 0.10}
+    stages:
+      # The selected tests: REINFORCE test 2, 2, 2; PPO test 2, 2, 1 (Tables 6, 11, 16).
+      open_field:
+        ppo: {charts/episodic_return: 3.8658, charts/episode_length: 110.20}
+        reinforce: {charts/episodic_return: 1.5712, charts/episode_length: 200.0}
+      vertical:
+        ppo: {charts/episodic_return: 1.2742, charts/episode_length: 143.78}
+        reinforce: {charts/episodic_return: -0.5285, charts/episode_length: 250.0}
+      trees:
+        ppo: {charts/episodic_return: 1.1669, charts/episode_length: 79.55}
+        reinforce: {charts/episodic_return: -1.018, charts/episode_length: 210.93}

@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-train clean
 
 setup: $(STAMP)
 
@@ -30,9 +30,14 @@ unit: setup
 
 test: lint typecheck unit
 
-bench: setup
+bench: bench-env bench-train
+
+bench-env: setup
 	$(BIN)/python -m pip install --quiet -c constraints.txt -c constraints-bench.txt -e ".[dev,bench]"
-	$(BIN)/python runners/bench_env.py --out reports/bench/env.md
+	OMP_NUM_THREADS=1 $(BIN)/python runners/bench_env.py --out reports/bench/env.md
+
+bench-train: setup
+	OMP_NUM_THREADS=1 $(BIN)/python runners/bench_train.py --out reports/bench/train.md
 
 clean:
 	rm -rf $(VENV) runs

@@ -32,7 +32,9 @@ sensors:
 actions: {locked: []}
 
 # The 14 terms of Table 1 / Section 2.5, in the paper's order; weights are ours (the paper
-# tunes them experimentally and does not publish them).
+# tunes them experimentally and does not publish them). Raised against the first pass for the
+# trees stage: leave_radius 1 -> 4, obstacle_trigger 0.1 -> 0.5, obstacle_collision 20 -> 50, and
+# approach/moving_away saturating at 4 m/s instead of 6 (slower, safer flight between trees).
 rewards:
   terms:
     - {kind: throttle_reversal, weight: 0.05, threshold: 0.5}
@@ -40,14 +42,14 @@ rewards:
     - {kind: height_deviation, weight: 0.05, threshold: 3.0, scale: 5.0}
     - {kind: throttle_usage, weight: 0.005}
     - {kind: accumulated_rotation, weight: 0.05, limit_rad: 6.2832}
-    - {kind: approach_target, mode: progress, weight: 0.5, max_speed: 6.0}
-    - {kind: moving_away, mode: progress, weight: 0.5, max_speed: 6.0}
+    - {kind: approach_target, mode: progress, weight: 0.5, max_speed: 4.0}   # full reward at 4 m/s
+    - {kind: moving_away, mode: progress, weight: 0.5, max_speed: 4.0}
     - {kind: below_min_height, weight: 0.1, min_height: 1.0}
-    - {kind: leave_radius, weight: 1.0, radius: 35.0}
+    - {kind: leave_radius, weight: 4.0, radius: 35.0}
     - {kind: timeout, weight: 5.0}
     - {kind: target_reached, weight: 50.0, time_bonus: 1.0}
-    - {kind: obstacle_trigger, weight: 0.1}
+    - {kind: obstacle_trigger, weight: 0.5}                # per step within trigger_margin of a tree
     - {kind: ground_collision, weight: 20.0}
-    - {kind: obstacle_collision, weight: 20.0}
+    - {kind: obstacle_collision, weight: 50.0}             # a crash costs as much as the target earns
 
 termination: {max_steps: 250}

@@ -21,6 +21,7 @@ algorithms:
     num_minibatches: 5                # the paper: 5 in every test
     update_epochs: 4
     total_timesteps: 50000
+    log_std_init: -1.0                # std 0.37 at the start (default 0: std 1.0 stayed ~1 all run)
   - kind: reinforce                   # Monte-Carlo policy gradient, single policy network
     actor: {hidden: [64, 32, 16], activation: relu}
     num_envs: 10                      # episodes per update
@@ -70,7 +71,7 @@ curriculum:
         scenario.target.spawn: {kind: uniform_box, low: [12, 0, 2], high: [24, 0, 10]}
       trials: 4
       budgets:
-        ppo: {total_timesteps: 65000}         # the paper: 65,000
+        ppo: {total_timesteps: 130000}        # the paper: 65,000 (x2: 65k left 60 % out of bounds)
         reinforce: {num_episodes: 260}        # the paper: 260 episodes of <= 250 steps
       search:
         ppo:
@@ -79,7 +80,7 @@ curriculum:
         reinforce:
           <<: *reinforce_search
           max_steps: {kind: fixed, value: 250}
-      eval_every: 13000
+      eval_every: 26000
       eval_episodes: 20
       select: {metric: eval/success_rate, mode: max, last_k: 2}
       carry: best
@@ -95,17 +96,22 @@ curriculum:
         scenario.agents.uav.yaw_deg: [-20, 20]
       trials: 2
       budgets:
-        ppo: {total_timesteps: 65000}         # the paper: 65,000
-        reinforce: {num_episodes: 260}        # the paper: 260
+        ppo: {total_timesteps: 1000000}       # the paper: 65,000 (x15: obstacle avoidance from
+        reinforce: {num_episodes: 260}        #   scratch needs 0.5-1M steps here); REINFORCE: 260
       search:
-        ppo:
-          <<: *ppo_search
+        ppo:                                  # narrowed around Table 14 (tests 1 and 2), so
+          <<: *ppo_search                     # that 2 trials cannot draw a hopeless setting
           num_steps: {kind: fixed, value: 200}
+          learning_rate: {kind: log_uniform, low: 3.0e-4, high: 8.0e-4}   # 4.17e-4, 5.76e-4
+          gae_lambda: {kind: uniform, low: 0.80, high: 0.95}              # 0.843, 0.862
+          clip_coef: {kind: uniform, low: 0.12, high: 0.25}               # 0.127, 0.211
+          ent_coef: {kind: uniform, low: 0.01, high: 0.02}                # 0.0125, 0.0130
+          max_grad_norm: {kind: uniform, low: 0.40, high: 0.70}           # 0.421, 0.641
         reinforce:
           <<: *reinforce_search
           max_steps: {kind: fixed, value: 250}
-      eval_every: 13000
-      eval_episodes: 20
+      eval_every: 32500                       # REINFORCE's 260 x 250 steps must see 2 of them
+      eval_episodes: 30
       select: {metric: eval/success_rate, mode: max, last_k: 2}
 
 # Table 17: 100 attempts in the unseen scenario; and the selected chain retrained with 3 seeds.

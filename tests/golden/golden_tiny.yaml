@@ -28,17 +28,17 @@ numbers:
               seed: 1202793740
               objective: 2.3998377421579433
         far:
-          selected_slot: 0
-          selected_objective: 5.77125115484167
+          selected_slot: 1
+          selected_objective: 5.923659746475741
           trials:
             '0':
               state: COMPLETE
               seed: 592467769
-              objective: 5.77125115484167
+              objective: 5.857611720354428
             '1':
               state: COMPLETE
               seed: 1988853803
-              objective: 5.609237431706876
+              objective: 5.923659746475741
       evaluation:
         episodes: 10
         successes: 0
@@ -52,8 +52,8 @@ numbers:
           crash_obstacle: 0
           out_of_bounds: 0
           timeout: 10
-        mean_return: 5.5785650858762095
+        mean_return: 6.233438747468602
         mean_length: 40.0
         mean_time_to_target_s: null
-        mean_path_length_m: 3.824081009230124
-        mean_action_change: 0.006603631265513022
+        mean_path_length_m: 4.236153652095345
+        mean_action_change: 0.008150710262254748

@@ -53,6 +53,19 @@ class AlgorithmConfig(StrictModel):
     torch_threads: int = Field(
         1, ge=1, le=256, description="torch.set_num_threads while training (determinism)."
     )
+    obs_norm_carry_count: float = Field(
+        10_000,
+        gt=0,
+        description="With normalize_obs and init_from: cap the carried observation statistics "
+        "at this many samples, so the new task's observations dominate after about as many "
+        "[samples, summed over the envs].",
+    )
+    obs_norm_carry_var_floor: float = Field(
+        1e-2,
+        ge=0,
+        description="With normalize_obs and init_from: raise each carried observation variance "
+        "to at least this [(observation unit)^2].",
+    )
     eval_episodes: int = Field(
         0,
         ge=0,

@@ -23,6 +23,17 @@ class RunningMeanStd:
         self.var = m2 / total
         self.count = total
 
+    def carry(self, max_count: float, var_floor: float) -> None:
+        """Keep the mean, raise the variance to ``var_floor`` and cap the count at ``max_count``.
+
+        For statistics carried into a new task: with ``count = min(count, max_count)`` the
+        next ``max_count`` samples weigh as much as everything seen before, so a channel that
+        never varied (``var ≈ 0``) adapts within a few thousand samples instead of saturating
+        at the clip; the floor bounds ``|x - mean| / sqrt(var)`` in the meantime.
+        """
+        self.var = np.maximum(self.var, var_floor)
+        self.count = min(self.count, float(max_count))
+
     def state_dict(self) -> dict[str, object]:
         return {"mean": self.mean.tolist(), "var": self.var.tolist(), "count": float(self.count)}
 

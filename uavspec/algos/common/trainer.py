@@ -265,7 +265,9 @@ class BaseTrainer(ABC):
         )
 
     def load_initial(self, path: Path) -> None:
-        """Start from a checkpoint's weights and observation statistics (``init_from``)."""
+        """Start from a checkpoint's weights and observation statistics (``init_from``); the
+        statistics keep their mean, with the count capped and the variance floored (config
+        ``obs_norm_carry_count``, ``obs_norm_carry_var_floor``) so that they adapt to the new task."""
         payload = load_checkpoint(path)
         check_compatible(
             payload,
@@ -284,6 +286,9 @@ class BaseTrainer(ABC):
                 load_module_state(module, payload["modules"][name], name)
         if self.normalizer is not None and saved_norm is not None:
             self.normalizer.load_state_dict(saved_norm)
+            self.normalizer.rms.carry(
+                self.config.obs_norm_carry_count, self.config.obs_norm_carry_var_floor
+            )
 
     def close(self) -> None:
         self.env.close()

@@ -120,6 +120,22 @@ def test_on_eval_receives_evaluations_and_false_stops_training(tmp_path: Path) -
     assert result.checkpoint.is_file()
 
 
+def test_a_run_shorter_than_eval_every_is_evaluated_once_at_its_end(tmp_path: Path) -> None:
+    steps: list[int] = []
+    algo = AlgorithmSpec.model_validate(fast_config("ppo", eval_episodes=2))
+    result = train(
+        algo,
+        make_pendulum,
+        seed=0,
+        logdir=tmp_path,
+        total_timesteps=512,
+        eval_every=100_000,
+        on_eval=lambda step, metrics: steps.append(step) is None,
+    )
+    assert steps == [512]
+    assert "eval/episodic_return" in result.final_metrics
+
+
 def test_nan_rewards_raise_divergence_error(tmp_path: Path) -> None:
     def poisoned(n: int, seed: int) -> VectorEnv:
         return TransformReward(make_pendulum(n, seed), lambda r: r * np.nan)

@@ -107,3 +107,44 @@ def test_batched_envs_read_their_own_scene() -> None:
                     yaw=[0.0, 0.0, np.pi], obstacles=obs)  # fmt: skip
     got = Rays(RaysConfig(angles_deg=[0.0], max_length=10.0), make_scene()).read(fr)
     np.testing.assert_allclose(got, [[0, 1, 0, 0, 0.5], [0, 1, 0, 0, 0.4], [0, 0, 0, 1, 1]])
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_sphere_cast_grows_every_solid_by_its_radius(backend, monkeypatch) -> None:
+    monkeypatch.setenv("UAVSPEC_SIM_BACKEND", backend)
+    scene = make_scene()  # ground at z = 1, box x in [-20, 20], ceiling at z = 31
+    cfg = RaysConfig(angles_deg=[0.0, 90.0], elevations_deg=[0.0, -90.0], max_length=20.0,
+                     tags=["ground", "obstacle", "target", "boundary"], cast_radius=0.5)  # fmt: skip
+    obs = cylinders([(6.0, 0.0, 1.0, 10.0)])
+    fr = make_frame([0.0, 0.0, 3.0], target=[0.0, 8.0, 3.0], obstacles=obs)
+    got = Rays(cfg, scene).read(fr).reshape(4, 6)
+    np.testing.assert_allclose(got[0], [0, 1, 0, 0, 0, 4.5 / 20], rtol=1e-6)  # trunk 5 - 0.5
+    np.testing.assert_allclose(got[1], [0, 0, 1, 0, 0, 6.0 / 20], rtol=1e-6)  # 8 - 1.5 - 0.5
+    np.testing.assert_allclose(got[2], [1, 0, 0, 0, 0, 1.5 / 20], rtol=1e-6)  # 2 m up - 0.5
+    np.testing.assert_allclose(got[3], [1, 0, 0, 0, 0, 1.5 / 20], rtol=1e-6)
+    wall = Rays(cfg.model_copy(update={"elevations_deg": [0.0]}), scene)
+    fr = make_frame([10.0, 0.0, 3.0])
+    np.testing.assert_allclose(wall.read(fr)[0, :6], [0, 0, 0, 1, 0, 9.5 / 20], rtol=1e-6)
+
+
+def test_sphere_cast_sees_a_thin_trunk_between_two_rays() -> None:
+    scene = make_scene()
+    trunk = cylinders([(10.0, 0.0, 0.3, 10.0)])  # on the bisector of rays at +-10 deg
+    fr = make_frame([0.0, 0.0, 5.0], obstacles=trunk)  # 4 m above the ground: the ball clears it
+    thin = Rays(RaysConfig(angles_deg=[-10.0, 10.0], max_length=20.0), scene).read(fr)
+    assert thin.reshape(2, 5)[:, 1].tolist() == [0.0, 0.0]  # 10 sin 10 deg = 1.7 m > 0.3 m
+    cfg = RaysConfig(angles_deg=[-10.0, 10.0], max_length=20.0, cast_radius=2.0)
+    ball = Rays(cfg, scene).read(fr).reshape(2, 5)
+    assert ball[:, 1].tolist() == [1.0, 1.0]
+    assert np.all(ball[:, 4] < (10.0 - 0.3) / 20.0)
+
+
+def test_cast_radius_zero_reads_as_plain_rays() -> None:
+    scene = make_scene()
+    obs = cylinders([(6.0, 1.0, 1.0, 10.0), (3.0, -4.0, 0.5, 2.0)])
+    fr = make_frame([0.0, 0.0, 3.0], target=[5.0, 5.0, 4.0], obstacles=obs, yaw=[0.3])
+    plain = RaysConfig(rays_per_direction=4, elevations_deg=[0.0, -30.0])
+    zero = plain.model_copy(update={"cast_radius": 0.0})
+    np.testing.assert_array_equal(Rays(plain, scene).read(fr), Rays(zero, scene).read(fr))
+    with pytest.raises(ValidationError):
+        RaysConfig(cast_radius=-0.1)

@@ -200,7 +200,7 @@ def test_seed_repeats_retrain_the_selected_chain(tmp_path: Path) -> None:
     assert repeats["pooled_episodes"] == 16
     assert all("trajectories" not in e for e in repeats["evaluations"])
     chain = tmp_path / "repeats" / "seed-12"
-    assert sorted(p.name for p in chain.iterdir()) == ["full", "near"]
+    assert sorted(p.name for p in chain.iterdir()) == ["full", "near", "ppo.evaluation.json"]
     stamp = (chain / "full" / "ppo" / "checkpoint.pt").stat().st_mtime_ns
     _, again = run_study(TINY, out=tmp_path, overrides=overrides, progress=False, render=False)
     assert again["algorithms"]["ppo"]["seed_repeats"] == repeats  # kept, not retrained
@@ -224,3 +224,29 @@ def test_sampled_hyperparameters_the_config_rejects_fail_that_trial(tmp_path: Pa
     assert trial["state"] == "FAIL"
     assert trial["fail_reason"].startswith("invalid hyperparameters: ")
     assert "num_minibatches must be <= num_envs * num_steps" in trial["fail_reason"]
+
+
+def test_parallel_jobs_give_the_numbers_of_one_process(tmp_path: Path) -> None:
+    """--jobs 2 with a TPE that leaves its random start after one trial (so slot 1 must wait
+    for slot 0) and repeated seeds: the same results as one process, trial for trial."""
+    overrides = {
+        "curriculum.stages.near.sampler": {"kind": "tpe", "n_startup_trials": 1},
+        "curriculum.stages.full.trials": 3,
+        "evaluation.repeat_seeds": [11, 12],
+    }
+    runs = {}
+    for jobs in (1, 2):
+        out = tmp_path / f"jobs-{jobs}"
+        _, runs[jobs] = run_study(
+            TINY, out=out, overrides=overrides, progress=False, render=False, jobs=jobs
+        )
+        assert not list((out / "repeats").glob("*/*.claim"))
+    workers = {
+        t.user_attrs["worker"]
+        for unit in ("ppo:near", "ppo:full", "reinforce:near", "reinforce:full")
+        for t in optuna.load_study(
+            study_name=f"tiny-study:{unit}", storage=f"sqlite:///{tmp_path / 'jobs-2' / 'optuna.db'}"
+        ).trials
+    }
+    assert len(workers) == 2  # both processes ran trials
+    assert deterministic(runs[2], drop=("argv",)) == deterministic(runs[1], drop=("argv",))

@@ -15,7 +15,13 @@ from uavspec.study.final import t_interval, t_quantile_975
 from uavspec.study.objective import EpisodeWindow, EvalCallback, objective, select
 from uavspec.study.plan import sampler_seed, trial_seed
 from uavspec.study.search import make_pruner, make_sampler, suggest
-from uavspec.study.slots import all_done, next_free_slot, retry_params, slot_states
+from uavspec.study.slots import (
+    all_done,
+    history_free_slots,
+    next_free_slot,
+    retry_params,
+    slot_states,
+)
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 SPACE = {"learning_rate": LogUniformParam(low=1e-4, high=1e-2)}
@@ -179,3 +185,22 @@ def test_advance_holds_once_the_window_is_full_and_good_enough() -> None:
     assert callback(10, {}) is True and callback.advanced_at is None
     window.window.extend([{"success_rate": 1.0}] * 3)
     assert callback(20, {}) is False and callback.advanced_at == 20
+
+
+def test_slots_that_depend_on_other_trials_wait_for_every_lower_slot() -> None:
+    study = _study()
+    _trial(study, 0, TrialState.COMPLETE)
+    _trial(study, 1, TrialState.RUNNING)
+    states = slot_states(study.get_trials(), 4)
+    assert next_free_slot(states) == 2  # one process: no slot waits
+    assert next_free_slot(states, history_free=3) == 2  # slot 2 is free of history
+    assert next_free_slot(states, history_free=2) is None  # slot 2 waits for slot 1
+    _trial(study, 1, TrialState.COMPLETE)
+    assert next_free_slot(slot_states(study.get_trials(), 4), history_free=2) == 2
+
+
+def test_history_free_slots_follow_the_start_up_phases() -> None:
+    assert history_free_slots("tpe", 10, "median", 5, sampled=True) == 5
+    assert history_free_slots("tpe", 3, "median", 5, sampled=True) == 3
+    assert history_free_slots("tpe", 3, "none", 5, sampled=False) > 10**6  # nothing sampled
+    assert history_free_slots("random", 0, "none", 0, sampled=True) > 10**6

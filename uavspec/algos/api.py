@@ -80,7 +80,8 @@ def train(
     ``total_timesteps`` overrides the config's budget; ``init_from`` starts from a checkpoint's
     weights and observation normaliser (:class:`~uavspec.errors.CompatibilityError` if the
     algorithm or the observation/action sizes differ). Every ``eval_every`` env steps
-    ``on_eval(step, metrics)`` is called; False stops training (``stopped_early``). NaN or
+    ``on_eval(step, metrics)`` is called (once at the end when training ends before the first
+    of them); False stops training (``stopped_early``). NaN or
     infinite losses raise :class:`~uavspec.errors.DivergenceError`.
     """
     config = algorithm_config(algo)

@@ -64,6 +64,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="URL",
         help="Optuna RDB URL shared with workers (default sqlite:///RUN/optuna.db, one process)",
     )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=1,
+        metavar="J",
+        help="local processes working on the study (one CPU core each; the numbers are "
+        "the same for any J)",
+    )
     p.add_argument("--no-report", action="store_true", help="do not render RUN/report/")
     p.set_defaults(func=run)
 
@@ -96,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
             argv=["uavspec", *sys.argv[1:]],
             poll_s=args.poll,
             max_idle_s=args.max_idle,
+            jobs=args.jobs,
         )
     except StudyFailed as error:
         print(f"uavspec: study failed: {error}", file=sys.stderr)

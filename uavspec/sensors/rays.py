@@ -5,7 +5,15 @@ Rays fan out in azimuth (0 = forward, positive = left) on one or more elevation 
 
     [one-hot of the detected tag ..., miss, distance / max_length]
 
-``miss`` is 1 when nothing detectable was hit, and the distance is then 1. A hit on something
+``miss`` is 1 when nothing detectable was hit, and the distance is then 1.
+
+``cast_radius`` > 0 makes every ray a sphere cast, as ML-Agents' "Sphere Cast Radius" (0.5 m
+by default there): the reading is how far a ball of that radius travels before it touches
+something. It is computed exactly as a ray cast against the inflated scene (each solid grown
+by the radius: trunks and spheres by ``r``, the ground raised, the ceiling lowered and the
+walls moved in by ``r``); a trunk's top rim is grown as a flat cap, not rounded, and a ball
+that starts overlapping a solid reads it at distance 0 (ML-Agents would skip that collider).
+Thin obstacles between two rays are then seen from ``r / sin(spacing / 2)`` farther away. A hit on something
 whose tag is not listed blocks the ray and reads as a miss (ML-Agents would report the hit
 fraction with no tag). The world boundary (ceiling and walls) is virtual: it is cast, and
 blocks rays, only when ``"boundary"`` is listed in ``tags``.
@@ -17,6 +25,7 @@ below is the reference.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Literal
 
 import numpy as np
@@ -63,6 +72,11 @@ class RaysConfig(SensorConfig):
     )
     frame: Literal["heading", "body"] = Field(
         "heading", description="Rays turn with the heading only (level) or the full attitude."
+    )
+    cast_radius: float = Field(
+        0.0,
+        ge=0.0,
+        description="Sphere-cast radius [m] (ML-Agents' Sphere Cast Radius); 0 = thin rays.",
     )
 
     @model_validator(mode="after")
@@ -112,8 +126,11 @@ class Rays(Sensor):
         self.local = ray_directions(cfg.azimuths_deg, cfg.elevations_deg)
         self.codes = np.array([TAG_NAMES.index(t) for t in cfg.tags], dtype=np.int8)
         boundary = "boundary" in cfg.tags
-        self.ceiling = scene.ground + scene.ceiling if boundary else None
-        self.walls = Walls.from_scene(scene) if boundary else None
+        r = cfg.cast_radius
+        self.ground = scene.ground + r
+        self.target_radius = scene.target_radius + r
+        self.ceiling = scene.ground + scene.ceiling - r if boundary else None
+        self.walls = Walls.from_scene(scene).shrunk(r) if boundary else None
         # rays sharing a horizontal direction share the trunks' line test (heading frame only)
         self._groups = _geometry_kernel.ray_groups(
             self.local if cfg.frame == "heading" else None, len(self.local)
@@ -155,23 +172,31 @@ class Rays(Sensor):
                 cfg.frame == "body",
                 self.codes,
                 cfg.max_length,
-                self.scene.ground,
-                (obs.cylinders, obs.cylinder_mask, obs.boxes, obs.box_mask, obs.spheres,
-                 obs.sphere_mask),
+                self.ground,
+                (self._grown(obs.cylinders, 2, 3), obs.cylinder_mask, self._grown(obs.boxes, 3, 6),
+                 obs.box_mask, self._grown(obs.spheres, 3, 4), obs.sphere_mask),
                 frame.target,
-                self.scene.target_radius,
+                self.target_radius,
                 self.ceiling,
                 self._walls_code,
                 self._groups,
             )  # fmt: skip
+        obs = frame.obstacles
+        if cfg.cast_radius > 0:
+            obs = dataclasses.replace(
+                obs,
+                cylinders=self._grown(obs.cylinders, 2, 3),
+                boxes=self._grown(obs.boxes, 3, 6),
+                spheres=self._grown(obs.spheres, 3, 4),
+            )
         dist, tag = cast_rays(
             frame.body.position,
             self.directions(frame),
             cfg.max_length,
-            self.scene.ground,
-            frame.obstacles,
+            self.ground,
+            obs,
             frame.target,
-            self.scene.target_radius,
+            self.target_radius,
             ceiling=self.ceiling,
             walls=self.walls,
         )
@@ -183,6 +208,17 @@ class Rays(Sensor):
         out[..., t] = ~seen
         out[..., t + 1] = np.where(seen, dist / cfg.max_length, 1.0)
         return out.reshape(tag.shape[0], -1)
+
+    def _grown(self, solids: np.ndarray, first: int, stop: int) -> np.ndarray:
+        """``solids`` with the size columns ``first:stop`` (a radius, or a box's half extents)
+        grown by the cast radius; the array itself when the rays are thin. A trunk's height
+        stays: the ground, which it stands on, is raised by the radius already."""
+        r = self.config.cast_radius
+        if r == 0 or solids.shape[1] == 0:
+            return solids
+        grown = solids.copy()
+        grown[..., first:stop] += r
+        return grown
 
     def null_value(self) -> np.ndarray:
         per_ray = np.zeros(len(self.config.tags) + 2, dtype=np.float32)

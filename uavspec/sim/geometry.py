@@ -50,6 +50,18 @@ class Walls:
             scene.world_shape, scene.world_x, scene.world_y, scene.world_center, scene.world_radius
         )
 
+    def shrunk(self, margin: float) -> Walls:
+        """The walls moved inwards by ``margin`` [m] (a sphere cast of that radius)."""
+        if margin == 0:
+            return self
+        return Walls(
+            self.shape,
+            (self.x[0] + margin, self.x[1] - margin),
+            (self.y[0] + margin, self.y[1] - margin),
+            self.center,
+            max(self.radius - margin, 0.0),
+        )
+
     def kernel_code(self) -> tuple[int, np.ndarray]:
         """``(WALLS_* code, parameters)`` as the compiled ray cast reads them."""
         if self.shape == "box":

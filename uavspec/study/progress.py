@@ -38,6 +38,10 @@ def progress_hooks(plan: Plan, enabled: bool, done_units: int, done_trials: int)
     with Progress(*columns, transient=False) as bar:
         stages = bar.add_task("stages (algorithm x stage)", total=len(plan.units))
         trials = bar.add_task("trials", total=total_trials)
+        seeds = plan.evaluation.repeat_seeds
+        chains = None
+        if seeds:
+            chains = bar.add_task("repeat-seed chains", total=len(plan.labels) * len(seeds))
         steps = bar.add_task("current trial (env steps)", total=1)
         bar.update(stages, completed=done_units)
         bar.update(trials, completed=done_trials)
@@ -57,7 +61,22 @@ def progress_hooks(plan: Plan, enabled: bool, done_units: int, done_trials: int)
             if finished_in[key] >= unit.trials:
                 bar.advance(stages)
 
-        yield Hooks(started=started, step=step, finished=finished)
+        def chain_started(label: str, seed: int) -> None:
+            bar.reset(steps, total=None, description=f"repeat chain {label} seed {seed}")
+
+        def synced(units: int, trials_done: int, chains_done: int) -> None:
+            bar.update(stages, completed=units)
+            bar.update(trials, completed=trials_done)
+            if chains is not None:
+                bar.update(chains, completed=chains_done)
+
+        yield Hooks(
+            started=started,
+            step=step,
+            finished=finished,
+            chain_started=chain_started,
+            synced=synced,
+        )
 
 
 def _fmt(value: Any, spec: str = ".3g") -> str:

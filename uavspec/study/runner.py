@@ -7,6 +7,14 @@ running elsewhere it polls (sleeping ``poll_s``), and gives up after ``max_idle_
 any trial finishing. Stage ``s + 1`` of an algorithm starts only once every slot of stage
 ``s`` is finished, whichever worker finished it.
 
+Once an algorithm's last stage is finished, the processes of ``uavspec run`` (not the
+``uavspec worker`` ones) also take its repeated-seed chains (:mod:`uavspec.study.repeats`).
+
+``jobs=J`` runs J - 1 more local processes beside this one, on the same storage. Results are
+identical to one process: a slot whose sampling or pruning could depend on the other trials of
+its study waits until every lower slot is finished (:func:`~uavspec.study.slots.next_free_slot`),
+and everything else is seeded per slot or per chain.
+
 Resume: in single-process mode (the default SQLite storage in the run folder) every RUNNING
 trial found at start was left by a killed run: it is failed as ``interrupted`` and its slot
 re-run with the same parameters and seed. With ``storage=URL`` the heartbeat decides.
@@ -14,10 +22,12 @@ re-run with the same parameters and seed. With ``storage=URL`` the heartbeat dec
 
 from __future__ import annotations
 
+import contextlib
+import multiprocessing
 import shutil
 import sys
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,17 +37,20 @@ from optuna.trial import TrialState
 
 from uavspec.errors import UavspecError
 from uavspec.spec.loader import load_spec, load_spec_with_source
+from uavspec.study import repeats as chains
 from uavspec.study import storage as store
-from uavspec.study.final import final_evaluation, seed_repeats
+from uavspec.study.final import final_evaluation
 from uavspec.study.objective import select
 from uavspec.study.plan import Plan, Unit, build_plan
 from uavspec.study.progress import print_summary, progress_hooks
 from uavspec.study.results import RESULTS_FILE, build_results, now, write_json, write_manifest
+from uavspec.study.search import sampled_names
 from uavspec.study.slots import (
     FAIL_REASON,
     INTERRUPTED,
     SLOT,
     all_done,
+    history_free_slots,
     next_free_slot,
     slot_states,
 )
@@ -79,6 +92,8 @@ class Scan:
     waiting: bool
     failed: dict[str, str]
     finished: int
+    finished_units: int = 0
+    done_labels: tuple[str, ...] = ()
 
 
 def scan(ctx: Context) -> Scan:
@@ -107,11 +122,24 @@ def scan(ctx: Context) -> Scan:
             elif study.user_attrs.get("selected_slot") != best.user_attrs[SLOT]:
                 study.set_user_attr("selected_slot", best.user_attrs[SLOT])
             continue
-        slot = next_free_slot(states)
+        slot = next_free_slot(states, _history_free(unit))
         if slot is not None:
-            return Scan((unit, slot), waiting, failed, finished)
+            return Scan((unit, slot), waiting, failed, finished, len(done))
         waiting = True
-    return Scan(None, waiting, failed, finished)
+    last = len(ctx.plan.stages) - 1
+    labels = tuple(lb for lb in ctx.plan.labels if (lb, last) in done and lb not in failed)
+    return Scan(None, waiting, failed, finished, len(done), labels)
+
+
+def _history_free(unit: Unit) -> int:
+    stage = unit.stage
+    return history_free_slots(
+        stage.sampler.kind,
+        stage.sampler.n_startup_trials,
+        stage.pruner.kind,
+        stage.pruner.n_startup_trials,
+        bool(sampled_names(stage.search_for(unit.label))),
+    )
 
 
 def mark_interrupted(ctx: Context) -> int:
@@ -129,16 +157,37 @@ def mark_interrupted(ctx: Context) -> int:
     return count
 
 
-def work(ctx: Context, *, poll_s: float = 2.0, max_idle_s: float = 6 * 3600) -> dict[str, str]:
-    """Run trials until every unit is finished or blocked by a failed stage; returns the
-    failed chains (label -> message)."""
+def _next_chain(ctx: Context, labels: tuple[str, ...]) -> tuple[str, int] | None:
+    """Claim the first repeated-seed chain of a finished algorithm that nobody has taken."""
+    if not ctx.plan.evaluation.repeat_seeds or not labels:
+        return None
+    for label, seed in chains.chains(ctx, list(labels)):
+        if chains.claim(ctx, label, seed):
+            return label, seed
+    return None
+
+
+def work(
+    ctx: Context, *, poll_s: float = 2.0, max_idle_s: float = 6 * 3600, repeats: bool = False
+) -> dict[str, str]:
+    """Run trials until every unit is finished or blocked by a failed stage, then (with
+    ``repeats``) the repeated-seed chains nobody else has claimed; returns the failed
+    algorithms (label -> message)."""
     idle_since: float | None = None
     last_finished = -1
     while True:
         found = scan(ctx)
+        ctx.hooks.synced(found.finished_units, found.finished, chains.finished_count(ctx))
         if found.job is not None:
             run_slot(ctx, *found.job)
             idle_since = None
+            continue
+        chain = _next_chain(ctx, found.done_labels) if repeats else None
+        if chain is not None:
+            try:
+                chains.run_chain(ctx, *chain)
+            finally:
+                chains.release(ctx, *chain)
             continue
         if not found.waiting:
             return found.failed
@@ -211,11 +260,13 @@ def run_study(
     argv: list[str] | None = None,
     poll_s: float = 2.0,
     max_idle_s: float = 6 * 3600,
+    jobs: int = 1,
 ) -> tuple[Path, dict[str, Any]]:
     """Run (or resume) the whole study of ``spec_file`` and return (run folder, results).
 
-    Without ``storage`` the study lives in ``RUN/optuna.db`` and this is the only process;
-    with an RDB URL it works as one more worker and waits for the others. Then it evaluates
+    Without ``storage`` the study lives in ``RUN/optuna.db`` and this process (with its
+    ``jobs - 1`` local helpers) is the only one; with an RDB URL it works as one more worker
+    and waits for the others. The numbers do not depend on ``jobs``. Then it evaluates
     each algorithm's selected policy, writes ``results.json`` and ``manifest.json`` and
     renders the report (if :mod:`uavspec.report` is installed). Raises
     :class:`~uavspec.study.trial.StudyFailed` after writing the results when a stage of some
@@ -229,16 +280,20 @@ def run_study(
     write_manifest(run_dir, plan, spec_file=str(spec_file), storage_url=url, session=session)
     if storage is None:
         mark_interrupted(ctx)
+    chains.clear_claims(ctx)
+    if jobs < 1:
+        raise UavspecError(f"jobs must be >= 1, but got jobs={jobs}")
     units, trials = _progress_start(ctx)
-    with progress_hooks(plan, progress, units, trials) as hooks:
+    args = (str(spec_file), dict(overrides or {}), quick, str(run_dir), url, storage is not None)
+    with progress_hooks(plan, progress, units, trials) as hooks, _helpers(jobs - 1, args, device):
         ctx.hooks = hooks
-        failed = work(ctx, poll_s=poll_s, max_idle_s=max_idle_s)
+        failed = work(ctx, poll_s=poll_s, max_idle_s=max_idle_s, repeats=True)
     evaluations: dict[str, dict[str, Any] | None] = {}
     repeats: dict[str, dict[str, Any] | None] = {}
     for label in plan.labels:
         if label not in failed:
             evaluations[label] = final_evaluation(ctx, label)
-            repeats[label] = seed_repeats(ctx, label)
+            repeats[label] = chains.seed_repeats(ctx, label)
     finished = now()
     timing = {"started": started, "finished": finished, "wall_time_s": time.perf_counter() - clock}
     results = build_results(ctx, evaluations, repeats, timing)
@@ -252,6 +307,56 @@ def run_study(
     if failed:
         raise StudyFailed("; ".join(failed.values()))
     return run_dir, results
+
+
+def _helper_main(
+    args: tuple[str, dict[str, Any], bool, str, str, bool], device: str, poll_s: float
+) -> None:
+    """One local helper of ``uavspec run --jobs``: the same work loop, without output."""
+    spec_file, overrides, quick, run_dir, url, heartbeat = args
+    plan = load_plan(spec_file, overrides, quick=quick)
+    rdb = store.open_storage(url, heartbeat=heartbeat)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    ctx = Context(plan=plan, storage=rdb, run_dir=Path(run_dir), device=device)
+    try:
+        work(ctx, poll_s=poll_s, repeats=True)
+    except KeyboardInterrupt:
+        sys.exit(130)
+
+
+@contextlib.contextmanager
+def _helpers(
+    count: int, args: tuple[str, dict[str, Any], bool, str, str, bool], device: str
+) -> Iterator[None]:
+    """Start ``count`` helper processes; on leaving, wait for them (stop them on an error)
+    and raise if one failed (its traceback went to stderr)."""
+    if count <= 0:
+        yield
+        return
+    mp = multiprocessing.get_context("spawn")
+    procs = [
+        mp.Process(target=_helper_main, args=(args, device, 0.5), name=f"uavspec-job-{k + 2}")
+        for k in range(count)
+    ]
+    for proc in procs:
+        proc.start()
+    try:
+        yield
+    except BaseException:
+        for proc in procs:  # Ctrl-C reached them too: give them time to fail their trials
+            proc.join(timeout=10)
+            if proc.is_alive():
+                proc.terminate()
+                proc.join()
+        raise
+    for proc in procs:
+        proc.join()
+    bad = [f"{p.name} (exit code {p.exitcode})" for p in procs if p.exitcode != 0]
+    if bad:
+        raise UavspecError(
+            f"a local job of --jobs failed: {', '.join(bad)}; its error is printed above. "
+            "Run the same command again to resume."
+        )
 
 
 def _render(run_dir: Path) -> None:

@@ -80,9 +80,40 @@ def slot_states(trials: Sequence[FrozenTrial], planned: int) -> list[SlotState]:
     return states
 
 
-def next_free_slot(states: Sequence[SlotState]) -> int | None:
-    """The lowest slot that is neither finished nor running."""
-    return next((s.slot for s in states if s.free), None)
+def next_free_slot(states: Sequence[SlotState], history_free: int | None = None) -> int | None:
+    """The lowest slot that is neither finished nor running, and may start now.
+
+    ``history_free``: the slots below it come out the same whatever other trials are finished
+    when they run (see :func:`history_free_slots`), so they may run side by side. A slot from
+    it on waits until every lower slot is finished: it then sees exactly what it would see in
+    one process, which keeps a parallel study equal to a serial one. None: no slot waits."""
+    for state in states:
+        if not state.free:
+            continue
+        if history_free is None or state.slot < history_free:
+            return state.slot
+        if all(s.done for s in states[: state.slot]):
+            return state.slot
+        return None
+    return None
+
+
+def history_free_slots(
+    sampler_kind: str, sampler_startup: int, pruner_kind: str, pruner_startup: int, sampled: bool
+) -> int:
+    """How many leading slots do not depend on the other trials of their study.
+
+    A slot's parameters depend on the finished trials only once TPE leaves its random start
+    (``n_startup_trials`` complete trials; each sampler is seeded by the slot, so the random
+    draws are the slot's own); the median pruner acts only from ``n_startup_trials`` complete
+    trials on. While only slots below both limits run, fewer complete trials than either limit
+    can exist, so each of those slots samples and prunes exactly as it would alone."""
+    limits = [10**9]
+    if sampled and sampler_kind == "tpe":
+        limits.append(sampler_startup)
+    if pruner_kind != "none":
+        limits.append(pruner_startup)
+    return min(limits)
 
 
 def all_done(states: Sequence[SlotState]) -> bool:

@@ -60,6 +60,10 @@ class Hooks:
     started: Callable[[Unit, int, int], None] = lambda unit, slot, steps: None
     step: Callable[[int], None] = lambda step: None
     finished: Callable[[Unit, int, str], None] = lambda unit, slot, state: None
+    chain_started: Callable[[str, int], None] = lambda label, seed: None
+    chain_finished: Callable[[str, int], None] = lambda label, seed: None
+    synced: Callable[[int, int, int], None] = lambda units, trials, chains: None
+    """``synced(units, trials, chains)``: what every process has finished, after each scan."""
 
 
 @dataclass

@@ -199,6 +199,8 @@ class BaseTrainer(ABC):
                     if not self.run_eval():
                         stopped = True
                         break
+            if every is not None and next_eval == every and not stopped:
+                self.run_eval()  # ended before its first evaluation (short episodic budgets)
         final = {**self.tracker.recent_metrics(), **self.last_eval}
         final["global_step"] = float(self.global_step)
         checkpoint = self.save(self.logdir / CHECKPOINT_FILE)

@@ -245,8 +245,27 @@ def test_parallel_jobs_give_the_numbers_of_one_process(tmp_path: Path) -> None:
         t.user_attrs["worker"]
         for unit in ("ppo:near", "ppo:full", "reinforce:near", "reinforce:full")
         for t in optuna.load_study(
-            study_name=f"tiny-study:{unit}", storage=f"sqlite:///{tmp_path / 'jobs-2' / 'optuna.db'}"
+            study_name=f"tiny-study:{unit}",
+            storage=f"sqlite:///{tmp_path / 'jobs-2' / 'optuna.db'}",
         ).trials
     }
     assert len(workers) == 2  # both processes ran trials
     assert deterministic(runs[2], drop=("argv",)) == deterministic(runs[1], drop=("argv",))
+
+
+def test_per_trial_values_set_each_slot_without_search(tmp_path: Path) -> None:
+    overrides = {
+        "algorithms": [{"kind": "ppo", "num_envs": 8, "num_steps": 32, "num_minibatches": 2}],
+        "curriculum.stages.near.search": {
+            "ppo": {"learning_rate": {"kind": "per_trial", "values": [3.0e-4, 7.0e-4]}}
+        },
+        "curriculum.stages.full.trials": 1,
+    }
+    _, results = run_study(TINY, out=tmp_path, overrides=overrides, progress=False, render=False)
+    trials = results["algorithms"]["ppo"]["stages"][0]["trials"]
+    assert [
+        t["hyperparameters"]["learning_rate"] for t in sorted(trials, key=lambda t: t["slot"])
+    ] == [
+        3.0e-4,
+        7.0e-4,
+    ]

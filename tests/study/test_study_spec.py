@@ -95,6 +95,30 @@ def test_stage_problems_are_at_the_stage_lines(tmp_path: Path) -> None:
     assert "num_steps: must be >= 1, got 0" in messages
 
 
+def test_per_trial_values_need_one_value_per_trial(tmp_path: Path) -> None:
+    path = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              trials: 3
+              search:
+                ppo:
+                  learning_rate: {kind: per_trial, values: [1.0e-4, 2.0e-4]}
+                  gamma: {kind: per_trial, values: [0.9, 0.95, 1.5]}
+        """,
+    )
+    found = {(key, line): message for key, line, message in _problems(path)}
+    assert set(found) == {
+        ("curriculum.stages.0.search.ppo.learning_rate.values", 9),
+        ("curriculum.stages.0.search.ppo.gamma.values.2", 10),
+    }
+    assert (
+        "2 values for trials=3" in found[("curriculum.stages.0.search.ppo.learning_rate.values", 9)]
+    )
+
+
 def test_stage_that_changes_the_observation_is_rejected(tmp_path: Path) -> None:
     path = _write(
         tmp_path,

@@ -99,6 +99,8 @@ def _candidates(param: Any) -> list[tuple[str, Any]]:
         return [("low", param.low), ("high", param.high)]
     if kind == "categorical":
         return [(f"choices.{i}", v) for i, v in enumerate(param.choices)]
+    if kind == "per_trial":
+        return [(f"values.{i}", v) for i, v in enumerate(param.values)]
     return [("value", param.value)]
 
 
@@ -126,6 +128,12 @@ def _search(
                 )
                 problems.append(sources.problem(here, message))
                 continue
+            if param.kind == "per_trial" and len(param.values) != stage.trials:
+                message = (
+                    f"per_trial needs one value per trial: {len(param.values)} values for "
+                    f"trials={stage.trials}"
+                )
+                problems.append(sources.problem((*here, "values"), message))
             for key, value in _candidates(param):
                 try:
                     config.model_validate({**_entry(data, index, config), name: value})

@@ -82,8 +82,16 @@ class FixedParam(StrictModel):
     value: Any = Field(description="The hyperparameter's value in this stage.")
 
 
+class PerTrialParam(StrictModel):
+    """A fixed value per trial slot, no search: slot ``k`` trains with ``values[k]`` (to replay
+    published settings trial by trial). Needs one value per planned trial of the stage."""
+
+    kind: Literal["per_trial"] = "per_trial"
+    values: list[Scalar] = Field(min_length=1, description="The value of each trial slot.")
+
+
 SearchParam = Annotated[
-    UniformParam | LogUniformParam | IntParam | CategoricalParam | FixedParam,
+    UniformParam | LogUniformParam | IntParam | CategoricalParam | FixedParam | PerTrialParam,
     Field(discriminator="kind"),
 ]
 
@@ -294,6 +302,7 @@ __all__ = [
     "Report",
     "Sampler",
     "ScheduleSegment",
+    "PerTrialParam",
     "SearchParam",
     "Select",
     "Stage",

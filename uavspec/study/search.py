@@ -1,5 +1,8 @@
 """Optuna pieces of a stage: its sampler (seeded per slot), pruner and search-space suggestions.
 
+``per_trial`` values are suggested as a categorical whose value the sampler fixes to the
+slot's entry, so Optuna records them as parameters like the sampled ones.
+
 A fresh sampler is made for each ask, seeded from the slot (see :mod:`uavspec.study.plan`):
 TPE with ``constant_liar=False`` then depends only on the finished trials, so an interrupted
 and resumed study samples what an uninterrupted one would. A retried slot reuses its earlier
@@ -53,13 +56,19 @@ def suggest(trial: optuna.Trial, space: Mapping[str, Any]) -> dict[str, Any]:
             params[name] = trial.suggest_float(name, p.low, p.high, log=True)
         elif p.kind == "int":
             params[name] = trial.suggest_int(name, p.low, p.high, step=p.step, log=p.log)
-        elif p.kind == "categorical":
-            params[name] = trial.suggest_categorical(name, list(p.choices))
+        elif p.kind in ("categorical", "per_trial"):  # per_trial: fixed by the sampler
+            choices = p.choices if p.kind == "categorical" else list(dict.fromkeys(p.values))
+            params[name] = trial.suggest_categorical(name, list(choices))
         else:
             params[name] = p.value
     return params
 
 
 def sampled_names(space: Mapping[str, Any]) -> list[str]:
-    """The names Optuna draws (every kind but ``fixed``)."""
-    return [name for name, p in space.items() if p.kind != "fixed"]
+    """The names Optuna draws (every kind but ``fixed`` and ``per_trial``)."""
+    return [name for name, p in space.items() if p.kind not in ("fixed", "per_trial")]
+
+
+def per_trial_values(space: Mapping[str, Any], slot: int) -> dict[str, Any]:
+    """The ``per_trial`` values of slot ``slot`` (the sampler returns them as given)."""
+    return {name: p.values[slot] for name, p in space.items() if p.kind == "per_trial"}

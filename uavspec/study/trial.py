@@ -34,7 +34,13 @@ from uavspec.spec.models import AlgorithmSpec
 from uavspec.study import storage as store
 from uavspec.study.objective import EpisodeWindow, EvalCallback, objective, select
 from uavspec.study.plan import Plan, Unit, sampler_seed
-from uavspec.study.search import make_pruner, make_sampler, sampled_names, suggest
+from uavspec.study.search import (
+    make_pruner,
+    make_sampler,
+    per_trial_values,
+    sampled_names,
+    suggest,
+)
 from uavspec.study.slots import (
     FAIL_REASON,
     INTERRUPTED,
@@ -120,6 +126,7 @@ def _ask(ctx: Context, unit: Unit, slot: int) -> tuple[optuna.Study, optuna.Tria
     study = store.load(ctx.storage, unit)
     state = slot_states(study.get_trials(deepcopy=False), unit.trials)[slot]
     fixed = {k: v for k, v in (retry_params(state) or {}).items() if k in sampled_names(space)}
+    fixed.update(per_trial_values(space, slot))
     sampler = make_sampler(
         unit.stage.sampler, sampler_seed(spec_seed, unit.label, unit.stage_index, slot), fixed
     )

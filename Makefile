@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-train clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-train sujecki2026 clean
 
 setup: $(STAMP)
 
@@ -38,6 +38,14 @@ bench-env: setup
 
 bench-train: setup
 	OMP_NUM_THREADS=1 $(BIN)/python runners/bench_train.py --out reports/bench/train.md
+
+# The quadrotor study's reference report: the study (about 15 min on 2 cores), the observation
+# ablation (about 10 min), the replay of the paper's settings (a few minutes), then the report.
+sujecki2026: setup
+	$(BIN)/uavspec run specs/sujecki2026/study.yaml --jobs 2 --no-report
+	$(BIN)/python runners/sujecki2026_ablation.py --jobs 2
+	$(BIN)/uavspec run specs/sujecki2026/replay.yaml --jobs 2 --no-report
+	$(BIN)/python runners/sujecki2026_report.py --run runs/sujecki2026 --replay runs/sujecki2026-replay
 
 clean:
 	rm -rf $(VENV) runs

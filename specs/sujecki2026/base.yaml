@@ -24,14 +24,16 @@ scenario:
 
 # 9 azimuths x 3 elevation layers = 27 rays x (3 tags + miss + distance) = 135, plus 8 IMU values
 # and 4 of target bearing/distance: 147 observations (the paper: 146, rays + internal state).
+# The rays are sphere casts of radius 0.5 m, ML-Agents' default "Sphere Cast Radius": with thin
+# rays 15 degrees apart a 1 m trunk slips between two of them from 4 m on (8 m with the ball).
 sensors:
-  - {kind: rays, rays_per_direction: 4, max_ray_degrees: 60, elevations_deg: [0, -20, -45], max_length: 30.0, tags: [ground, obstacle, target]}
+  - {kind: rays, rays_per_direction: 4, max_ray_degrees: 60, elevations_deg: [0, -20, -45], max_length: 30.0, tags: [ground, obstacle, target], cast_radius: 0.5}
   - {kind: imu, include_yaw: false}
   - {kind: target_relative, frame: heading}
 
 actions: {locked: []}
 
-# The 14 terms of Table 1 / Section 2.5, in the paper's order; weights are ours (the paper
+# The 14 terms of Table 1 / Section 2.5, in the paper's order (plus out_of_bounds); weights are ours (the paper
 # tunes them experimentally and does not publish them). Raised against the first pass for the
 # trees stage: leave_radius 1 -> 4, obstacle_trigger 0.1 -> 0.5, obstacle_collision 20 -> 50, and
 # approach/moving_away saturating at 4 m/s instead of 6 (slower, safer flight between trees).
@@ -51,5 +53,8 @@ rewards:
     - {kind: obstacle_trigger, weight: 0.5}                # per step within trigger_margin of a tree
     - {kind: ground_collision, weight: 20.0}
     - {kind: obstacle_collision, weight: 50.0}             # a crash costs as much as the target earns
+    # Not one of the paper's 14: our world has a ceiling (25 m), and leaving through it ended an
+    # episode for free; policies learned to escape upwards from dense trees. It costs a crash now.
+    - {kind: out_of_bounds, weight: 50.0}
 
 termination: {max_steps: 250}

@@ -87,17 +87,17 @@ curriculum:
     # Stage 3 (Tables 12-16): trees in a new random layout every episode, all four channels.
     - name: trees
       overrides:
-        scenario.obstacles.count: [4, 10]
+        scenario.obstacles.count: [4, 12]
         scenario.obstacles.region_x: [4, 30]
-        scenario.obstacles.region_y: [-12, 12]
-        scenario.target.spawn: {kind: uniform_box, low: [14, -10, 2], high: [28, 10, 10]}
-        scenario.agents.uav.spawn: {kind: uniform_box, low: [-2, -3, 3], high: [2, 3, 7]}
+        scenario.obstacles.region_y: [-14, 14]
+        scenario.target.spawn: {kind: uniform_box, low: [14, -12, 2], high: [30, 12, 10]}
+        scenario.agents.uav.spawn: {kind: uniform_box, low: [-2, -4, 3], high: [2, 4, 7]}
         scenario.agents.uav.face_target: true
         scenario.agents.uav.yaw_deg: [-20, 20]
       trials: 2
       budgets:
-        ppo: {total_timesteps: 1000000}       # the paper: 65,000 (x15: obstacle avoidance from
-        reinforce: {num_episodes: 260}        #   scratch needs 0.5-1M steps here); REINFORCE: 260
+        ppo: {total_timesteps: 2500000}       # the paper: 65,000 (x38: 1M steps reached 65-83 %
+        reinforce: {num_episodes: 260}        #   in the unseen test, 1.5-2.5M 91-98 %); REINFORCE: 260
       search:
         ppo:                                  # narrowed around Table 14 (tests 1 and 2), so
           <<: *ppo_search                     # that 2 trials cannot draw a hopeless setting
@@ -110,8 +110,8 @@ curriculum:
         reinforce:
           <<: *reinforce_search
           max_steps: {kind: fixed, value: 250}
-      eval_every: 32500                       # REINFORCE's 260 x 250 steps must see 2 of them
-      eval_episodes: 30
+      eval_every: 125000                      # 20 evaluations of a PPO trial (REINFORCE: one at
+      eval_episodes: 30                       #   its end when its episodes end early)
       select: {metric: eval/success_rate, mode: max, last_k: 2}
 
 # Table 17: 100 attempts in the unseen scenario; and the selected chain retrained with 3 seeds.

@@ -2,10 +2,10 @@
 extends: base.yaml
 name: sujecki2026-trees
 overrides:
-  scenario.obstacles.count: [4, 10]
+  scenario.obstacles.count: [4, 12]
   scenario.obstacles.region_x: [4, 30]
-  scenario.obstacles.region_y: [-12, 12]
-  scenario.target.spawn: {kind: uniform_box, low: [14, -10, 2], high: [28, 10, 10]}
-  scenario.agents.uav.spawn: {kind: uniform_box, low: [-2, -3, 3], high: [2, 3, 7]}
+  scenario.obstacles.region_y: [-14, 14]
+  scenario.target.spawn: {kind: uniform_box, low: [14, -12, 2], high: [30, 12, 10]}
+  scenario.agents.uav.spawn: {kind: uniform_box, low: [-2, -4, 3], high: [2, 4, 7]}
   scenario.agents.uav.face_target: true
   scenario.agents.uav.yaw_deg: [-20, 20]

@@ -17,6 +17,8 @@ from uavspec.cli import main
 HERE = Path(__file__).parent
 SPEC = HERE / "specs" / "tiny_point_mass.yaml"
 GOLDEN = HERE / "golden_tiny.yaml"
+QUADROTOR_SPEC = HERE / "specs" / "sujecki2026_reduced.yaml"
+QUADROTOR_GOLDEN = HERE / "golden_sujecki2026_reduced.yaml"
 
 pytestmark = pytest.mark.skipif(
     importlib.util.find_spec("uavspec.commands.run") is None,
@@ -87,3 +89,14 @@ def test_evaluate_command_reproduces_the_runs_evaluation(tiny_run: Path, tmp_pat
     keys = ["episodes", "successes", "outcomes", "mean_return", "mean_length"]
     keys += ["mean_path_length_m", "mean_action_change", "success_interval"]
     assert {k: mine[k] for k in keys} == {k: theirs[k] for k in keys}
+
+
+def test_reduced_quadrotor_study_matches_its_golden_file(tmp_path: Path) -> None:
+    """The quadrotor study's whole pipeline at a reduced budget, run with two local jobs,
+    against the golden file written from a one-process run."""
+    if not QUADROTOR_GOLDEN.is_file():
+        pytest.fail(f"{QUADROTOR_GOLDEN.name} is missing: generate it as README.md here says")
+    out = tmp_path / "run"
+    args = ["run", str(QUADROTOR_SPEC), "--out", str(out), "--no-progress", "--no-report"]
+    assert main([*args, "--jobs", "2"]) == 0
+    assert main(["verify", str(out), "--golden", str(QUADROTOR_GOLDEN)]) == 0

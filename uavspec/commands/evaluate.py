@@ -23,7 +23,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "evaluate",
         help="evaluate a checkpoint on a spec (success rate, outcomes, path, smoothness)",
         description="Run a saved policy for N episodes on SPEC (deterministic actions unless "
-        "--stochastic) and print successes with a Wilson 95 %% interval, failures by outcome, "
+        "--stochastic) and print successes with a Wilson 95 % interval, failures by outcome, "
         "mean return, time to target, path length and control smoothness.",
     )
     p.add_argument("checkpoint", help="checkpoint.pt written by a trainer")

@@ -21,7 +21,7 @@ from uavspec.sim.spawn import sample_spawn
 from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
 from uavspec.sim.wind import air_velocity, wind_init, wind_step
 from uavspec.spec.models import Spec
-from uavspec.spec.scenario import FixedSpawn
+from uavspec.spec.scenario import FixedSpawn, SpawnDistribution
 
 _SPAWN_RETRIES = 32
 _OUTCOME_NAMES = np.asarray(OUTCOMES, dtype=object)
@@ -128,7 +128,9 @@ class BatchedSim:
         layout = _padded(
             sample_obstacles(scenario.obstacles, world, m, rng, keep_out), self._obstacle_widths
         )
-        start = self._clear_spawns(start, layout)
+        keep_out = float(getattr(scenario.obstacles, "keep_out", 0.0))
+        start = self._clear(start, agent.spawn, layout, max(keep_out, self._spawn_gap))
+        target = self._clear(target, scenario.target.spawn, layout, keep_out)
         yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
         if agent.face_target:
             delta = target - start
@@ -146,20 +148,27 @@ class BatchedSim:
         self.gust[mask] = wind_init(scenario.wind, m, self._rng_wind)
         self.rewards.reset(mask)
 
-    def _clear_spawns(self, start: np.ndarray, layout: ObstacleArrays) -> np.ndarray:
-        """Redraw spawn points that would start inside an obstacle (fixed layouts only)."""
-        spawn = self.compiled.agent.spawn
-        needed = self.scene.collision_radius + self.scene.trigger_margin
+    @property
+    def _spawn_gap(self) -> float:
+        return self.scene.collision_radius + self.scene.trigger_margin
+
+    def _clear(
+        self, points: np.ndarray, spawn: SpawnDistribution, layout: ObstacleArrays, gap: float
+    ) -> np.ndarray:
+        """Redraw the ``points`` (spawns or targets) that lie within ``gap`` [m] of an
+        obstacle's surface. Random tree layouts keep ``keep_out`` from them already; this is
+        for fixed layouts (``layout_seed``), whose trees do not move for each episode's draw,
+        so that both mean the same. A fixed spawn is left where it is."""
         for _ in range(_SPAWN_RETRIES):
-            bad = obstacle_clearance(start, layout, ground=self.scene.ground) <= needed
+            bad = obstacle_clearance(points, layout, ground=self.scene.ground) <= gap
             if not bad.any() or isinstance(spawn, FixedSpawn):
                 break
             redraw = sample_spawn(
                 spawn, self.spec.scenario.world, int(bad.sum()), self._rng_scenario
             )
-            start = start.copy()
-            start[bad] = redraw
-        return start
+            points = points.copy()
+            points[bad] = redraw
+        return points
 
     # --- step -----------------------------------------------------------------------------
 

@@ -1,0 +1,141 @@
+# uavspec golden results: regenerate with `uavspec golden RUN --out FILE`.
+format: 1
+generator: uavspec 0.1.0 (uavspec golden)
+spec:
+  name: sujecki2026-reduced
+  hash: b869a366277693718ca88fd606cf15f2d2f047ee036a3f474f9e325b3f7a684c
+  seed: 2026
+tolerance:
+  rtol: 1.0e-09
+  atol: 1.0e-09
+  note: The same spec, seed and platform give identical numbers, so the default tolerance
+    is exact up to float printing; another platform (CPU, BLAS, torch build) may need
+    a looser one.
+numbers:
+  algorithms:
+    ppo:
+      stages:
+        open_field:
+          selected_slot: 0
+          selected_objective: 0.1
+          trials:
+            '0':
+              state: COMPLETE
+              seed: 580060174
+              objective: 0.1
+            '1':
+              state: COMPLETE
+              seed: 108373516
+              objective: 0.0
+        vertical:
+          selected_slot: 0
+          selected_objective: 0.0
+          trials:
+            '0':
+              state: COMPLETE
+              seed: 203843976
+              objective: 0.0
+            '1':
+              state: COMPLETE
+              seed: 1294286228
+              objective: 0.0
+        trees:
+          selected_slot: 0
+          selected_objective: 0.0
+          trials:
+            '0':
+              state: COMPLETE
+              seed: 2143615829
+              objective: 0.0
+      evaluation:
+        episodes: 20
+        successes: 0
+        success_rate: 0.0
+        success_interval:
+        - 0.0
+        - 0.16112516018512965
+        outcomes:
+          success: 0
+          crash_ground: 0
+          crash_obstacle: 9
+          out_of_bounds: 0
+          timeout: 11
+        mean_return: -15.0824043367608
+        mean_length: 206.55
+        mean_time_to_target_s: null
+        mean_path_length_m: 26.385314589351232
+        mean_action_change: 0.00017995762663404046
+      seed_repeats:
+        seeds:
+        - 1
+        - 2
+        success_rates:
+        - 0.0
+        - 0.0
+        mean: 0.0
+        interval:
+        - 0.0
+        - 0.0
+    reinforce:
+      stages:
+        open_field:
+          selected_slot: 0
+          selected_objective: 0.0
+          trials:
+            '0':
+              state: COMPLETE
+              seed: 580060174
+              objective: 0.0
+            '1':
+              state: COMPLETE
+              seed: 108373516
+              objective: 0.0
+        vertical:
+          selected_slot: 0
+          selected_objective: 0.0
+          trials:
+            '0':
+              state: COMPLETE
+              seed: 203843976
+              objective: 0.0
+            '1':
+              state: COMPLETE
+              seed: 1294286228
+              objective: 0.0
+        trees:
+          selected_slot: 0
+          selected_objective: 0.0
+          trials:
+            '0':
+              state: COMPLETE
+              seed: 2143615829
+              objective: 0.0
+      evaluation:
+        episodes: 20
+        successes: 0
+        success_rate: 0.0
+        success_interval:
+        - 0.0
+        - 0.16112516018512965
+        outcomes:
+          success: 0
+          crash_ground: 0
+          crash_obstacle: 0
+          out_of_bounds: 0
+          timeout: 20
+        mean_return: -6.333398923200483
+        mean_length: 250.0
+        mean_time_to_target_s: null
+        mean_path_length_m: 12.15401783085467
+        mean_action_change: 2.3405030850006625e-05
+      seed_repeats:
+        seeds:
+        - 1
+        - 2
+        success_rates:
+        - 0.0
+        - 0.0
+        mean: 0.0
+        interval:
+        - 0.0
+        - 0.0

@@ -6,12 +6,14 @@
 - ``checkpoints/<algorithm>.pt``: each algorithm's selected last-stage policy, loadable by
   ``uavspec evaluate``;
 - ``replay/``: the report of the run of ``replay.yaml`` (the paper's own settings), if given;
-- ``README.md``: the comparison with the paper, line by line. Its explanations are text; every
+- ``README.md``: the comparison with the paper, line by line, with the tables of
+  ``ablation.md`` and ``robustness.md`` (written by their runners) when they are there. Its explanations are text; every
   number of ours in it is read here from the results files, every number of the paper from the
   spec's ``report.paper`` or from the paper's tables as quoted.
 
 Usage: python runners/sujecki2026_report.py --run runs/sujecki2026
        [--replay runs/sujecki2026-replay] [--ablation reports/sujecki2026/ablation.md]
+       [--robustness reports/sujecki2026/robustness.md]
        [--out reports/sujecki2026] [--command "uavspec run ..."]
 """
 
@@ -44,6 +46,15 @@ def _render(run: Path, out: Path) -> None:
 def _selected(results: dict[str, Any], label: str) -> dict[str, Any] | None:
     stage = results["algorithms"][label]["stages"][-1]
     return next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), None)
+
+
+def _copy_manifest(run: Path, target: Path) -> None:
+    """manifest.json, with the default SQLite storage shown relative to the run folder as
+    ``uavspec run`` writes it now (older runs recorded the absolute path of the machine)."""
+    manifest = json.loads((run / "manifest.json").read_text(encoding="utf-8"))
+    if str(manifest.get("storage", "")).endswith("/optuna.db"):
+        manifest["storage"] = f"sqlite:///{(run / 'optuna.db').as_posix()}"
+    target.write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
 
 
 def _copy_checkpoints(run: Path, results: dict[str, Any], out: Path) -> dict[str, Path]:
@@ -123,6 +134,11 @@ def _stage_rows(results: dict[str, Any], paper: dict[str, Any]) -> list[str]:
     return rows
 
 
+def _failures(results: dict[str, Any], label: str) -> str:
+    outcomes = results["algorithms"][label]["evaluation"]["outcomes"]
+    return ", ".join(f"{k} {v}" for k, v in outcomes.items() if k != "success" and v) or "none"
+
+
 def _steps_line(results: dict[str, Any], label: str) -> str:
     steps = []
     for stage in results["algorithms"][label]["stages"]:
@@ -136,10 +152,19 @@ def _wall_minutes(results: dict[str, Any]) -> float:
     return float(results["timing"]["wall_time_s"]) / 60.0
 
 
+def _embedded(path: Path) -> list[str]:
+    """A generated Markdown page without its title, and a link to it."""
+    body = path.read_text(encoding="utf-8").splitlines()
+    if body and body[0].startswith("# "):
+        body = body[2:] if len(body) > 1 and not body[1].strip() else body[1:]
+    return [*body, "", f"([{path.name}]({path.name}))"]
+
+
 def comparison(
     results: dict[str, Any],
     replay: dict[str, Any] | None,
     ablation: str | None,
+    robustness: str | None,
     command: str,
 ) -> str:
     paper = results["paper"]
@@ -260,17 +285,17 @@ def comparison(
             f"{_evaluation_line(replay, 'reinforce')} |",
             f"| REINFORCE, 3 seeds | – | {_repeats_line(replay, 'reinforce')} |",
             "",
-            "With 65,000 steps of trees PPO has not learned to avoid trunks in this simulator; "
-            "the study's larger trees budget is what closes the gap.",
+            f"How the replayed PPO policy fails: {_failures(replay, 'ppo')}. The settings are "
+            "the paper's; the budgets (65,000 steps in each of stages 2 and 3) are what the "
+            "study raises.",
             "",
         ]
-    if ablation is not None:
-        lines += [
-            "## Observation ablation (the paper's future work)",
-            "",
-            f"See [{Path(ablation).name}]({Path(ablation).name}).",
-            "",
-        ]
+    for title, path in (
+        ("Observation ablation (the paper's future work)", ablation),
+        ("Beyond the one unseen layout", robustness),
+    ):
+        if path is not None:
+            lines += [f"## {title}", "", *_embedded(Path(path)), ""]
     lines += [
         "## What differs and is not explained by the protocol",
         "",
@@ -292,6 +317,7 @@ def main() -> int:
     parser.add_argument("--run", default="runs/sujecki2026")
     parser.add_argument("--replay", default=None)
     parser.add_argument("--ablation", default="reports/sujecki2026/ablation.md")
+    parser.add_argument("--robustness", default="reports/sujecki2026/robustness.md")
     parser.add_argument("--out", default="reports/sujecki2026")
     parser.add_argument("--command", default="uavspec run specs/sujecki2026/study.yaml --jobs 2")
     args = parser.parse_args()
@@ -305,8 +331,8 @@ def main() -> int:
             target.unlink()
     _render(run, out)
     results = _results(run)
-    for name in ("results.json", "manifest.json"):
-        shutil.copyfile(run / name, out / name)
+    shutil.copyfile(run / "results.json", out / "results.json")
+    _copy_manifest(run, out / "manifest.json")
     _copy_checkpoints(run, results, out)
     replay = None
     if args.replay:
@@ -314,7 +340,8 @@ def main() -> int:
         replay = _results(Path(args.replay))
         shutil.copyfile(Path(args.replay) / "results.json", out / "replay" / "results.json")
     ablation = args.ablation if Path(args.ablation).is_file() else None
-    text = comparison(results, replay, ablation, args.command)
+    robustness = args.robustness if Path(args.robustness).is_file() else None
+    text = comparison(results, replay, ablation, robustness, args.command)
     (out / "README.md").write_text(text + "\n", encoding="utf-8")
     print(f"wrote {out}/README.md")
     return 0

@@ -162,6 +162,14 @@ def _versions() -> dict[str, str | None]:
     return out
 
 
+def _storage_shown(run_dir: Path, url: str) -> str:
+    """The storage URL without a password; the default SQLite file as the run folder was
+    named (usually relative), so that a manifest does not record where the machine keeps it."""
+    if url == store.default_url(run_dir):
+        return f"sqlite:///{(run_dir / store.STORAGE_FILE).as_posix()}"
+    return store.redact(url)
+
+
 def write_manifest(
     run_dir: Path, plan: Plan, *, spec_file: str, storage_url: str, session: dict[str, Any]
 ) -> Path:
@@ -200,7 +208,7 @@ def write_manifest(
             else plan.spec.seed + 1,
             "repeat_seeds": list(plan.evaluation.repeat_seeds),
         },
-        "storage": store.redact(storage_url),
+        "storage": _storage_shown(run_dir, storage_url),
         "started": old.get("started", session["started"]),
         "finished": session.get("finished"),
         "sessions": sessions,

@@ -24,7 +24,7 @@ from typing import Any
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 ABLATION = Path("specs/sujecki2026/ablation")
-ORDER = ("full", "fewer_rays", "no_target_rays", "no_internal_state")
+ORDER = ("full", "fewer_rays", "no_target_rays", "no_internal_state", "no_target_bearing")
 
 
 def variants() -> list[Path]:

@@ -221,8 +221,8 @@ def comparison(
         "12-24 m straight ahead at 5 m | as the paper |",
         "| stage 2: adds the vertical axis | throttle unlocked; target height 2-10 m | as the "
         "paper |",
-        "| stage 3: trees in varied layouts, full multi-axis control | 4-12 trees (trunks "
-        "0.3-0.6 m, 8-14 m tall) in a new random layout every episode; target box 14-30 m "
+        "| stage 3: trees in varied layouts, full multi-axis control | 4-12 trees (trunk "
+        "radius 0.3-0.6 m, 8-14 m tall) in a new random layout every episode; target box 14-30 m "
         "ahead, ±12 m sideways, 2-10 m up; start box ±2 × ±4 m, heading ±20° off the target | "
         "the paper gives no counts or sizes |",
         "| unseen test: one fixed tree layout and target location, varied start positions | "
@@ -230,11 +230,14 @@ def comparison(
         "target drawn in a 10 × 24 × 6 m box, start positions in a 4 × 8 × 4 m box | harder "
         "than the paper's single target location; targets and starts keep the layouts' 4 m "
         "clearance from trunks |",
-        "| 146 observations: rays for ground, obstacles and target, plus internal state | "
-        "147: 27 rays (9 azimuths ±60° × 3 layers 0/−20/−45°) × (3 tags + miss + distance), "
-        "IMU 8 (attitude, rates, velocity), target bearing and distance 4; no position | one "
-        "more value; the rays are sphere casts of 0.5 m radius, ML-Agents' default "
-        "(thin rays let 1 m trunks slip between two rays from 4 m on) |",
+        "| 146 observations: rays for ground, obstacles and target, plus internal state; no "
+        "privileged simulator state | 147: 27 rays (9 azimuths ±60° × 3 layers 0/−20/−45°) × "
+        "(3 tags + miss + distance), IMU 8 (body velocity, roll and pitch, rates), and the "
+        "target's offset in the heading frame and distance 4; never the UAV's own position | "
+        "the target offset is ours: the paper's agent sees the target only when a ray hits it "
+        "(the ablation's `no_target_bearing` row measures that sensing); the rays are sphere "
+        "casts of 0.5 m radius, ML-Agents' default (thin rays let 1 m trunks slip between two "
+        "rays from 4 m on) |",
         "| 14 reward terms, weights tuned and not published | the 14 terms with our weights "
         "(`specs/sujecki2026/base.yaml`), plus `out_of_bounds` | our world has a ceiling; "
         "without a cost for leaving through it policies learned to escape dense trees "

@@ -23,7 +23,8 @@ scenario:
       yaw_deg: [0, 0]
 
 # 9 azimuths x 3 elevation layers = 27 rays x (3 tags + miss + distance) = 135, plus 8 IMU values
-# and 4 of target bearing/distance: 147 observations (the paper: 146, rays + internal state).
+# and 4 of target offset/distance: 147 observations (the paper: 146, rays + internal state; its
+# agent sees the target through the rays only: ablation/no_target_bearing.yaml is that sensing).
 # The rays are sphere casts of radius 0.5 m, ML-Agents' default "Sphere Cast Radius": with thin
 # rays 15 degrees apart a 1 m trunk slips between two of them from 4 m on (8 m with the ball).
 sensors:

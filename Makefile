@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-train sujecki2026 clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-train sujecki2026 sujecki2026-report clean
 
 setup: $(STAMP)
 
@@ -39,13 +39,21 @@ bench-env: setup
 bench-train: setup
 	OMP_NUM_THREADS=1 $(BIN)/python runners/bench_train.py --out reports/bench/train.md
 
-# The quadrotor study's reference report: the study (about 15 min on 2 cores), the observation
-# ablation (about 10 min), the replay of the paper's settings (a few minutes), then the report.
+# The quadrotor study's reference report (about 45 min on 2 cores): the study, the observation
+# ablation, the replay of the paper's settings, the study with the paper's sensing, the
+# robustness checks of the committed policies, then the report.
 sujecki2026: setup
 	$(BIN)/uavspec run specs/sujecki2026/study.yaml --jobs 2 --no-report
 	$(BIN)/python runners/sujecki2026_ablation.py --jobs 2
 	$(BIN)/uavspec run specs/sujecki2026/replay.yaml --jobs 2 --no-report
-	$(BIN)/python runners/sujecki2026_report.py --run runs/sujecki2026 --replay runs/sujecki2026-replay
+	$(BIN)/uavspec run specs/sujecki2026/paper_sensing.yaml --jobs 2 --no-report
+	$(MAKE) sujecki2026-report
+	$(BIN)/python runners/sujecki2026_robustness.py   # on the policies the report copied
+	$(MAKE) sujecki2026-report
+
+sujecki2026-report: setup
+	$(BIN)/python runners/sujecki2026_report.py --run runs/sujecki2026 \
+	  --replay runs/sujecki2026-replay --paper-sensing runs/sujecki2026-paper-sensing
 
 clean:
 	rm -rf $(VENV) runs

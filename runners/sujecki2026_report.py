@@ -6,6 +6,7 @@
 - ``checkpoints/<algorithm>.pt``: each algorithm's selected last-stage policy, loadable by
   ``uavspec evaluate``;
 - ``replay/``: the report of the run of ``replay.yaml`` (the paper's own settings), if given;
+- with ``--paper-sensing``, the headline of the run of ``paper_sensing.yaml`` (no bearing);
 - ``README.md``: the comparison with the paper, line by line, with the tables of
   ``ablation.md`` and ``robustness.md`` (written by their runners) when they are there. Its explanations are text; every
   number of ours in it is read here from the results files, every number of the paper from the
@@ -14,6 +15,7 @@
 Usage: python runners/sujecki2026_report.py --run runs/sujecki2026
        [--replay runs/sujecki2026-replay] [--ablation reports/sujecki2026/ablation.md]
        [--robustness reports/sujecki2026/robustness.md]
+       [--paper-sensing runs/sujecki2026-paper-sensing]
        [--out reports/sujecki2026] [--command "uavspec run ..."]
 """
 
@@ -139,6 +141,22 @@ def _failures(results: dict[str, Any], label: str) -> str:
     return ", ".join(f"{k} {v}" for k, v in outcomes.items() if k != "success" and v) or "none"
 
 
+def _sensing_verdict(with_bearing: dict[str, Any], without: dict[str, Any]) -> str:
+    """One sentence from the two runs' repeated-seed spreads."""
+    a = with_bearing["algorithms"]["ppo"].get("seed_repeats") or {}
+    b = without["algorithms"]["ppo"].get("seed_repeats") or {}
+    if not a or not b:
+        return "No repeated seeds to compare."
+    spread_a = max(a["success_rates"]) - min(a["success_rates"])
+    spread_b = max(b["success_rates"]) - min(b["success_rates"])
+    return (
+        f"Across the 3 seeds PPO's success rate spans {100 * spread_a:.0f} points with the "
+        f"bearing and {100 * spread_b:.0f} without it (means {_pct(a['mean'])} and "
+        f"{_pct(b['mean'])}); study.yaml keeps the bearing sensor for that reason. The "
+        "ablation below compares both sensings with fixed hyperparameters and one seed."
+    )
+
+
 def _steps_line(results: dict[str, Any], label: str) -> str:
     steps = []
     for stage in results["algorithms"][label]["stages"]:
@@ -166,6 +184,7 @@ def comparison(
     ablation: str | None,
     robustness: str | None,
     command: str,
+    paper_sensing: dict[str, Any] | None = None,
 ) -> str:
     paper = results["paper"]
     paper_eval = paper.get("evaluation", {})
@@ -293,6 +312,27 @@ def comparison(
             "study raises.",
             "",
         ]
+    if paper_sensing is not None:
+        lines += [
+            "## The paper's sensing exactly (paper_sensing.yaml)",
+            "",
+            "The same study without the target bearing sensor: rays and IMU only (143 "
+            "observations), the target seen only when a ray hits it; "
+            f"{_wall_minutes(paper_sensing):.1f} min.",
+            "",
+            "| | paper | study.yaml (with bearing) | paper_sensing.yaml |",
+            "| --- | --- | --- | --- |",
+            f"| PPO, unseen scenario | {ppo_paper}/100 | {_evaluation_line(results, 'ppo')} | "
+            f"{_evaluation_line(paper_sensing, 'ppo')} |",
+            f"| PPO, 3 seeds | – | {_repeats_line(results, 'ppo')} | "
+            f"{_repeats_line(paper_sensing, 'ppo')} |",
+            f"| REINFORCE, unseen scenario | {rf_paper}/100 | "
+            f"{_evaluation_line(results, 'reinforce')} | "
+            f"{_evaluation_line(paper_sensing, 'reinforce')} |",
+            "",
+            _sensing_verdict(results, paper_sensing),
+            "",
+        ]
     for title, path in (
         ("Observation ablation (the paper's future work)", ablation),
         ("Beyond the one unseen layout", robustness),
@@ -321,6 +361,7 @@ def main() -> int:
     parser.add_argument("--replay", default=None)
     parser.add_argument("--ablation", default="reports/sujecki2026/ablation.md")
     parser.add_argument("--robustness", default="reports/sujecki2026/robustness.md")
+    parser.add_argument("--paper-sensing", default=None, help="run of paper_sensing.yaml")
     parser.add_argument("--out", default="reports/sujecki2026")
     parser.add_argument("--command", default="uavspec run specs/sujecki2026/study.yaml --jobs 2")
     args = parser.parse_args()
@@ -344,7 +385,8 @@ def main() -> int:
         shutil.copyfile(Path(args.replay) / "results.json", out / "replay" / "results.json")
     ablation = args.ablation if Path(args.ablation).is_file() else None
     robustness = args.robustness if Path(args.robustness).is_file() else None
-    text = comparison(results, replay, ablation, robustness, args.command)
+    paper_sensing = _results(Path(args.paper_sensing)) if args.paper_sensing else None
+    text = comparison(results, replay, ablation, robustness, args.command, paper_sensing)
     (out / "README.md").write_text(text + "\n", encoding="utf-8")
     print(f"wrote {out}/README.md")
     return 0

@@ -60,11 +60,11 @@ numbers:
           crash_obstacle: 9
           out_of_bounds: 0
           timeout: 11
-        mean_return: -15.0824043367608
+        mean_return: -15.082404336760803
         mean_length: 206.55
         mean_time_to_target_s: null
         mean_path_length_m: 26.385314589351232
-        mean_action_change: 0.00017995762663404046
+        mean_action_change: 0.00017995762663404049
       seed_repeats:
         seeds:
         - 1
@@ -123,10 +123,10 @@ numbers:
           crash_obstacle: 0
           out_of_bounds: 0
           timeout: 20
-        mean_return: -6.333398923200483
+        mean_return: -6.333398923200482
         mean_length: 250.0
         mean_time_to_target_s: null
-        mean_path_length_m: 12.15401783085467
+        mean_path_length_m: 12.154017830854672
         mean_action_change: 2.3405030850006625e-05
       seed_repeats:
         seeds:

@@ -29,7 +29,7 @@ numbers:
               objective: 2.3998377421579433
         far:
           selected_slot: 1
-          selected_objective: 5.923659746475741
+          selected_objective: 5.92365974647574
           trials:
             '0':
               state: COMPLETE
@@ -38,7 +38,7 @@ numbers:
             '1':
               state: COMPLETE
               seed: 1988853803
-              objective: 5.923659746475741
+              objective: 5.92365974647574
       evaluation:
         episodes: 10
         successes: 0

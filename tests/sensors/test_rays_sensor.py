@@ -8,6 +8,7 @@ from pydantic import ValidationError
 from sensor_scene import cylinders, make_frame, make_scene
 
 from uavspec.sensors.rays import Rays, RaysConfig
+from uavspec.sim import _jit
 from uavspec.sim.rotation import quat_to_matrix
 
 
@@ -110,8 +111,12 @@ def test_batched_envs_read_their_own_scene() -> None:
 
 
 @pytest.mark.parametrize("backend", ["numba", "numpy"])
-def test_sphere_cast_grows_every_solid_by_its_radius(backend, monkeypatch) -> None:
-    monkeypatch.setenv("UAVSPEC_SIM_BACKEND", backend)
+def test_sphere_cast_grows_every_solid_by_its_radius(backend: str) -> None:
+    with _jit.use_backend(backend):
+        _check_sphere_cast()
+
+
+def _check_sphere_cast() -> None:
     scene = make_scene()  # ground at z = 1, box x in [-20, 20], ceiling at z = 31
     cfg = RaysConfig(angles_deg=[0.0, 90.0], elevations_deg=[0.0, -90.0], max_length=20.0,
                      tags=["ground", "obstacle", "target", "boundary"], cast_radius=0.5)  # fmt: skip

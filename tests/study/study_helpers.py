@@ -28,6 +28,24 @@ def deterministic(value: Any, drop: tuple[str, ...] = ()) -> Any:
     return value
 
 
+def differences(a: Any, b: Any, path: str = "") -> list[str]:
+    """The paths where two JSON-like values differ, with both values (empty: equal)."""
+    if type(a) is not type(b):
+        return [f"{path}: {a!r} != {b!r}"]
+    if isinstance(a, dict):
+        return [d for k in sorted(set(a) | set(b), key=str)
+                for d in differences(a.get(k), b.get(k), f"{path}.{k}")]  # fmt: skip
+    if isinstance(a, list):
+        if len(a) != len(b):
+            return [f"{path}: {len(a)} items != {len(b)}"]
+        return [
+            d
+            for i, (x, y) in enumerate(zip(a, b, strict=True))
+            for d in differences(x, y, f"{path}[{i}]")
+        ]
+    return [] if a == b else [f"{path}: {a!r} != {b!r}"]
+
+
 def read_results(run_dir: Path) -> dict[str, Any]:
     data: dict[str, Any] = json.loads((run_dir / "results.json").read_text())
     return data

@@ -9,7 +9,7 @@ from typing import Any
 import optuna
 import pytest
 from optuna.trial import TrialState
-from study_helpers import TINY, deterministic, read_results, run_cli
+from study_helpers import TINY, deterministic, differences, read_results, run_cli
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
 from uavspec.study import StudyFailed, run_study
@@ -250,7 +250,10 @@ def test_parallel_jobs_give_the_numbers_of_one_process(tmp_path: Path) -> None:
         ).trials
     }
     assert len(workers) == 2  # both processes ran trials
-    assert deterministic(runs[2], drop=("argv",)) == deterministic(runs[1], drop=("argv",))
+    assert (
+        differences(deterministic(runs[2], drop=("argv",)), deterministic(runs[1], drop=("argv",)))
+        == []
+    )
 
 
 def test_per_trial_values_set_each_slot_without_search(tmp_path: Path) -> None:

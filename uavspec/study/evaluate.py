@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
+from statistics import fmean  # exact (fsum): np.mean can vary in the last bit
 
 import numpy as np
 
@@ -133,11 +134,11 @@ def evaluate(env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int 
         success_rate=successes / max(len(rows), 1),
         success_interval=wilson_interval(successes, len(rows)),
         outcomes=outcomes,
-        mean_return=float(np.mean([r[1] for r in rows])),
-        mean_length=float(np.mean([r[2] for r in rows])),
-        mean_time_to_target_s=float(np.mean(times)) if times else None,
-        mean_path_length_m=float(np.mean([r[3] for r in rows])),
-        mean_action_change=float(np.mean([r[4] for r in rows])),
+        mean_return=fmean([r[1] for r in rows]),
+        mean_length=fmean([r[2] for r in rows]),
+        mean_time_to_target_s=fmean(times) if times else None,
+        mean_path_length_m=fmean([r[3] for r in rows]),
+        mean_action_change=fmean([r[4] for r in rows]),
         returns=[r[1] for r in rows],
         trajectories=[
             {"outcome": finished[i][0][0], "positions": paths[i], "target": targets[i]}

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from statistics import fmean  # exact (fsum): np.mean can vary in the last bit
 from typing import Any
 
 import numpy as np
@@ -38,7 +39,7 @@ def t_interval(values: list[float]) -> tuple[float, float] | None:
     n = len(values)
     if n < 2:
         return None
-    mean = float(np.mean(values))
+    mean = fmean(values)
     half = t_quantile_975(n - 1) * float(np.std(values, ddof=1)) / math.sqrt(n)
     return (max(0.0, mean - half), min(1.0, mean + half))
 

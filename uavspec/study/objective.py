@@ -7,6 +7,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from statistics import fmean  # exact (fsum): np.mean can vary in the last bit
 from typing import Any
 
 import numpy as np
@@ -29,7 +30,7 @@ def objective(evaluations: Sequence[dict[str, Any]], rule: Select) -> float | No
     ]
     if not values:
         return None
-    return float(np.mean(values[-rule.last_k :]))
+    return fmean(values[-rule.last_k :])
 
 
 def _rank(trial: FrozenTrial, rule: Select) -> tuple[float, int]:
@@ -75,7 +76,7 @@ class EpisodeWindow(VectorWrapper):
         """Whether the window is full and its mean of ``rule.metric`` >= ``rule.threshold``."""
         if len(self.window) < (self.window.maxlen or 0):
             return False
-        return float(np.mean([e[rule.metric] for e in self.window])) >= rule.threshold
+        return fmean([e[rule.metric] for e in self.window]) >= rule.threshold
 
 
 @dataclass

@@ -15,9 +15,8 @@ import contextlib
 import json
 import os
 from pathlib import Path
+from statistics import fmean  # exact (fsum): np.mean can vary in the last bit
 from typing import Any
-
-import numpy as np
 
 from uavspec.algos import algorithm_config, train
 from uavspec.spec.models import AlgorithmSpec
@@ -85,6 +84,9 @@ def claim(ctx: Context, label: str, seed: int) -> bool:
         return False
     with os.fdopen(fd, "w") as f:
         f.write(ctx.worker)
+    if finished(ctx, label, seed):  # another process finished it between the two looks
+        release(ctx, label, seed)
+        return False
     return True
 
 
@@ -170,7 +172,7 @@ def seed_repeats(ctx: Context, label: str) -> dict[str, Any] | None:
     return {
         "seeds": seeds,
         "success_rates": rates,
-        "mean": float(np.mean(rates)),
+        "mean": fmean(rates),
         "interval": list(interval) if interval is not None else None,
         "pooled_successes": successes,
         "pooled_episodes": episodes,

@@ -24,7 +24,9 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import os
 import shutil
+import signal
 import sys
 import time
 from collections.abc import Iterator, Mapping
@@ -343,7 +345,12 @@ def _helpers(
     try:
         yield
     except BaseException:
-        for proc in procs:  # Ctrl-C reached them too: give them time to fail their trials
+        # Ctrl-C reaches them too; a SIGTERM or an error here does not: interrupt them, so
+        # that they fail their trials as interrupted, and stop any that does not exit
+        for proc in procs:
+            proc.join(timeout=2)
+            if proc.is_alive() and proc.pid is not None:
+                os.kill(proc.pid, signal.SIGINT)
             proc.join(timeout=10)
             if proc.is_alive():
                 proc.terminate()

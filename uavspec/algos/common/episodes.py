@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import deque
+from statistics import fmean  # exact (fsum): np.mean can vary in the last bit
 from typing import Any
 
 import numpy as np
@@ -88,16 +89,16 @@ def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
     if not records:
         return {}
     metrics = {
-        "charts/episodic_return": float(np.mean([r["return"] for r in records])),
-        "charts/episode_length": float(np.mean([r["length"] for r in records])),
+        "charts/episodic_return": fmean([r["return"] for r in records]),
+        "charts/episode_length": fmean([r["length"] for r in records]),
     }
     successes = [r["success"] for r in records if "success" in r]
     if successes:
-        metrics["charts/success_rate"] = float(np.mean(successes))
+        metrics["charts/success_rate"] = fmean(successes)
     outcomes = [r["outcome"] for r in records if "outcome" in r]
     for name in sorted(set(outcomes)):
         metrics[f"outcomes/{name}"] = outcomes.count(name) / len(outcomes)
     for name in sorted(records[-1]["terms"]):
         values = [r["terms"][name] for r in records if name in r["terms"]]
-        metrics[f"reward_terms/{name}"] = float(np.mean(values))
+        metrics[f"reward_terms/{name}"] = fmean(values)
     return metrics

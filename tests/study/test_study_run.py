@@ -250,10 +250,9 @@ def test_parallel_jobs_give_the_numbers_of_one_process(tmp_path: Path) -> None:
         ).trials
     }
     assert len(workers) == 2  # both processes ran trials
-    assert (
-        differences(deterministic(runs[2], drop=("argv",)), deterministic(runs[1], drop=("argv",)))
-        == []
-    )
+    # Optuna's trial numbers are ids: a lost race for a slot (a surplus trial) takes one
+    drop = ("argv", "number")
+    assert differences(deterministic(runs[2], drop=drop), deterministic(runs[1], drop=drop)) == []
 
 
 def test_per_trial_values_set_each_slot_without_search(tmp_path: Path) -> None:

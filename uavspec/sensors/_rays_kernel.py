@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from uavspec.sim._geometry_kernel import _bool, _cast_env, cast_scratch, ray_groups
+from uavspec.sim._geometry_kernel import _bool, _cast_env, _f64, cast_scratch, ray_groups
 from uavspec.sim._jit import njit
 
 
@@ -80,10 +80,6 @@ def _read_serial(
             scratch, dist, tag,
         )  # fmt: skip
         _encode_env(i, dist, tag, codes, max_length, out)
-
-
-def _f64(a: np.ndarray) -> np.ndarray:
-    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def read_rays(

@@ -34,16 +34,17 @@ EVALUATION_FILE = "evaluation.json"  # repeats/seed-S/ALGO.evaluation.json
 CLAIM_SUFFIX = ".claim"
 
 
-def chain_dir(ctx: Context, label: str, seed: int) -> Path:
+def chain_dir(ctx: Context, seed: int) -> Path:
+    """``repeats/seed-S/``: every algorithm's chain of one seed."""
     return ctx.run_dir / REPEATS_DIR / f"seed-{seed}"
 
 
 def _evaluation_file(ctx: Context, label: str, seed: int) -> Path:
-    return chain_dir(ctx, label, seed) / f"{label}.{EVALUATION_FILE}"
+    return chain_dir(ctx, seed) / f"{label}.{EVALUATION_FILE}"
 
 
 def _claim_file(ctx: Context, label: str, seed: int) -> Path:
-    return chain_dir(ctx, label, seed) / f"{label}{CLAIM_SUFFIX}"
+    return chain_dir(ctx, seed) / f"{label}{CLAIM_SUFFIX}"
 
 
 def chains(ctx: Context, labels: list[str]) -> list[tuple[str, int]]:
@@ -119,7 +120,7 @@ def _retrain_chain(ctx: Context, label: str, seed: int) -> Path:
     checkpoint: Path | None = None
     for index, stage in enumerate(ctx.plan.stages):
         unit = ctx.plan.unit(label, index)
-        logdir = chain_dir(ctx, label, seed) / stage.name / label
+        logdir = chain_dir(ctx, seed) / stage.name / label
         done = logdir / DONE_FILE
         init_from = checkpoint if index > 0 and ctx.plan.stages[index - 1].carry == "best" else None
         if not done.is_file():

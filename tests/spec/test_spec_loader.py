@@ -119,6 +119,8 @@ def test_agent_sensor_names_and_multi_agent_locked_channels(tmp_path: Path) -> N
     assert _problems(tmp_path, text) == [
         "s.yaml:10:71: scenario.agents.0.sensors.1.name: duplicate sensor name 't'"
         " (also at line 10); give each sensor a unique 'name'",
+        "s.yaml:11:7: scenario.agents.1: several agents are not supported yet: the env"
+        " simulates one, but got 2 ('a', 'b')",
         "s.yaml:21:20: actions.locked.0: unknown action channel 'vx'"
         " (agent 'b' has: ax, ay, az, yaw_rate)",
     ]

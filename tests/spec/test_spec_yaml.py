@@ -126,7 +126,22 @@ def test_merge_keys_and_aliases() -> None:
             "a: {b: 1\nc: 2\n",
             2,
             2,
-            "expected ',' or '}', but got ':' (while parsing a flow mapping)",
+            "expected ',' or '}', but got ':'"
+            " (while parsing a flow mapping that started on line 1, column 4)",
+        ),
+        (
+            "a: 1\nb: [1, 2\n" + "".join(f"k{i}: {i}\n" for i in range(8)),
+            3,
+            3,
+            "expected ',' or ']', but got ':'"
+            " (while parsing a flow sequence that started on line 2, column 4)",
+        ),
+        (
+            'a: "abc\nb: 2\n',
+            3,
+            1,
+            "found unexpected end of stream"
+            " (while scanning a quoted scalar that started on line 1, column 4)",
         ),
         ("a:\n\tb: 1\n", 2, 1, "found character '\\t' that cannot start any token"),
         ("a: *nope\n", 1, 4, "found undefined alias 'nope'"),

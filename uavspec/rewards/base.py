@@ -9,7 +9,7 @@ import numpy as np
 from pydantic import Field
 
 from uavspec.sim.types import SceneInfo, Transition
-from uavspec.spec.base import StrictModel
+from uavspec.spec.base import Scalar, StrictModel
 
 
 class RewardTermConfig(StrictModel):
@@ -18,7 +18,7 @@ class RewardTermConfig(StrictModel):
     name: str | None = Field(
         None, description="Unique name in info['reward_terms']; default: kind."
     )
-    weight: float = Field(1.0, description="Multiplies the term's value in the reward.")
+    weight: Scalar = Field(1.0, description="Multiplies the term's value in the reward.")
     objective: str | None = Field(
         None, description="Objective this term belongs to (vector rewards); default: 'main'."
     )

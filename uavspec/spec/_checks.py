@@ -17,7 +17,7 @@ from uavspec.sim.dynamics import DYNAMICS
 from uavspec.spec._problems import problems_from, show
 from uavspec.spec._yaml import KeyPath, SourceMap
 from uavspec.spec.models import Spec
-from uavspec.spec.scenario import FixedSpawn, UniformBoxSpawn, World
+from uavspec.spec.scenario import AnnulusSpawn, FixedSpawn, PerimeterSpawn, UniformBoxSpawn, World
 from uavspec.spec.task import Rewards
 
 
@@ -153,14 +153,99 @@ def _spawn_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap)
     return problems
 
 
+def _heights_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
+    """An annulus or perimeter height range (above the ground) lies within the ceiling."""
+    lo, hi = spawn.height
+    if 0.0 <= lo and hi <= world.ceiling:
+        return []
+    message = (
+        f"height [{lo:g}, {hi:g}] above the ground leaves the world"
+        f" (heights in [0, {world.ceiling:g}])"
+    )
+    return [sources.problem((*path, "height"), message, at_value=True)]
+
+
+def _annulus_problems(
+    spawn: AnnulusSpawn, world: World, path: KeyPath, sources: SourceMap
+) -> list[Problem]:
+    """The whole annulus (its outer circle) lies inside the world's horizontal extent."""
+    (cx, cy), outer = spawn.center, spawn.radius[1]
+    if world.shape == "box":
+        inside = (
+            world.x[0] <= cx - outer and cx + outer <= world.x[1]
+            and world.y[0] <= cy - outer and cy + outer <= world.y[1]
+        )  # fmt: skip
+    else:
+        inside = ((cx - world.center[0]) ** 2 + (cy - world.center[1]) ** 2) ** 0.5 + outer <= (
+            world.radius
+        )
+    problems = _heights_problems(spawn, world, path, sources)
+    if not inside:
+        message = (
+            f"annulus of outer radius {outer:g} m around ({cx:g}, {cy:g}) is not inside the"
+            f" world ({_describe(world)})"
+        )
+        problems.append(sources.problem((*path, "radius"), message, at_value=True))
+    return problems
+
+
+def _perimeter_problems(
+    spawn: PerimeterSpawn, world: World, path: KeyPath, sources: SourceMap
+) -> list[Problem]:
+    """The perimeter moved ``margin`` inwards still exists (margin within half the width)."""
+    problems = _heights_problems(spawn, world, path, sources)
+    if world.shape == "box":
+        limit = min(world.x[1] - world.x[0], world.y[1] - world.y[0]) / 2.0
+    else:
+        limit = world.radius
+    if spawn.margin > limit:
+        message = (
+            f"margin must be <= {limit:g} m (half the world's width), but got margin={spawn.margin:g}"
+        )
+        problems.append(sources.problem((*path, "margin"), message, at_value=True))
+    return problems
+
+
+def _region_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
+    """Every spawn kind's region lies inside the world."""
+    if isinstance(spawn, AnnulusSpawn):
+        return _annulus_problems(spawn, world, path, sources)
+    if isinstance(spawn, PerimeterSpawn):
+        return _perimeter_problems(spawn, world, path, sources)
+    return _spawn_problems(spawn, world, path, sources)
+
+
 def positions_in_world(spec: Spec, sources: SourceMap) -> list[Problem]:
-    """Fixed target and spawn positions, and spawn boxes, lie inside ``scenario.world``."""
+    """The regions of every spawn kind, the target's and each agent's, lie inside the world.
+
+    ``fixed`` positions and every corner of a ``uniform_box``; an ``annulus`` entirely (outer
+    circle and height range); a ``perimeter`` whose margin leaves a boundary to spawn on.
+    """
     world = spec.scenario.world
-    problems = _spawn_problems(
+    problems = _region_problems(
         spec.scenario.target.spawn, world, ("scenario", "target", "spawn"), sources
     )
     for j, agent in enumerate(spec.scenario.agents):
-        problems += _spawn_problems(agent.spawn, world, ("scenario", "agents", j, "spawn"), sources)
+        problems += _region_problems(
+            agent.spawn, world, ("scenario", "agents", j, "spawn"), sources
+        )
+    return problems
+
+
+def single_agent(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """Several agents (or teams) are not simulated yet: refuse them rather than drop them."""
+    problems = []
+    agents = spec.scenario.agents
+    if len(agents) > 1:
+        message = (
+            f"several agents are not supported yet: the env simulates one, but got"
+            f" {len(agents)} ({', '.join(repr(a.name) for a in agents)})"
+        )
+        problems.append(sources.problem(("scenario", "agents", 1), message))
+    for j, agent in enumerate(agents):
+        if agent.team is not None:
+            message = "teams are not supported yet: a scenario has one agent and no team"
+            problems.append(sources.problem(("scenario", "agents", j, "team"), message))
     return problems
 
 
@@ -234,6 +319,7 @@ def cross_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[P
         *unique_names(spec, data, sources),
         *locked_actions(spec, sources),
         *positions_in_world(spec, sources),
+        *single_agent(spec, sources),
         *scalarisation_objectives(spec, data, sources),
         *algorithm_configs(spec, data, sources),
         *_study_checks(spec, data, sources),

@@ -210,10 +210,20 @@ class _Builder:
 
 
 def _syntax_problem(file: str, error: yaml.YAMLError) -> Problem:
+    """Placed where the parser noticed the error; the message names where the construct that
+    is left open (a flow ``[`` or ``{``, a quoted string, ...) started, which is often far above.
+    """
     if isinstance(error, yaml.MarkedYAMLError) and error.problem_mark is not None:
         mark = error.problem_mark
         text = error.problem or "invalid YAML"
-        if error.context:
+        start = error.context_mark
+        if error.context and start is not None and (start.line, start.column) != (
+            mark.line,
+            mark.column,
+        ):
+            where = f"line {start.line + 1}, column {start.column + 1}"
+            text = f"{text} ({error.context} that started on {where})"
+        elif error.context:
             text = f"{text} ({error.context})"
         return Problem(file, mark.line + 1, mark.column + 1, "", text)
     return Problem(file, 0, 0, "", f"invalid YAML: {error}")

@@ -10,7 +10,16 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from uavspec.spec.base import NonNegativeFloat, PositiveFloat, Range, StrictModel, Vec3
+from uavspec.spec.base import (
+    Count,
+    NonNegativeFloat,
+    PositiveFloat,
+    Range,
+    Scalar,
+    StrictModel,
+    Vec2,
+    Vec3,
+)
 from uavspec.spec.plugins import DynamicsConfig, SensorSpec
 from uavspec.spec.task import Rewards
 
@@ -21,9 +30,9 @@ class World(StrictModel):
     shape: Literal["box", "cylinder"] = Field("box", description="Shape of the operational area.")
     x: Range = Field((-50.0, 50.0), description="Box extent along x [m] (shape: box).")
     y: Range = Field((-50.0, 50.0), description="Box extent along y [m] (shape: box).")
-    center: tuple[float, float] = Field((0.0, 0.0), description="Cylinder axis (x, y) [m].")
+    center: Vec2 = Field((0.0, 0.0), description="Cylinder axis (x, y) [m].")
     radius: PositiveFloat = Field(50.0, description="Operational radius [m] (shape: cylinder).")
-    ground: float = Field(0.0, description="Height of the ground plane [m].")
+    ground: Scalar = Field(0.0, description="Height of the ground plane [m].")
     ceiling: PositiveFloat = Field(40.0, description="Ceiling height above the ground [m].")
 
     def contains(self, point: Vec3, margin: float = 0.0) -> bool:
@@ -70,7 +79,7 @@ class AnnulusSpawn(StrictModel):
     """Uniform in a horizontal annulus around ``center``, height from a range."""
 
     kind: Literal["annulus"] = "annulus"
-    center: tuple[float, float] = Field((0.0, 0.0), description="Centre (x, y) [m].")
+    center: Vec2 = Field((0.0, 0.0), description="Centre (x, y) [m].")
     radius: Range = Field(description="Inner and outer radius [m].")
     height: Range = Field(description="Height above the ground [m].")
 
@@ -95,7 +104,7 @@ class CylinderObstacle(StrictModel):
     """A vertical cylinder standing on the ground (a tree trunk or a mast)."""
 
     kind: Literal["cylinder"] = "cylinder"
-    position: tuple[float, float] = Field(description="Axis (x, y) [m].")
+    position: Vec2 = Field(description="Axis (x, y) [m].")
     radius: PositiveFloat = Field(description="Radius [m].")
     height: PositiveFloat = Field(description="Height above the ground [m].")
 
@@ -133,7 +142,7 @@ class Obstacles(StrictModel):
     fixed: list[FixedObstacle] = Field(
         default_factory=list, description="Obstacles always present."
     )
-    count: int | tuple[int, int] = Field(0, description="Number of random trees, or [min, max].")
+    count: Count | tuple[Count, Count] = Field(0, description="Number of random trees, or [min, max].")
     radius: Range = Field((0.3, 0.6), description="Trunk radius of random trees [m].")
     height: Range = Field((6.0, 12.0), description="Height of random trees [m].")
     region_x: Range | None = Field(
@@ -146,7 +155,9 @@ class Obstacles(StrictModel):
     keep_out: NonNegativeFloat = Field(
         3.0, description="No tree within this horizontal distance of a spawn or the target [m]."
     )
-    layout_seed: int | None = Field(None, description="Fix the random layout with this seed.")
+    layout_seed: int | None = Field(
+        None, ge=0, description="Fix the random layout with this seed."
+    )
     trigger_margin: NonNegativeFloat = Field(
         1.0, description="Proximity zone around each obstacle that fires `obstacle_trigger` [m]."
     )
@@ -199,7 +210,7 @@ class Physics(StrictModel):
     """Fixed-step integration: each env step applies the action for ``action_repeat`` steps."""
 
     dt: PositiveFloat = Field(0.02, le=0.1, description="Physics integration step [s].")
-    action_repeat: int = Field(5, ge=1, description="Physics steps per decision step.")
+    action_repeat: int = Field(5, ge=1, le=1000, description="Physics steps per decision step.")
 
     @property
     def control_period(self) -> float:

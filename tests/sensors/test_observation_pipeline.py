@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from sensor_scene import make_frame, make_scene
 
+from uavspec.sensors import _pipeline
 from uavspec.sensors._pipeline import ObservationPipeline, build_sensors, describe_layout
 from uavspec.sensors.altitude import AltitudeConfig
 from uavspec.sensors.previous_action import PreviousActionConfig
@@ -68,9 +69,32 @@ def test_noise_has_the_configured_std_in_normalised_units() -> None:
     n = 4000
     pipe = ObservationPipeline(build_sensors([AltitudeConfig(noise_std=0.05)], make_scene()), n,
                                np.random.default_rng(1))  # fmt: skip
-    fr = next(frames(n, 1))
-    err = pipe.observe(fr)[:, 0] - (0.1 + np.arange(n) / 100)
+    fr = make_frame(np.tile([0.0, 0.0, 16.0], (n, 1)))  # altitude (16 - 1) / 30 = 0.5
+    err = pipe.observe(fr)[:, 0] - 0.5
     assert abs(err.mean()) < 0.004 and abs(err.std() - 0.05) < 0.003
+
+
+def test_noisy_readings_stay_within_the_bounds_widened_by_the_noise() -> None:
+    scene = make_scene()
+    sensors = build_sensors([AltitudeConfig(noise_std=0.4), TimeFractionConfig()], scene)
+    pipe = ObservationPipeline(sensors, 4, np.random.default_rng(3))
+    np.testing.assert_allclose(pipe.low, [-1.0 - 5 * 0.4, 0.0])  # altitude [-1, 2], 5 std
+    np.testing.assert_allclose(pipe.high, [2.0 + 5 * 0.4, 1.0])
+
+
+def test_noisy_readings_beyond_the_widened_bounds_are_clipped(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setattr(_pipeline, "NOISE_SIGMAS", 1.0)  # so that the clip acts often
+    n = 4000
+    sensors = build_sensors([AltitudeConfig(noise_std=0.4)], make_scene())
+    pipe = ObservationPipeline(sensors, n, np.random.default_rng(3))
+    assert (pipe.low[0], pipe.high[0]) == (np.float32(-1.4), np.float32(2.4))
+    fr = make_frame(np.tile([0.0, 0.0, 1.0 + 30.0 * 1.9], (n, 1)))  # altitude 1.9
+    obs = pipe.observe(fr)[:, 0]
+    assert obs.max() == np.float32(2.4) and obs.min() >= np.float32(-1.4)
+    # P(1.9 + N(0, 0.4) > 2.4) = P(Z > 1.25) = 0.106
+    np.testing.assert_allclose((obs == np.float32(2.4)).mean(), 0.106, atol=0.02)
 
 
 def test_dropout_replaces_elements_by_the_null_value() -> None:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from pydantic import ValidationError
 from sensor_scene import make_frame, make_scene
 
 from uavspec.sensors import SENSORS
@@ -14,6 +13,8 @@ from uavspec.sensors.position import Position, PositionConfig
 from uavspec.sensors.previous_action import PreviousAction, PreviousActionConfig
 from uavspec.sensors.target_relative import TargetRelative, TargetRelativeConfig
 from uavspec.sensors.velocity_world import VelocityWorld, VelocityWorldConfig
+from uavspec.sim._jit import use_backend
+from uavspec.sim.types import Frame
 
 
 def test_target_relative_heading_frame_and_default_scale() -> None:
@@ -86,21 +87,59 @@ def test_velocity_world() -> None:
     np.testing.assert_allclose(got, [[1.0, -0.5, 0.25]])
 
 
-@pytest.mark.parametrize("kind", SENSORS.names())
-def test_every_sensor_reads_its_declared_width(kind: str) -> None:
-    cls = SENSORS.get(kind)
-    try:
-        config = cls.Config()
-    except ValidationError:
-        pytest.skip(f"{kind} has required fields")
-    sensor = cls(config, make_scene())
+# Per sensor kind: the fields a valid config needs (none today), and a variant that sets every
+# option away from its default. A new sensor kind fails here until it is listed.
+REQUIRED: dict[str, dict[str, object]] = {}
+VARIANTS: dict[str, dict[str, object]] = {
+    "altitude": {"name": "alt", "stack": 2},
+    "imu": {"velocity_scale": 2.0, "rate_scale": 1.0, "include_yaw": False},
+    "position": {"noise_std": 0.1},
+    "previous_action": {"dropout": 0.5},
+    "rays": {
+        "angles_deg": [0, 45, 180], "elevations_deg": [0, -60], "max_length": 7.0,
+        "tags": ["obstacle", "boundary"], "cast_radius": 0.3, "frame": "body",
+    },  # fmt: skip
+    "target_relative": {"frame": "body", "scale": 4.0},
+    "time_fraction": {"stack": 3},
+    "velocity_world": {"velocity_scale": 0.5},
+}
+
+
+def _frames(n: int = 8) -> list[Frame]:
+    """A frame of ordinary flight and one far beyond it (1 km/s, outside the world, tumbling)."""
     rng = np.random.default_rng(0)
-    fr = make_frame(rng.uniform(-5, 5, (6, 3)) + np.array([0, 0, 8]), yaw=rng.uniform(-3, 3, 6),
-                    velocity=rng.normal(size=(6, 3)), target=rng.uniform(-9, 9, (6, 3)),
-                    action=rng.uniform(-1, 1, (6, 4)), step=np.arange(6))  # fmt: skip
-    x = sensor.read(fr)
-    assert x.shape == (6, sensor.width) and x.dtype == np.float32
+    ordinary = make_frame(rng.uniform(-5, 5, (n, 3)) + np.array([0, 0, 8]), yaw=rng.uniform(-3, 3, n),
+                          velocity=rng.normal(size=(n, 3)), target=rng.uniform(-9, 9, (n, 3)),
+                          action=rng.uniform(-1, 1, (n, 4)), step=np.arange(n))  # fmt: skip
+    q = rng.normal(size=(n, 4))
+    extreme = make_frame(rng.uniform(-1e3, 1e3, (n, 3)), attitude=q / np.linalg.norm(q, axis=1, keepdims=True),
+                         velocity=rng.uniform(-1e3, 1e3, (n, 3)), rates=rng.uniform(-1e2, 1e2, (n, 3)),
+                         target=rng.uniform(-1e3, 1e3, (n, 3)), action=rng.uniform(-1, 1, (n, 4)),
+                         step=np.full(n, 100))  # fmt: skip
+    return [ordinary, extreme]
+
+
+@pytest.mark.parametrize("variant", ["default", "variant"])
+@pytest.mark.parametrize("kind", SENSORS.names())
+def test_every_sensor_reads_its_declared_width_within_its_bounds(kind: str, variant: str) -> None:
+    assert kind in VARIANTS, f"add a valid config of the new sensor kind {kind!r} to VARIANTS"
+    fields = {"kind": kind, **REQUIRED.get(kind, {})}
+    if variant == "variant":
+        fields.update(VARIANTS[kind])
+    config = SENSORS.get(kind).Config.model_validate(fields)
+    sensor = SENSORS.get(kind)(config, make_scene())
+    low, high = sensor.bounds()
+    assert low.shape == high.shape == (sensor.width,)
+    assert np.all(np.isfinite(low)) and np.all(np.isfinite(high)) and np.all(low < high)
+    assert np.all((low <= sensor.null_value()) & (sensor.null_value() <= high))
+    for backend in ("numpy", "numba"):
+        with use_backend(backend):
+            for fr in _frames():
+                x = sensor.read(fr)
+                assert x.shape == (8, sensor.width) and x.dtype == np.float32
+                assert np.all((low <= x) & (x <= high)), f"{kind} ({backend}) leaves its bounds"
+    if variant == "default":  # ordinary flight reads within [-1, 1] at the default scales
+        assert np.all(np.abs(sensor.read(_frames()[0])) <= 1.0 + 1e-6)
     assert sensor.width == sum(w for _, w in sensor.components())
     assert sensor.null_value().shape == (sensor.width,)
-    assert np.all(np.abs(x) <= 1.0 + 1e-6)
-    assert sensor.name == kind
+    assert sensor.name == fields.get("name", kind)

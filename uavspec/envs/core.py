@@ -93,6 +93,13 @@ class BatchedSim:
         weights = self.rewards.observed_weights()
         self.weights_size = 0 if weights is None else weights.shape[1]
         self.observation_size = self.pipeline.size + self.weights_size
+        # objective weights are normalised to sum to 1: each is in [0, 1]
+        self.observation_low = np.concatenate(
+            [self.pipeline.low, np.zeros(self.weights_size, np.float32)]
+        )
+        self.observation_high = np.concatenate(
+            [self.pipeline.high, np.ones(self.weights_size, np.float32)]
+        )
         self.observation_layout: list[tuple[str, slice]] = list(self.pipeline.layout)
         if self.weights_size:
             start = self.pipeline.size

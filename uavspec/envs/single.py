@@ -26,7 +26,8 @@ class UavEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self._seed = spec.seed if seed is None else seed
         self.sim = BatchedSim(spec, 1, self._seed)
         d, a = self.sim.observation_size, self.sim.action_size
-        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (d,), np.float32)
+        low, high = self.sim.observation_low, self.sim.observation_high
+        self.observation_space = gymnasium.spaces.Box(low, high, (d,), np.float32)
         self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (a,), np.float32)
         self.observation_layout = self.sim.observation_layout
         self.action_names = self.sim.scene.action_names

@@ -48,7 +48,8 @@ class UavVectorEnv(VectorEnv):
         self.metadata = {"autoreset_mode": mode, "render_modes": ["rgb_array"], "render_fps": 10}
         self.render_mode = render_mode
         d, a = self.sim.observation_size, self.sim.action_size
-        self.single_observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (d,), np.float32)
+        low, high = self.sim.observation_low, self.sim.observation_high
+        self.single_observation_space = gymnasium.spaces.Box(low, high, (d,), np.float32)
         self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (a,), np.float32)
         self.observation_space = gymnasium.vector.utils.batch_space(
             self.single_observation_space, num_envs

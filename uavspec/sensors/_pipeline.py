@@ -6,7 +6,10 @@ reading ``k`` steps old (``@t-0`` the newest).
 
 Each reading is corrupted once, when it is taken: ``x + N(0, noise_std^2)`` per element, then
 each element is replaced by the sensor's null value with probability ``dropout``. The history
-stores corrupted readings. Every random draw comes from the pipeline's own generator and is
+stores corrupted readings. A noisy reading is clipped to the sensor's :meth:`~Sensor.bounds`
+widened by ``NOISE_SIGMAS * noise_std`` on each side (a Gaussian draw beyond 5 std has
+probability 6e-7), so the observation space declares finite bounds that every observation
+keeps. Every random draw comes from the pipeline's own generator and is
 taken for all N envs, so a run is reproducible from the seed alone. A reset of some envs reads
 only those envs (sensors read every env on its own), with the same draws as a full read.
 """
@@ -18,6 +21,17 @@ import numpy as np
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim.types import BodyState, Frame, SceneInfo
+
+
+NOISE_SIGMAS = 5.0
+"""How many noise standard deviations a noisy reading may leave its sensor's bounds by."""
+
+
+def reading_bounds(sensor: Sensor) -> tuple[np.ndarray, np.ndarray]:
+    """(width,) float32 bounds of one corrupted reading: the sensor's, widened by its noise."""
+    low, high = sensor.bounds()
+    widen = np.float32(NOISE_SIGMAS * sensor.config.noise_std)
+    return (low - widen).astype(np.float32), (high + widen).astype(np.float32)
 
 
 def build_sensors(configs: list[SensorConfig], scene: SceneInfo) -> list[Sensor]:
@@ -45,6 +59,16 @@ class ObservationPipeline:
         self._widths = {s.name: s.width for s in sensors}  # `width` walks the components
         self.layout = self._layout()
         self.size = sum(s.width * s.config.stack for s in sensors)
+        self._bounds = {s.name: reading_bounds(s) for s in sensors}
+        self.low, self.high = self._observation_bounds()
+
+    def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(size,) float32 lowest and highest value of each observation element."""
+        lows = [np.tile(self._bounds[s.name][0], s.config.stack) for s in self.sensors]
+        highs = [np.tile(self._bounds[s.name][1], s.config.stack) for s in self.sensors]
+        if not lows:
+            return np.zeros(0, np.float32), np.zeros(0, np.float32)
+        return np.concatenate(lows), np.concatenate(highs)
 
     def _layout(self) -> list[tuple[str, slice]]:
         out: list[tuple[str, slice]] = []
@@ -76,6 +100,7 @@ class ObservationPipeline:
         if cfg.noise_std > 0:
             noise = self.rng.normal(0.0, cfg.noise_std, full)
             x = x + (noise if rows is None else noise[rows]).astype(np.float32)
+            x = np.clip(x, *self._bounds[sensor.name])
         if cfg.dropout > 0:
             lost = self.rng.random(full) < cfg.dropout
             x = np.where(lost if rows is None else lost[rows], sensor.null_value(), x)
@@ -130,4 +155,4 @@ def describe_layout(layout: list[tuple[str, slice]]) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["ObservationPipeline", "build_sensors", "describe_layout"]
+__all__ = ["NOISE_SIGMAS", "ObservationPipeline", "build_sensors", "describe_layout", "reading_bounds"]

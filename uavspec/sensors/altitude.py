@@ -6,9 +6,12 @@ from typing import Literal
 
 import numpy as np
 
-from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.base import Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim.types import Frame
+
+LOW, HIGH = -1.0, 2.0
+"""Bounds of the reading (the world is [0, 1])."""
 
 
 class AltitudeConfig(SensorConfig):
@@ -17,7 +20,8 @@ class AltitudeConfig(SensorConfig):
 
 @SENSORS.register("altitude")
 class Altitude(Sensor):
-    """``(z - ground) / ceiling``: 0 on the ground, 1 at the ceiling."""
+    """``(z - ground) / ceiling``: 0 on the ground, 1 at the ceiling; clipped to [-1, 2] (one
+    ceiling height below the ground or above the ceiling, outside the world)."""
 
     Config = AltitudeConfig
 
@@ -26,4 +30,8 @@ class Altitude(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         z = frame.body.position[:, 2:3]
-        return ((z - self.scene.ground) / self.scene.ceiling).astype(np.float32)
+        height = (z - self.scene.ground) / self.scene.ceiling
+        return np.clip(height, LOW, HIGH).astype(np.float32)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return constant_bounds(self.width, LOW, HIGH)

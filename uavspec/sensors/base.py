@@ -27,6 +27,16 @@ class SensorConfig(StrictModel):
     )
 
 
+PHYSICAL_LIMIT = 5.0
+"""Readings of unbounded physical quantities (velocities, rates, positions beyond the world)
+are clipped to this many scale units, far beyond what the dynamics reach in flight."""
+
+
+def constant_bounds(width: int, low: float, high: float) -> tuple[np.ndarray, np.ndarray]:
+    """(width,) float32 arrays of ``low`` and of ``high``."""
+    return np.full(width, low, dtype=np.float32), np.full(width, high, dtype=np.float32)
+
+
 class Sensor(ABC):
     """Reads N envs at once. ``read`` is pure; noise, dropout and stacking are applied outside."""
 
@@ -50,7 +60,15 @@ class Sensor(ABC):
 
     @abstractmethod
     def read(self, frame: Frame) -> np.ndarray:
-        """Clean reading, (N, width) float32, each element roughly within [-1, 1]."""
+        """Clean reading, (N, width) float32, each element within :meth:`bounds`."""
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(width,) float32 lowest and highest values ``read`` returns, element by element.
+
+        ``-inf`` / ``inf`` (the default) declare an unbounded element; every built-in sensor
+        bounds all of its elements (see each sensor's docstring).
+        """
+        return constant_bounds(self.width, -np.inf, np.inf)
 
     def null_value(self) -> np.ndarray:
         """(width,) value a dropped-out element takes; zeros unless the sensor says otherwise."""

@@ -9,7 +9,7 @@ import numpy as np
 from pydantic import Field
 
 from uavspec.sensors._body_kernel import imu_reading
-from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.base import PHYSICAL_LIMIT, Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim import _jit
 from uavspec.sim.rotation import quat_to_euler, world_to_body
@@ -28,7 +28,9 @@ class ImuConfig(SensorConfig):
 class Imu(Sensor):
     """``[R^T v / velocity_scale, roll / pi, pitch / pi, sin yaw, cos yaw, omega / rate_scale]``
     (``R`` body -> world, ``omega`` body rates); the yaw pair is left out with
-    ``include_yaw: false``. Not clipped: fast flight reads beyond 1."""
+    ``include_yaw: false``. Fast flight reads beyond 1: velocity and rates are clipped to
+    ±:data:`~uavspec.sensors.base.PHYSICAL_LIMIT` (50 m/s and 900 deg/s at the default
+    scales); roll and pitch are in [-1, 1], the yaw pair on the unit circle."""
 
     Config = ImuConfig
     config: ImuConfig
@@ -40,10 +42,11 @@ class Imu(Sensor):
     def read(self, frame: Frame) -> np.ndarray:
         body, cfg = frame.body, self.config
         if _jit.backend() == "numba":
-            return imu_reading(
+            reading = imu_reading(
                 body.velocity, body.attitude, body.angular_velocity, cfg.velocity_scale,
                 cfg.rate_scale, cfg.include_yaw,
             )  # fmt: skip
+            return np.clip(reading, *self.bounds())
         euler = quat_to_euler(body.attitude)
         parts = [
             world_to_body(body.velocity, body.attitude) / cfg.velocity_scale,
@@ -52,4 +55,9 @@ class Imu(Sensor):
         if cfg.include_yaw:
             parts.append(np.stack([np.sin(euler[:, 2]), np.cos(euler[:, 2])], axis=1))
         parts.append(body.angular_velocity / cfg.rate_scale)
-        return np.concatenate(parts, axis=1).astype(np.float32)
+        return np.clip(np.concatenate(parts, axis=1).astype(np.float32), *self.bounds())
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        yaw = [1.0, 1.0] if self.config.include_yaw else []
+        high = np.array([*[PHYSICAL_LIMIT] * 3, 1.0, 1.0, *yaw, *[PHYSICAL_LIMIT] * 3])
+        return -high.astype(np.float32), high.astype(np.float32)

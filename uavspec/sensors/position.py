@@ -7,9 +7,12 @@ from typing import Literal
 
 import numpy as np
 
-from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.base import Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim.types import Frame
+
+LIMIT = 2.0
+"""The reading's bound on each axis (the world is [-1, 1])."""
 
 
 class PositionConfig(SensorConfig):
@@ -19,7 +22,9 @@ class PositionConfig(SensorConfig):
 @SENSORS.register("position")
 class Position(Sensor):
     """Position mapped to [-1, 1] over the world: box ``2 (x - x0) / (x1 - x0) - 1`` (and y),
-    cylinder ``(x - cx) / radius`` (and y); height ``2 (z - ground) / ceiling - 1``."""
+    cylinder ``(x - cx) / radius`` (and y); height ``2 (z - ground) / ceiling - 1``. Clipped to
+    [-2, 2]: outside the world (where the episode ends unless ``out_of_bounds`` is off) the
+    reading follows the aircraft for half a world's width, then stays."""
 
     Config = PositionConfig
 
@@ -35,4 +40,7 @@ class Position(Sensor):
         else:
             xy = (p[:, :2] - np.asarray(s.world_center)) / s.world_radius
         z = 2.0 * (p[:, 2:3] - s.ground) / s.ceiling - 1.0
-        return np.concatenate([xy, z], axis=1).astype(np.float32)
+        return np.clip(np.concatenate([xy, z], axis=1), -LIMIT, LIMIT).astype(np.float32)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return constant_bounds(self.width, -LIMIT, LIMIT)

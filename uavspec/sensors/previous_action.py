@@ -6,7 +6,7 @@ from typing import Literal
 
 import numpy as np
 
-from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.base import Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim.types import Frame
 
@@ -26,3 +26,6 @@ class PreviousAction(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         return np.asarray(frame.action, dtype=np.float32).reshape(len(frame.step), self.width)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return constant_bounds(self.width, -1.0, 1.0)

@@ -220,6 +220,10 @@ class Rays(Sensor):
         grown[..., first:stop] += r
         return grown
 
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every element is in [0, 1]: one-hot tags, the miss flag and the distance fraction."""
+        return np.zeros(self.width, np.float32), np.ones(self.width, np.float32)
+
     def null_value(self) -> np.ndarray:
         per_ray = np.zeros(len(self.config.tags) + 2, dtype=np.float32)
         per_ray[-2:] = 1.0

@@ -51,3 +51,6 @@ class TargetRelative(Sensor):
         rel = rel / self.scale
         dist = np.minimum(np.linalg.norm(rel, axis=1, keepdims=True), 1.0)
         return np.concatenate([np.clip(rel, -1.0, 1.0), dist], axis=1).astype(np.float32)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.array([-1, -1, -1, 0], np.float32), np.ones(4, np.float32)

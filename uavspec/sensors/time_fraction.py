@@ -6,7 +6,7 @@ from typing import Literal
 
 import numpy as np
 
-from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.base import Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim.types import Frame
 
@@ -26,3 +26,6 @@ class TimeFraction(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         return (frame.step / self.scene.max_steps).astype(np.float32)[:, None]
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return constant_bounds(self.width, 0.0, 1.0)

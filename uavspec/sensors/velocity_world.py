@@ -7,7 +7,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from uavspec.sensors.base import Sensor, SensorConfig
+from uavspec.sensors.base import PHYSICAL_LIMIT, Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim.types import Frame
 from uavspec.spec.base import PositiveFloat
@@ -20,7 +20,8 @@ class VelocityWorldConfig(SensorConfig):
 
 @SENSORS.register("velocity_world")
 class VelocityWorld(Sensor):
-    """``v / velocity_scale`` in the world frame (not clipped)."""
+    """``v / velocity_scale`` in the world frame, clipped to
+    ±:data:`~uavspec.sensors.base.PHYSICAL_LIMIT` (50 m/s at the default scale)."""
 
     Config = VelocityWorldConfig
     config: VelocityWorldConfig
@@ -29,4 +30,8 @@ class VelocityWorld(Sensor):
         return [("x", 1), ("y", 1), ("z", 1)]
 
     def read(self, frame: Frame) -> np.ndarray:
-        return (frame.body.velocity / self.config.velocity_scale).astype(np.float32)
+        v = frame.body.velocity / self.config.velocity_scale
+        return np.clip(v, -PHYSICAL_LIMIT, PHYSICAL_LIMIT).astype(np.float32)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return constant_bounds(self.width, -PHYSICAL_LIMIT, PHYSICAL_LIMIT)

@@ -22,7 +22,8 @@ class Scalarisation(StrictModel):
     """How objectives (groups of reward terms) combine into the scalar reward.
 
     Either fixed ``weights`` per objective, or weights drawn per episode from ``sample`` ranges
-    (normalised to sum to 1) and, with ``observe``, appended to the observation.
+    (normalised to sum to 1, so each in [0, 1]) and, with ``observe``, appended to the
+    observation.
     """
 
     weights: dict[str, float] | None = Field(None, description="Fixed weight per objective.")
@@ -33,6 +34,12 @@ class Scalarisation(StrictModel):
     def _one_of(self) -> Scalarisation:
         if (self.weights is None) == (self.sample is None):
             raise ValueError("give exactly one of 'weights' or 'sample'")
+        negative = {k: list(r) for k, r in (self.sample or {}).items() if r[0] < 0}
+        if negative:
+            raise ValueError(
+                f"sample ranges must be >= 0 (the weights are normalised to sum to 1),"
+                f" but got {negative}"
+            )
         return self
 
     @property

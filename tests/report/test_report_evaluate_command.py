@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import pytest
+import torch
 from gymnasium.vector import AutoresetMode, VectorEnv
 
 from uavspec.algos import train
@@ -104,3 +105,51 @@ def test_check_compatible_names_sizes_and_layouts() -> None:
         "checkpoint observation layout: a, b[1:4]",
         "spec observation layout: target_relative[0:3], time_fraction[3:4]",
     ]
+
+
+def _damaged(kind: str, checkpoint: Path, folder: Path) -> Path:
+    path = folder / f"{kind}.pt"
+    data = checkpoint.read_bytes()
+    if kind == "truncated":
+        path.write_bytes(data[: len(data) // 2])
+    elif kind == "text":
+        path.write_text("this is not a checkpoint\n")
+    elif kind == "tensor":
+        torch.save(torch.zeros(3), path)
+    elif kind == "empty":
+        path.write_bytes(b"")
+    elif kind == "foreign_dict":
+        torch.save({"format": 1, "state_dict": {"w": torch.zeros(2)}}, path)
+    else:  # a uavspec checkpoint whose actor weights do not fit its network
+        payload = torch.load(checkpoint, weights_only=True)
+        payload["modules"]["actor"] = {"w": torch.zeros(2)}
+        torch.save(payload, path)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("kind", "message"),
+    [
+        ("truncated", "cannot be read (truncated, damaged or not a uavspec checkpoint)"),
+        ("text", "cannot be read (truncated, damaged or not a uavspec checkpoint)"),
+        ("empty", "cannot be read (truncated, damaged or not a uavspec checkpoint)"),
+        ("tensor", "is not a uavspec checkpoint: it holds a Tensor, not a dict"),
+        ("foreign_dict", "lacks algorithm, config, observation_size"),
+        ("wrong_weights", "does not hold a policy uavspec can rebuild: RuntimeError"),
+    ],
+)
+def test_evaluate_refuses_a_damaged_or_foreign_checkpoint_without_a_traceback(
+    trained: tuple[Path, Path],
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture,
+    kind: str,
+    message: str,
+) -> None:
+    spec_file, checkpoint = trained
+    bad = _damaged(kind, checkpoint, tmp_path)
+    assert main(["evaluate", str(bad), str(spec_file), "--episodes", "2"]) == 2
+    out, err = capsys.readouterr()
+    assert "Traceback" not in out + err
+    (line,) = err.strip().splitlines()
+    assert line.startswith(f"uavspec: error: checkpoint {str(bad)!r}")
+    assert message in line

@@ -36,16 +36,53 @@ def save_checkpoint(path: Path, payload: dict[str, Any]) -> Path:
     return path
 
 
+KEYS = (
+    "algorithm",
+    "config",
+    "observation_size",
+    "action_size",
+    "action_low",
+    "action_high",
+    "observation_layout",
+    "actor_spec",
+    "modules",
+    "obs_normalizer",
+    "global_step",
+)
+"""The keys every checkpoint holds besides ``format``."""
+
+
 def load_checkpoint(path: Path) -> dict[str, Any]:
-    """The checkpoint dict; :class:`UavspecError` if missing or of another format."""
+    """The checkpoint dict; :class:`UavspecError` if missing, unreadable (truncated, damaged,
+    another program's file) or of another format."""
     if not path.is_file():
         raise UavspecError(f"checkpoint {str(path)!r} does not exist")
-    payload: dict[str, Any] = torch.load(path, map_location="cpu", weights_only=True)
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as error:  # any bytes may reach the unpickler: it raises many kinds
+        raise UavspecError(
+            f"checkpoint {str(path)!r} cannot be read (truncated, damaged or not a uavspec"
+            f" checkpoint): {error_line(error)}"
+        ) from None
+    if not isinstance(payload, dict):
+        raise UavspecError(
+            f"checkpoint {str(path)!r} is not a uavspec checkpoint: it holds a"
+            f" {type(payload).__name__}, not a dict"
+        )
     if payload.get("format") != FORMAT_VERSION:
         raise UavspecError(
             f"checkpoint format must be {FORMAT_VERSION}, but got format={payload.get('format')}"
         )
+    missing = [key for key in KEYS if key not in payload]
+    if missing:
+        raise UavspecError(f"checkpoint {str(path)!r} lacks {', '.join(missing)}")
     return payload
+
+
+def error_line(error: BaseException) -> str:
+    """``"TypeName: first line of the message"`` (a short cause for a user-facing error)."""
+    text = str(error).strip().splitlines()
+    return f"{type(error).__name__}: {text[0]}" if text else type(error).__name__
 
 
 def check_compatible(

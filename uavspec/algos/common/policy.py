@@ -8,9 +8,10 @@ from typing import Any
 import numpy as np
 import torch
 
-from uavspec.algos.common.checkpoint import load_checkpoint
+from uavspec.algos.common.checkpoint import error_line, load_checkpoint
 from uavspec.algos.common.nets import Actor, build_actor
 from uavspec.algos.common.normalize import ObsNormalizer
+from uavspec.errors import UavspecError
 
 
 def to_env_action(action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
@@ -50,12 +51,18 @@ class Policy:
     @classmethod
     def load(cls, path: Path, *, device: str = "cpu", seed: int = 0) -> Policy:
         payload = load_checkpoint(path)
-        actor = build_actor(payload["actor_spec"], torch.Generator().manual_seed(0))
-        actor.load_state_dict(payload["modules"]["actor"])
-        normalizer = None
-        if payload["obs_normalizer"] is not None:
-            normalizer = ObsNormalizer(payload["observation_size"], clip=1.0)
-            normalizer.load_state_dict(payload["obs_normalizer"])
+        try:
+            actor = build_actor(payload["actor_spec"], torch.Generator().manual_seed(0))
+            actor.load_state_dict(payload["modules"]["actor"])
+            normalizer = None
+            if payload["obs_normalizer"] is not None:
+                normalizer = ObsNormalizer(payload["observation_size"], clip=1.0)
+                normalizer.load_state_dict(payload["obs_normalizer"])
+        except (KeyError, TypeError, ValueError, RuntimeError) as error:
+            raise UavspecError(
+                f"checkpoint {str(path)!r} does not hold a policy uavspec can rebuild:"
+                f" {error_line(error)}"
+            ) from None
         metadata = {
             "algorithm": payload["algorithm"],
             "config": payload["config"],

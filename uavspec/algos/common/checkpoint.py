@@ -49,7 +49,7 @@ KEYS = (
     "obs_normalizer",
     "global_step",
 )
-"""The keys every checkpoint holds besides ``format``."""
+"""The keys every checkpoint a trainer writes holds besides ``format``."""
 
 
 def load_checkpoint(path: Path) -> dict[str, Any]:
@@ -73,10 +73,14 @@ def load_checkpoint(path: Path) -> dict[str, Any]:
         raise UavspecError(
             f"checkpoint format must be {FORMAT_VERSION}, but got format={payload.get('format')}"
         )
+    return payload
+
+
+def check_keys(payload: dict[str, Any], path: Path) -> None:
+    """:class:`UavspecError` unless ``payload`` holds every key a trainer writes (:data:`KEYS`)."""
     missing = [key for key in KEYS if key not in payload]
     if missing:
         raise UavspecError(f"checkpoint {str(path)!r} lacks {', '.join(missing)}")
-    return payload
 
 
 def error_line(error: BaseException) -> str:

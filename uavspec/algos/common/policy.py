@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from uavspec.algos.common.checkpoint import error_line, load_checkpoint
+from uavspec.algos.common.checkpoint import check_keys, error_line, load_checkpoint
 from uavspec.algos.common.nets import Actor, build_actor
 from uavspec.algos.common.normalize import ObsNormalizer
 from uavspec.errors import UavspecError
@@ -51,6 +51,7 @@ class Policy:
     @classmethod
     def load(cls, path: Path, *, device: str = "cpu", seed: int = 0) -> Policy:
         payload = load_checkpoint(path)
+        check_keys(payload, path)
         try:
             actor = build_actor(payload["actor_spec"], torch.Generator().manual_seed(0))
             actor.load_state_dict(payload["modules"]["actor"])

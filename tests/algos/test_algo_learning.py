@@ -29,7 +29,7 @@ def _train(config: dict[str, Any], tmp_path: Path) -> list[tuple[int, float]]:
 
 
 @pytest.mark.slow
-def test_sac_beats_minus_400_within_20k_steps(tmp_path: Path) -> None:
+def test_sac_beats_minus_400_within_8k_steps(tmp_path: Path) -> None:
     config = {
         "kind": "sac",
         "total_timesteps": 8_000,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +19,14 @@ from uavspec.errors import DivergenceError
 from uavspec.spec.models import AlgorithmSpec
 
 KINDS = ALGORITHM_CONFIGS.names()
+LOSSES = {
+    "ddpg": {"policy_loss", "qf_values", "value_loss"},
+    "ppo": {"approx_kl", "clipfrac", "entropy", "explained_variance", "policy_loss", "std",
+            "value_loss"},
+    "reinforce": {"mean_return", "policy_loss", "std", "value_loss"},
+    "sac": {"alpha", "alpha_loss", "entropy", "policy_loss", "qf_values", "value_loss"},
+}  # fmt: skip
+"""The loss statistics each algorithm logs on every line of metrics.jsonl."""
 
 
 def _run(
@@ -36,7 +45,11 @@ def test_same_seed_gives_identical_metrics_files(kind: str, tmp_path: Path) -> N
     assert text == b.metrics.read_text()
     assert text != c.metrics.read_text()
     lines = [json.loads(line) for line in text.splitlines()]
-    assert lines and all("losses/policy_loss" in line or kind in "sacddpg" for line in lines)
+    assert kind in LOSSES, f"list the losses {kind!r} logs in LOSSES"
+    assert lines and all(
+        {k.removeprefix("losses/") for k in line if k.startswith("losses/")} == LOSSES[kind]
+        for line in lines
+    )
     assert not any(k.startswith("perf/") for line in lines for k in line)
     assert a.final_metrics == b.final_metrics
     assert a.final_metrics["global_step"] >= 512
@@ -144,6 +157,12 @@ def test_nan_rewards_raise_divergence_error(tmp_path: Path) -> None:
         _run("ppo", tmp_path, make_env=poisoned)
 
 
-def test_progress_bar_runs(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    _run("reinforce", tmp_path, progress=True)
-    assert "steps" in capsys.readouterr().out
+def test_progress_bar_shows_the_finished_budget_and_the_mean_return(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    _run("ppo", tmp_path / "quiet")
+    assert capsys.readouterr().out == ""
+    _run("ppo", tmp_path / "bar", progress=True)
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    assert re.search(r"\b512/512 steps\b", last), last  # fast_config("ppo"): 512 steps
+    assert re.search(r"return -\d[\d,]*\.\d success -", last), last  # Pendulum: negative

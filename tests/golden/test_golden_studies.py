@@ -6,7 +6,6 @@ that changes a reward weight checks that verify then fails.
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -19,12 +18,6 @@ SPEC = HERE / "specs" / "tiny_point_mass.yaml"
 GOLDEN = HERE / "golden_tiny.yaml"
 QUADROTOR_SPEC = HERE / "specs" / "sujecki2026_reduced.yaml"
 QUADROTOR_GOLDEN = HERE / "golden_sujecki2026_reduced.yaml"
-
-pytestmark = pytest.mark.skipif(
-    importlib.util.find_spec("uavspec.commands.run") is None,
-    reason="needs the study runner (`uavspec run`)",
-)
-
 
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory: pytest.TempPathFactory) -> Path:

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import re
+import typing
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,6 +14,7 @@ from uavspec.errors import CompatibilityError
 from uavspec.rewards import REWARD_TERMS, RewardTermConfig
 from uavspec.sim.rotation import quat_from_yaw
 from uavspec.sim.types import BodyState, Events, Frame, ObstacleArrays, SceneInfo, Transition
+from uavspec.spec.loader import load_spec
 
 ACTIONS = ("throttle", "roll", "pitch", "yaw")
 EVENT_FIELDS = (
@@ -359,31 +363,47 @@ def test_every_kind_builds_from_defaults_and_returns_finite_n_values(kind: str) 
         assert np.all(np.isfinite(value))
 
 
+_FORMULA = re.compile(r"``r = [^`]+``")
+
+
 @pytest.mark.parametrize("kind", REWARD_TERMS.names())
-def test_every_kind_documents_its_parameters(kind: str) -> None:
+def test_every_kind_gives_its_formula_and_documents_its_parameters(kind: str) -> None:
     cls = REWARD_TERMS.get(kind)
-    assert cls.__doc__ and "r" in cls.__doc__
+    doc = cls.__doc__ or ""
+    assert _FORMULA.search(doc), f"{kind}'s docstring gives no formula ``r = ...``"
     own = set(cls.Config.model_fields) - set(RewardTermConfig.model_fields) - {"kind"}
-    for field in own:
-        assert cls.Config.model_fields[field].description, f"{kind}.{field} has no description"
+    for field in sorted(own):
+        info = cls.Config.model_fields[field]
+        assert info.description, f"{kind}.{field} has no description"
+        values = [str(v) for v in typing.get_args(info.annotation)]
+        named = field in doc or (typing.get_origin(info.annotation) is typing.Literal and all(
+            v in doc for v in values
+        ))  # fmt: skip
+        assert named, f"{kind}'s docstring does not say how {field!r} enters the formula"
 
 
-def test_the_quadrotor_study_terms_are_registered() -> None:
-    study = {
-        "throttle_reversal",
-        "height_alignment",
-        "height_deviation",
-        "throttle_usage",
-        "accumulated_rotation",
-        "approach_target",
-        "moving_away",
-        "below_min_height",
-        "leave_radius",
-        "timeout",
-        "target_reached",
-        "obstacle_trigger",
-        "ground_collision",
-        "obstacle_collision",
-    }
-    assert len(study) == 14
-    assert study <= set(REWARD_TERMS.names())
+# Table 1 / Section 2.5 of Sujecki & Frąszczak (2026), in the paper's order.
+PAPER_TERMS = [
+    "throttle_reversal",
+    "height_alignment",
+    "height_deviation",
+    "throttle_usage",
+    "accumulated_rotation",
+    "approach_target",
+    "moving_away",
+    "below_min_height",
+    "leave_radius",
+    "timeout",
+    "target_reached",
+    "obstacle_trigger",
+    "ground_collision",
+    "obstacle_collision",
+]
+
+
+def test_the_quadrotor_study_spec_has_the_papers_terms_in_order() -> None:
+    spec = load_spec(Path(__file__).resolve().parents[2] / "specs" / "sujecki2026" / "base.yaml")
+    kinds = [str(t.kind) for t in spec.rewards.terms]  # type: ignore[attr-defined]
+    # the paper's 14, then our out_of_bounds (the world has a ceiling the paper's has not)
+    assert kinds == [*PAPER_TERMS, "out_of_bounds"]
+    assert set(kinds) <= set(REWARD_TERMS.names())

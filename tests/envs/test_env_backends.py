@@ -1,0 +1,84 @@
+"""A whole ``BatchedSim`` rollout gives the same numbers under both backends (numba, numpy).
+
+The kernels are compared one by one in ``tests/sim/test_fast_paths.py``; here the env itself
+runs end to end, partial resets included: the quadrotor with sphere-cast rays among random
+trees, and the point mass. Actions are drawn from a seeded generator, the same for both, so
+any difference comes from the backends alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from uavspec.envs.core import BatchedSim
+from uavspec.sim import _jit
+from uavspec.sim.types import OUTCOMES
+from uavspec.spec.loader import load_spec
+
+pytestmark = pytest.mark.skipif(not _jit.HAVE_NUMBA, reason="numba is not installed")
+
+SPECS = Path(__file__).resolve().parents[2] / "specs"
+
+
+@dataclass
+class Rollout:
+    observations: np.ndarray  # (T + 1, N, D), after each step's resets
+    rewards: np.ndarray  # (T, N)
+    terms: dict[str, np.ndarray]  # name -> (T, N)
+    terminated: np.ndarray  # (T, N)
+    truncated: np.ndarray  # (T, N)
+    outcomes: np.ndarray  # (T, N)
+
+
+def rollout(path: Path, backend: str, num_envs: int, steps: int, seed: int) -> Rollout:
+    """Steps ``BatchedSim`` with seeded random actions, resetting finished envs each step."""
+    spec = load_spec(path)
+    with _jit.use_backend(backend):
+        sim = BatchedSim(spec, num_envs, seed)
+        rng = np.random.default_rng(seed)
+        obs, rewards, terms, terminated, truncated, outcomes = [sim.reset()], [], [], [], [], []
+        for _ in range(steps):
+            result = sim.step(rng.uniform(-1, 1, (num_envs, sim.action_size)))
+            finished = result.terminated | result.truncated
+            obs.append(sim.reset(finished) if finished.any() else result.observation)
+            rewards.append(result.reward)
+            terms.append(result.reward_terms)
+            terminated.append(result.terminated)
+            truncated.append(result.truncated)
+            outcomes.append(result.outcome)
+    return Rollout(
+        np.array(obs),
+        np.array(rewards),
+        {k: np.array([t[k] for t in terms]) for k in terms[0]},
+        np.array(terminated),
+        np.array(truncated),
+        np.array(outcomes),
+    )
+
+
+@pytest.mark.parametrize(
+    ("name", "num_envs", "steps"),
+    [("sujecki2026/trees.yaml", 8, 300), ("point_mass.yaml", 16, 300)],
+)
+def test_numba_and_numpy_backends_give_the_same_rollout(
+    name: str, num_envs: int, steps: int
+) -> None:
+    fast = rollout(SPECS / name, "numba", num_envs, steps, seed=4)
+    ref = rollout(SPECS / name, "numpy", num_envs, steps, seed=4)
+    np.testing.assert_allclose(fast.observations, ref.observations, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(fast.rewards, ref.rewards, rtol=1e-9, atol=1e-9)
+    assert fast.terms.keys() == ref.terms.keys()
+    for key in fast.terms:
+        np.testing.assert_allclose(fast.terms[key], ref.terms[key], rtol=1e-9, atol=1e-9)
+    np.testing.assert_array_equal(fast.outcomes, ref.outcomes)
+    np.testing.assert_array_equal(fast.terminated, ref.terminated)
+    np.testing.assert_array_equal(fast.truncated, ref.truncated)
+    # the rollout is worth comparing: many episodes, ended in more than one way
+    ended = fast.outcomes[fast.outcomes > 0]
+    assert ended.size >= num_envs and len(set(ended.tolist())) >= 2, [
+        OUTCOMES[k] for k in ended
+    ]

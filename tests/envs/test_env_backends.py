@@ -79,6 +79,4 @@ def test_numba_and_numpy_backends_give_the_same_rollout(
     np.testing.assert_array_equal(fast.truncated, ref.truncated)
     # the rollout is worth comparing: many episodes, ended in more than one way
     ended = fast.outcomes[fast.outcomes > 0]
-    assert ended.size >= num_envs and len(set(ended.tolist())) >= 2, [
-        OUTCOMES[k] for k in ended
-    ]
+    assert ended.size >= num_envs and len(set(ended.tolist())) >= 2, [OUTCOMES[k] for k in ended]

@@ -50,7 +50,8 @@ def _rollout_within_bounds(spec_path: Path, overrides: dict[str, object], steps:
 
 
 @pytest.mark.parametrize(
-    "name", ["quickstart.yaml", "point_mass.yaml", "sujecki2026/trees.yaml", "bench/point_mass.yaml"]
+    "name",
+    ["quickstart.yaml", "point_mass.yaml", "sujecki2026/trees.yaml", "bench/point_mass.yaml"],
 )
 def test_random_rollouts_stay_within_the_declared_bounds(name: str) -> None:
     finished = _rollout_within_bounds(ROOT / "specs" / name, {}, 300)
@@ -67,6 +68,10 @@ def test_noisy_sensors_widen_the_bounds_and_stay_within_them() -> None:
         noisy[where] = name.startswith(f"{first}.")
     widen = NOISE_SIGMAS * 0.2
     space, before = env.observation_space, clean.observation_space
-    np.testing.assert_allclose(space.low, np.where(noisy, before.low - widen, before.low), atol=1e-6)
-    np.testing.assert_allclose(space.high, np.where(noisy, before.high + widen, before.high), atol=1e-6)
+    np.testing.assert_allclose(
+        space.low, np.where(noisy, before.low - widen, before.low), atol=1e-6
+    )
+    np.testing.assert_allclose(
+        space.high, np.where(noisy, before.high + widen, before.high), atol=1e-6
+    )
     _rollout_within_bounds(path, {**noise, "sensors.0.dropout": 0.1}, 200)

@@ -19,6 +19,7 @@ GOLDEN = HERE / "golden_tiny.yaml"
 QUADROTOR_SPEC = HERE / "specs" / "sujecki2026_reduced.yaml"
 QUADROTOR_GOLDEN = HERE / "golden_sujecki2026_reduced.yaml"
 
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The tiny study, run once for the module."""

@@ -96,9 +96,13 @@ VARIANTS: dict[str, dict[str, object]] = {
     "position": {"noise_std": 0.1},
     "previous_action": {"dropout": 0.5},
     "rays": {
-        "angles_deg": [0, 45, 180], "elevations_deg": [0, -60], "max_length": 7.0,
-        "tags": ["obstacle", "boundary"], "cast_radius": 0.3, "frame": "body",
-    },  # fmt: skip
+        "angles_deg": [0, 45, 180],
+        "elevations_deg": [0, -60],
+        "max_length": 7.0,
+        "tags": ["obstacle", "boundary"],
+        "cast_radius": 0.3,
+        "frame": "body",
+    },
     "target_relative": {"frame": "body", "scale": 4.0},
     "time_fraction": {"stack": 3},
     "velocity_world": {"velocity_scale": 0.5},

@@ -55,7 +55,9 @@ def _replace_number(values: list[str]) -> Mutation:
             return None
         match = found[int(rng.integers(len(found)))]
         number = match.group(0)
-        value = str(rng.choice(values)).replace("NEG", number[1:] if number[0] == "-" else "-" + number)
+        value = str(rng.choice(values)).replace(
+            "NEG", number[1:] if number[0] == "-" else "-" + number
+        )
         line = lines[i][: match.start()] + value + lines[i][match.end() :]
         return [*lines[:i], line, *lines[i + 1 :]]
 

@@ -22,7 +22,6 @@ from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim.types import BodyState, Frame, SceneInfo
 
-
 NOISE_SIGMAS = 5.0
 """How many noise standard deviations a noisy reading may leave its sensor's bounds by."""
 
@@ -155,4 +154,10 @@ def describe_layout(layout: list[tuple[str, slice]]) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["NOISE_SIGMAS", "ObservationPipeline", "build_sensors", "describe_layout", "reading_bounds"]
+__all__ = [
+    "NOISE_SIGMAS",
+    "ObservationPipeline",
+    "build_sensors",
+    "describe_layout",
+    "reading_bounds",
+]

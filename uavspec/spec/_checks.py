@@ -156,7 +156,7 @@ def _spawn_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap)
 def _heights_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
     """An annulus or perimeter height range (above the ground) lies within the ceiling."""
     lo, hi = spawn.height
-    if 0.0 <= lo and hi <= world.ceiling:
+    if lo >= 0.0 and hi <= world.ceiling:
         return []
     message = (
         f"height [{lo:g}, {hi:g}] above the ground leaves the world"
@@ -200,7 +200,8 @@ def _perimeter_problems(
         limit = world.radius
     if spawn.margin > limit:
         message = (
-            f"margin must be <= {limit:g} m (half the world's width), but got margin={spawn.margin:g}"
+            f"margin must be <= {limit:g} m (half the world's width),"
+            f" but got margin={spawn.margin:g}"
         )
         problems.append(sources.problem((*path, "margin"), message, at_value=True))
     return problems

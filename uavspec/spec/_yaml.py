@@ -217,10 +217,8 @@ def _syntax_problem(file: str, error: yaml.YAMLError) -> Problem:
         mark = error.problem_mark
         text = error.problem or "invalid YAML"
         start = error.context_mark
-        if error.context and start is not None and (start.line, start.column) != (
-            mark.line,
-            mark.column,
-        ):
+        elsewhere = start is not None and (start.line, start.column) != (mark.line, mark.column)
+        if error.context and start is not None and elsewhere:
             where = f"line {start.line + 1}, column {start.column + 1}"
             text = f"{text} ({error.context} that started on {where})"
         elif error.context:

@@ -142,7 +142,9 @@ class Obstacles(StrictModel):
     fixed: list[FixedObstacle] = Field(
         default_factory=list, description="Obstacles always present."
     )
-    count: Count | tuple[Count, Count] = Field(0, description="Number of random trees, or [min, max].")
+    count: Count | tuple[Count, Count] = Field(
+        0, description="Number of random trees, or [min, max]."
+    )
     radius: Range = Field((0.3, 0.6), description="Trunk radius of random trees [m].")
     height: Range = Field((6.0, 12.0), description="Height of random trees [m].")
     region_x: Range | None = Field(
@@ -155,9 +157,7 @@ class Obstacles(StrictModel):
     keep_out: NonNegativeFloat = Field(
         3.0, description="No tree within this horizontal distance of a spawn or the target [m]."
     )
-    layout_seed: int | None = Field(
-        None, ge=0, description="Fix the random layout with this seed."
-    )
+    layout_seed: int | None = Field(None, ge=0, description="Fix the random layout with this seed.")
     trigger_margin: NonNegativeFloat = Field(
         1.0, description="Proximity zone around each obstacle that fires `obstacle_trigger` [m]."
     )

@@ -192,7 +192,8 @@ class Wind(StrictModel):
 
 
 class Agent(StrictModel):
-    """One controlled aircraft. Several agents (and teams) share one scenario."""
+    """One controlled aircraft. The env simulates one: several agents, or a ``team``, are a
+    validation error until the simulator supports them (the fields are kept for that)."""
 
     name: str = Field("uav", description="Unique agent name (the PettingZoo agent id).")
     team: str | None = Field(None, description="Team name for multi-team scenarios.")
@@ -224,7 +225,7 @@ class Scenario(StrictModel):
     target: Target
     wind: Wind = Field(default_factory=Wind)
     agents: list[Agent] = Field(
-        min_length=1, description="The aircraft; a single-agent env uses one."
+        min_length=1, description="The aircraft; exactly one until several are supported."
     )
 
     physics: Physics = Field(default_factory=lambda: Physics())

@@ -165,8 +165,8 @@ def breakdown(spec: Path, n: int, seconds: float) -> tuple[dict[str, float], Rat
     env = uavspec.make_vec_env(spec, n, seed=0)
     env.reset(seed=0)
     sim, timers = env.sim, Timers()
-    sim.dynamics.step_repeated = timers.wrap(  # type: ignore[method-assign]
-        "dynamics", sim.dynamics.step_repeated
+    sim.dynamics.step_path = timers.wrap(  # type: ignore[method-assign]
+        "dynamics", sim.dynamics.step_path
     )
     for sensor in sim.pipeline.sensors:
         part = "rays" if getattr(sensor.config, "kind", "") == "rays" else "other sensors"
@@ -493,7 +493,7 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         "divisions, an atan2 and some 300 other operations. Laying the state out as "
         "structure-of-arrays and stepping 4-8 envs per SIMD register would give several x; "
         "float32 doubles the lanes. All `action_repeat` physics steps of a decision already "
-        "run in one kernel call (`Dynamics.step_repeated`, the wind of each physics step "
+        "run in one kernel call (`Dynamics.step_path`, the wind of each physics step "
         "passed along), and the quaternion update takes its half-angle series in θ² (no "
         "square root). Trading the atan2 of the tilt error or the rotor square roots for "
         "cheaper forms would change the documented model (and its numpy reference) beyond "

@@ -175,10 +175,9 @@ class BatchedSim:
     def step(self, action: np.ndarray) -> StepResult:
         """Advance every env one decision step with ``action`` (N, A) in [-1, 1].
 
-        Events are detected once per decision, after the ``action_repeat`` physics steps. A
-        spec is safe from tunnelling when the distance flown per decision (speed x control
-        period) stays below the smallest obstacle diameter plus the collision diameter, and
-        below the target diameter (e.g. 5 m/s x 0.1 s = 0.5 m here).
+        Events are decided along the path flown, physics step by physics step (swept tests
+        of each step's segment, :func:`uavspec.sim.events.detect_events`), so no trunk or
+        target is passed through between two decisions; the first event on the path wins.
         """
         if self.frame is None:
             raise RuntimeError("call reset() before step()")
@@ -195,11 +194,13 @@ class BatchedSim:
         for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
             self.gust = wind_step(self.gust, wind_cfg, physics.dt, self._rng_wind)
             winds[k] = air_velocity(wind_cfg, self.gust)
-        self.state = self.dynamics.step_repeated(self.state, action, winds, physics.dt)
+        start = before.body.position
+        self.state, flown = self.dynamics.step_path(self.state, action, winds, physics.dt)
         self.action = action
         self.steps = self.steps + 1
         after = self._frame(action, self.steps)
-        events = detect_events(after, self.scene, self.spec.termination)
+        path = np.concatenate([start[None], flown])
+        events = detect_events(after, self.scene, self.spec.termination, path)
         out = self.rewards(
             Transition(before, after, events, physics.control_period, self.scene.max_steps)
         )

@@ -5,15 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 from uavspec.sim.geometry import obstacle_clearance
+from uavspec.sim.sweep import segment_point_distance, swept_obstacle_contact
 from uavspec.sim.types import Events, Frame, SceneInfo
 from uavspec.spec.task import Termination
 
 
 def outside_world(position: np.ndarray, scene: SceneInfo) -> np.ndarray:
-    """(N,) whether positions (N, 3) [m] left the world: outside the box's x/y extent (or the
+    """(...) whether positions (..., 3) [m] left the world: outside the box's x/y extent (or the
     cylinder's radius around its centre) or above ``ground + ceiling``. Below the ground is a
     ground crash, not out of bounds."""
-    x, y, z = position[:, 0], position[:, 1], position[:, 2]
+    x, y, z = position[..., 0], position[..., 1], position[..., 2]
     if scene.world_shape == "box":
         (x0, x1), (y0, y1) = scene.world_x, scene.world_y
         out = (x < x0) | (x > x1) | (y < y0) | (y > y1)
@@ -23,15 +24,25 @@ def outside_world(position: np.ndarray, scene: SceneInfo) -> np.ndarray:
     return out | (z > scene.ground + scene.ceiling)
 
 
-def detect_events(frame: Frame, scene: SceneInfo, termination: Termination) -> Events:
-    """The events of ``frame`` (N envs), each (N,) bool.
+def detect_events(
+    frame: Frame, scene: SceneInfo, termination: Termination, path: np.ndarray | None = None
+) -> Events:
+    """The events of ``frame`` (N envs), each (N,) bool, decided along the ``path`` flown.
 
-    - success: ``|p - target| <= target_radius``
-    - crash_ground: ``z - collision_radius <= ground``
-    - crash_obstacle: ``clearance <= collision_radius`` (signed distance to the nearest obstacle)
-    - out_of_bounds: :func:`outside_world`
+    ``path`` (R + 1, N, 3) holds the positions at the decision's start and after each of its
+    ``R`` physics steps (:meth:`Dynamics.step_path`); each physics step is a straight segment
+    and the events are those of the first segment on which any holds (swept tests, so that no
+    trunk or target is tunnelled through between two decisions). Without a path the frame's
+    position alone is tested (a path of one point).
+
+    - success: the segment passes within ``target_radius`` of the target
+    - crash_ground: ``z - collision_radius <= ground`` at a segment's end
+    - crash_obstacle: the segment passes within ``collision_radius`` of an obstacle's surface
+      (signed distance, :mod:`uavspec.sim.sweep`)
+    - out_of_bounds: :func:`outside_world` at a segment's end (the world is convex)
     - timeout: ``step >= termination.max_steps``
-    - obstacle_trigger: ``collision_radius < clearance <= collision_radius + trigger_margin``
+    - obstacle_trigger: at the decision's end, ``collision_radius < clearance <=
+      collision_radius + trigger_margin``
 
     A termination flag set to false (``crash_ground``, ``crash_obstacle``, ``out_of_bounds``)
     suppresses that event: it is reported false and the episode goes on. ``obstacle_trigger``
@@ -39,16 +50,29 @@ def detect_events(frame: Frame, scene: SceneInfo, termination: Termination) -> E
     ``crash_obstacle`` is off.
     """
     p = frame.body.position
-    success = np.linalg.norm(p - frame.target, axis=1) <= scene.target_radius
-    ground = (p[:, 2] - scene.collision_radius <= scene.ground) & termination.crash_ground
+    if path is None:
+        path = p[None]
+    if path.shape[0] == 1:
+        path = np.concatenate([path, path])
+    a, b = path[:-1], path[1:]  # (R, N, 3): the segments
+    cr = scene.collision_radius
+    success = segment_point_distance(a, b, frame.target[None]) <= scene.target_radius
+    # z is linear along a segment: its ends are its extremes (the start was the last end)
+    ground = (b[..., 2] - cr <= scene.ground) & termination.crash_ground
+    obstacle = np.zeros_like(ground)
+    if termination.crash_obstacle:
+        obstacle = swept_obstacle_contact(path, frame.obstacles, cr, scene.ground)
+    out = outside_world(b, scene) & termination.out_of_bounds
+    happened = success | ground | obstacle | out
+    first = np.argmax(happened, axis=0)  # the first segment with an event (0 if none)
+    rows = np.arange(p.shape[0])
     clearance = obstacle_clearance(p, frame.obstacles, ground=scene.ground)
-    contact = clearance <= scene.collision_radius
-    trigger = ~contact & (clearance <= scene.collision_radius + scene.trigger_margin)
+    trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
     return Events(
-        success=success,
-        crash_ground=ground,
-        crash_obstacle=contact & termination.crash_obstacle,
-        out_of_bounds=outside_world(p, scene) & termination.out_of_bounds,
+        success=success[first, rows],
+        crash_ground=ground[first, rows],
+        crash_obstacle=obstacle[first, rows],
+        out_of_bounds=out[first, rows],
         timeout=np.asarray(frame.step) >= termination.max_steps,
         obstacle_trigger=trigger,
     )

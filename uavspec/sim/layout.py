@@ -201,9 +201,11 @@ def sample_obstacles(
     env's ``keep_out_points`` (N, P, 3) (spawns, the target). A tree with no valid candidate is
     masked out (see the module docstring), so ``cylinder_mask`` may hold fewer than drawn.
 
-    With ``cfg.layout_seed`` set, the random part is drawn once from
-    ``np.random.default_rng(layout_seed)`` against env 0's keep-out points and tiled to every
-    env; ``rng`` is then not used, and the caller must reject spawns that collide with it.
+    With ``cfg.layout_seed`` set, the random part is a fixed layout: drawn from
+    ``np.random.default_rng(layout_seed)`` alone, without keep-out points, and tiled to every
+    env, so that a layout seed gives the same trees whatever the env seed, the number of envs or
+    the episode; ``rng`` is then not used, and the caller redraws spawns and targets that come
+    within ``keep_out`` of a tree (:meth:`uavspec.envs.core.BatchedSim.reset`).
 
     Fixed cylinders come first in ``cylinders``, trees after them, padded to the largest count.
     """
@@ -213,7 +215,7 @@ def sample_obstacles(
         trees, mask = np.zeros((n, 0, 4)), np.zeros((n, 0), dtype=bool)
     elif cfg.layout_seed is not None:
         seeded = np.random.default_rng(cfg.layout_seed)
-        trees, mask = _random_trees(cfg, world, 1, seeded, keep_out[:1], fixed)
+        trees, mask = _random_trees(cfg, world, 1, seeded, keep_out[:1, :0], fixed)
         trees, mask = np.repeat(trees, n, axis=0), np.repeat(mask, n, axis=0)
     else:
         trees, mask = _random_trees(cfg, world, n, rng, keep_out, fixed)

@@ -178,9 +178,11 @@ def _env_step(
     wind: np.ndarray,
     s_in: tuple,
     s_out: tuple,
+    path: np.ndarray,
 ) -> None:
     """``wind.shape[0]`` steps of ``n_inner`` inner steps each of env ``i``, step ``k`` under the
-    air velocity ``wind[k]``: reads row ``i`` of ``s_in``, writes ``s_out``."""
+    air velocity ``wind[k]``: reads row ``i`` of ``s_in``, writes ``s_out`` and the position
+    after step ``k`` to ``path[k, i]``."""
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_in
     px, py, pz = pos[i, 0], pos[i, 1], pos[i, 2]
     vx, vy, vz = vel[i, 0], vel[i, 1], vel[i, 2]
@@ -337,6 +339,7 @@ def _env_step(
             nz = qw * dz + qx * dy - qy * dx + qz * dw
             inv = 1.0 / math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
             qw, qx, qy, qz = nw * inv, nx * inv, ny * inv, nz * inv
+        path[j, i, 0], path[j, i, 1], path[j, i, 2] = px, py, pz
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_out
     pos[i, 0], pos[i, 1], pos[i, 2] = px, py, pz
     vel[i, 0], vel[i, 1], vel[i, 2] = vx, vy, vz
@@ -350,9 +353,9 @@ def _env_step(
 
 
 @njit()
-def _step_serial(p, mode, n_inner, h, decay, action, wind, s_in, s_out):
+def _step_serial(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path):
     for i in range(action.shape[0]):
-        _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out)
+        _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path)
 
 
 # numba's inlining breaks a prange body that writes through a tuple of arrays: a plain call
@@ -360,9 +363,9 @@ _env_step_call = njit()(getattr(_env_step, "py_func", _env_step))
 
 
 @njit(parallel=True)
-def _step_parallel(p, mode, n_inner, h, decay, action, wind, s_in, s_out):
+def _step_parallel(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path):
     for i in prange(action.shape[0]):
-        _env_step_call(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out)
+        _env_step_call(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path)
 
 
 STATE_KEYS = (
@@ -388,8 +391,9 @@ def quadrotor_step(
     n_inner: int,
     h: float,
     motor_decay: float,
-) -> dict[str, np.ndarray]:
-    """A new state dict after ``n_inner`` inner steps of ``h`` s (inputs are not modified);
+) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """A new state dict after ``n_inner`` inner steps of ``h`` s (inputs are not modified) and
+    the path: the positions (R, N, 3) after each of the ``R`` steps.
     ``motor_decay = exp(-h / motor_time_constant)``, the rotor lag factor of one inner step.
     ``wind`` is (N, 3) (or broadcasts to it), or (R, N, 3) for ``R`` consecutive steps of
     ``n_inner`` inner steps, step ``k`` under ``wind[k]`` (the same numbers as ``R`` calls)."""
@@ -399,9 +403,10 @@ def quadrotor_step(
     n = action.shape[0]
     shape = wind.shape if np.ndim(wind) == 3 else (1, n, 3)
     wind = np.ascontiguousarray(np.broadcast_to(wind, shape), dtype=np.float64)
+    path = np.empty((shape[0], n, 3))
     kernel = _step_parallel if use_parallel(n) else _step_serial
-    kernel(params, MODES.index(mode), n_inner, h, motor_decay, action, wind, s_in, s_out)
-    return dict(zip(STATE_KEYS, s_out, strict=True))
+    kernel(params, MODES.index(mode), n_inner, h, motor_decay, action, wind, s_in, s_out, path)
+    return dict(zip(STATE_KEYS, s_out, strict=True)), path
 
 
 __all__ = ["MODES", "N_PARAMETERS", "STATE_KEYS", "parameters", "quadrotor_step"]

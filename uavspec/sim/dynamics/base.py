@@ -49,11 +49,20 @@ class Dynamics(ABC, Generic[ConfigT]):
         self, state: State, action: np.ndarray, winds: np.ndarray, dt: float
     ) -> State:
         """``winds.shape[0]`` consecutive :meth:`step` calls of ``dt`` s under a held
-        ``action``, call ``k`` with air velocity ``winds[k]`` (R, N, 3). Models may override
+        ``action``, call ``k`` with air velocity ``winds[k]`` (R, N, 3)."""
+        return self.step_path(state, action, winds, dt)[0]
+
+    def step_path(
+        self, state: State, action: np.ndarray, winds: np.ndarray, dt: float
+    ) -> tuple[State, np.ndarray]:
+        """:meth:`step_repeated` and the path it flew: the positions (R, N, 3) after each of
+        the ``R = winds.shape[0]`` steps (what swept collision tests read). Models may override
         it with a fused version that gives the same numbers."""
-        for wind in winds:
+        path = np.empty((winds.shape[0], *np.shape(self.body(state).position)))
+        for k, wind in enumerate(winds):
             state = self.step(state, action, wind, dt)
-        return state
+            path[k] = self.body(state).position
+        return state, path
 
     @abstractmethod
     def body(self, state: State) -> BodyState:

@@ -269,26 +269,26 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
         n_inner = max(1, math.ceil(dt / self.config.inner_dt - 1e-9))
         h = dt / n_inner
         if _jit.backend() == "numba":
-            return self._kernel_step(state, action, wind, n_inner, h)
+            return self._kernel_step(state, action, wind, n_inner, h)[0]
         u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
         wind = np.asarray(wind, dtype=np.float64)
         for _ in range(n_inner):
             state = self._inner_step(state, u, wind, h)
         return state
 
-    def step_repeated(
+    def step_path(
         self, state: State, action: np.ndarray, winds: np.ndarray, dt: float
-    ) -> State:
+    ) -> tuple[State, np.ndarray]:
         """``winds.shape[0]`` steps of ``dt`` s in one kernel call (numba backend): the same
         numbers as as many :meth:`step` calls, without the per-call array traffic."""
         if _jit.backend() != "numba":
-            return super().step_repeated(state, action, winds, dt)
+            return super().step_path(state, action, winds, dt)
         n_inner = max(1, math.ceil(dt / self.config.inner_dt - 1e-9))
         return self._kernel_step(state, action, winds, n_inner, dt / n_inner)
 
     def _kernel_step(
         self, state: State, action: np.ndarray, wind: np.ndarray, n_inner: int, h: float
-    ) -> State:
+    ) -> tuple[State, np.ndarray]:
         decay = math.exp(-h / self.config.motor_time_constant)
         return _quadrotor_kernel.quadrotor_step(
             self._kernel_params, self.config.control, state, action, wind, n_inner, h, decay

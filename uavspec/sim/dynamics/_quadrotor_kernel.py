@@ -179,10 +179,12 @@ def _env_step(
     s_in: tuple,
     s_out: tuple,
     path: np.ndarray,
+    scale: np.ndarray,
 ) -> None:
     """``wind.shape[0]`` steps of ``n_inner`` inner steps each of env ``i``, step ``k`` under the
     air velocity ``wind[k]``: reads row ``i`` of ``s_in``, writes ``s_out`` and the position
-    after step ``k`` to ``path[k, i]``."""
+    after step ``k`` to ``path[k, i]``. ``scale[i]`` = (mass, thrust) factors of the airframe
+    (the plant; the controller keeps the nominal values)."""
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_in
     px, py, pz = pos[i, 0], pos[i, 1], pos[i, 2]
     vx, vy, vz = vel[i, 0], vel[i, 1], vel[i, 2]
@@ -208,7 +210,10 @@ def _env_step(
     inv_kf = 1.0 / p[K_F]
     arm_share = 0.25 / p[HALF_ARM]
     yaw_share = -0.25 / p[KAPPA]
-    step = h / p[MASS]
+    mass_scale, thrust_scale = scale[i, 0], scale[i, 1]
+    step = h / (p[MASS] * mass_scale)
+    weight = p[HOVER_THRUST] * mass_scale
+    kf = p[K_F] * thrust_scale
     for j in range(wind.shape[0]):
         gx, gy, gz = wind[j, i, 0], wind[j, i, 1], wind[j, i, 2]
         for _ in range(n_inner):
@@ -308,7 +313,6 @@ def _env_step(
             o1 = c1 + (o1 - c1) * decay
             o2 = c2 + (o2 - c2) * decay
             o3 = c3 + (o3 - c3) * decay
-            kf = p[K_F]
             t0, t1, t2, t3 = kf * (o0 * o0), kf * (o1 * o1), kf * (o2 * o2), kf * (o3 * o3)
             collective = t0 + t1 + t2 + t3
             d, kappa = p[HALF_ARM], p[KAPPA]
@@ -319,7 +323,7 @@ def _env_step(
             dx, dy, dz = _drag(p, r, vx - gx, vy - gy, vz - gz)
             fx = r[2] * collective - dx
             fy = r[5] * collective - dy
-            fz = r[8] * collective - dz - p[HOVER_THRUST]
+            fz = r[8] * collective - dz - weight
             dr = DRAG_ROTATIONAL
             tx, ty, tz = tx - p[dr] * wx, ty - p[dr + 1] * wy, tz - p[dr + 2] * wz
             vx, vy, vz = vx + fx * step, vy + fy * step, vz + fz * step
@@ -353,9 +357,9 @@ def _env_step(
 
 
 @njit()
-def _step_serial(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path):
+def _step_serial(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale):
     for i in range(action.shape[0]):
-        _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path)
+        _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale)
 
 
 # numba's inlining breaks a prange body that writes through a tuple of arrays: a plain call
@@ -363,9 +367,9 @@ _env_step_call = njit()(getattr(_env_step, "py_func", _env_step))
 
 
 @njit(parallel=True)
-def _step_parallel(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path):
+def _step_parallel(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale):
     for i in prange(action.shape[0]):
-        _env_step_call(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path)
+        _env_step_call(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale)
 
 
 STATE_KEYS = (
@@ -380,6 +384,10 @@ STATE_KEYS = (
     "rate_integral",
 )
 """The state entries in kernel order."""
+
+PLANT_SCALE = "plant_scale"
+"""The state entry (N, 2) of per-env (mass, thrust coefficient) factors: the airframe as it
+is, which the controller does not know (it keeps the nominal values). Read, never changed."""
 
 
 def quadrotor_step(
@@ -404,9 +412,15 @@ def quadrotor_step(
     shape = wind.shape if np.ndim(wind) == 3 else (1, n, 3)
     wind = np.ascontiguousarray(np.broadcast_to(wind, shape), dtype=np.float64)
     path = np.empty((shape[0], n, 3))
+    scale = state.get(PLANT_SCALE)
+    scale = np.ones((n, 2)) if scale is None else np.ascontiguousarray(scale, dtype=np.float64)
     kernel = _step_parallel if use_parallel(n) else _step_serial
-    kernel(params, MODES.index(mode), n_inner, h, motor_decay, action, wind, s_in, s_out, path)
-    return dict(zip(STATE_KEYS, s_out, strict=True)), path
+    args = (action, wind, s_in, s_out, path, scale)
+    kernel(params, MODES.index(mode), n_inner, h, motor_decay, *args)
+    out = dict(zip(STATE_KEYS, s_out, strict=True))
+    if PLANT_SCALE in state:
+        out[PLANT_SCALE] = state[PLANT_SCALE]
+    return out, path
 
 
-__all__ = ["MODES", "N_PARAMETERS", "STATE_KEYS", "parameters", "quadrotor_step"]
+__all__ = ["MODES", "N_PARAMETERS", "PLANT_SCALE", "STATE_KEYS", "parameters", "quadrotor_step"]

@@ -68,6 +68,7 @@ from uavspec.sim.dynamics._pid import (
     velocity_reference,
     yaw_rate_feedforward,
 )
+from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.dynamics._rigid_body import RigidBody, rigid_body_step
 from uavspec.sim.dynamics._rotors import allocate, motor_lag, rotor_wrench
 from uavspec.sim.dynamics.base import Dynamics
@@ -262,6 +263,7 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
             "velocity_reference": np.zeros((n, 3)),
             "velocity_integral": np.zeros((n, 3)),
             "rate_integral": np.zeros((n, 3)),
+            PLANT_SCALE: np.ones((n, 2)),
         }
 
     def step(self, state: State, action: np.ndarray, wind: np.ndarray, dt: float) -> State:
@@ -306,18 +308,22 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
 
     def _inner_step(self, state: State, u: np.ndarray, wind: np.ndarray, h: float) -> State:
         c = self.config
+        n = state["position"].shape[0]
+        scale = state.get(PLANT_SCALE, np.ones((n, 2)))  # the airframe as it is (the plant)
         rotation = quat_to_matrix(state["quaternion"])
         command, memory = self._control(state, rotation, u, h)
         rotor_speed = motor_lag(state["rotor_speed"], command, c.motor_time_constant, h)
-        collective, torque = rotor_wrench(
-            c.thrust_coefficient * rotor_speed**2, c.arm_length, self._kappa
-        )
+        k_f = (c.thrust_coefficient * scale[:, 1])[:, None]
+        collective, torque = rotor_wrench(k_f * rotor_speed**2, c.arm_length, self._kappa)
         force = self._force(rotation, state["velocity"], wind, collective)
+        force[:, 2] -= (c.mass * c.gravity) * scale[:, 0]
         torque = torque - self._drag_rotational * state["angular_velocity"]
         body = RigidBody(
             state["position"], state["velocity"], state["quaternion"], state["angular_velocity"]
         )
-        body, angular_accel = rigid_body_step(body, force, torque, c.mass, self._inertia, h)
+        mass = (c.mass * scale[:, 0])[:, None]
+        body, angular_accel = rigid_body_step(body, force, torque, mass, self._inertia, h)  # type: ignore[arg-type]
+        extra = {PLANT_SCALE: state[PLANT_SCALE]} if PLANT_SCALE in state else {}
         return {
             "position": body.position,
             "velocity": body.velocity,
@@ -326,16 +332,15 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
             "rotor_speed": rotor_speed,
             "angular_acceleration": angular_accel,
             **memory,
+            **extra,
         }
 
     def _force(
         self, rotation: np.ndarray, velocity: np.ndarray, wind: np.ndarray, collective: np.ndarray
     ) -> np.ndarray:
-        """World force (N, 3) [N]: thrust and drag in the body frame, rotated, plus gravity."""
-        c = self.config
-        force = rotation[:, :, 2] * collective[:, None] - self._drag(rotation, velocity - wind)
-        force[:, 2] -= c.mass * c.gravity
-        return force
+        """World force (N, 3) [N]: thrust and drag in the body frame, rotated (the caller
+        subtracts the weight)."""
+        return rotation[:, :, 2] * collective[:, None] - self._drag(rotation, velocity - wind)
 
     def _drag(self, rotation: np.ndarray, air_velocity: np.ndarray) -> np.ndarray:
         """Drag (N, 3) [N, world] opposing ``air_velocity`` (N, 3) [m/s, world] (sign: +drag)."""

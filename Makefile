@@ -36,8 +36,10 @@ bench-env: setup
 	$(BIN)/python -m pip install --quiet -c constraints.txt -c constraints-bench.txt -e ".[dev,bench]"
 	OMP_NUM_THREADS=1 $(BIN)/python runners/bench_env.py --out reports/bench/env.md
 
+# uavspec PPO vs SB3 PPO (rl-zoo3 conventions, matched settings), 5 seeds: about 5 min on 2 cores.
+# Writes reports/bench/train.json, train.md and plots/; `--render-only` rebuilds the last two.
 bench-train: setup
-	OMP_NUM_THREADS=1 $(BIN)/python runners/bench_train.py --out reports/bench/train.md
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/bench_train.py
 
 # The quadrotor study's reference report (about 45 min on 2 cores): the study, the observation
 # ablation, the replay of the paper's settings, the study with the paper's sensing, the

@@ -339,7 +339,6 @@ def main(argv: Sequence[str] | None = None) -> None:
             f"--{k} {v}" for k, v in options.items()
         )
         results = run_benchmark(args, command)
-        results["summary"] = report.summarise(results)
         json_path.parent.mkdir(parents=True, exist_ok=True)
         json_path.write_text(json.dumps(results, indent=1) + "\n")
     report.write_report(json_path, md_path, Path(args.plots))

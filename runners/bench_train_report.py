@@ -100,15 +100,20 @@ def bootstrap_ratio(
     return ratio, float(low), float(high)
 
 
-def curve(runs: Sequence[dict[str, Any]], key: str) -> list[dict[str, float]]:
-    """Per checkpoint index: env steps and the t interval over seeds of ``success`` and of the
-    training wall-clock ``seconds`` (every seed has the same checkpoint steps)."""
+def curve(
+    runs: Sequence[dict[str, Any]], key: str, bounds: tuple[float, float] | None = None
+) -> list[dict[str, float]]:
+    """Per checkpoint index: env steps and the t interval over seeds of ``key`` (clipped to
+    ``bounds``, e.g. a rate's [0, 1]) and of the training wall-clock ``seconds`` (every seed
+    has the same checkpoint steps)."""
     points = []
     for i, first in enumerate(runs[0]["checkpoints"]):
         column = [run["checkpoints"][i] for run in runs]
         if any(point["step"] != first["step"] for point in column):
             raise ValueError(f"checkpoint {i} is at different env steps across seeds")
         s, s_lo, s_hi = t_interval([p[key] for p in column])
+        if bounds is not None:
+            s_lo, s_hi = max(s_lo, bounds[0]), min(s_hi, bounds[1])
         t, t_lo, t_hi = t_interval([p["seconds"] for p in column])
         points.append(
             {"step": first["step"], "mean": s, "low": s_lo, "high": s_hi}
@@ -137,7 +142,7 @@ def summarise(results: dict[str, Any]) -> dict[str, Any]:
         hits = [r for r in reach[name] if r is not None]
         final = [run["checkpoints"][-1]["success"] for run in runs]
         out["frameworks"][name] = {
-            "success": curve(runs, "success"),
+            "success": curve(runs, "success", (0.0, 1.0)),
             "return": curve(runs, "return"),
             "seeds_reached": len(hits),
             "steps_to_threshold": list(t_interval([r["step"] for r in hits])) if hits else None,
@@ -230,7 +235,8 @@ def render_markdown(results: dict[str, Any], summary: dict[str, Any], plots: dic
         "they are at that checkpoint (`normalize_obs`, which does not update them).",
         "- Wall-clock is training time only: evaluation time is measured and subtracted. A "
         "warm-up iteration of each framework, discarded, runs first.",
-        f"- Intervals: {LEVEL:.0%} Student t intervals over seeds; the wall-clock ratio uses a "
+        f"- Intervals: {LEVEL:.0%} Student t intervals over seeds (success rates clipped to "
+        "[0, 100 %]); the wall-clock ratio uses a "
         f"{LEVEL:.0%} percentile bootstrap over paired seeds ({BOOTSTRAP_RESAMPLES:,} "
         "resamples, fixed seed).",
         f"- SB3 env: {configs['sb3_env']}",

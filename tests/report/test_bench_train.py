@@ -152,6 +152,9 @@ def test_summarise_counts_reached_seeds_and_pairs_the_ratio() -> None:
     assert summary["paired_seeds_reached"] == 2
     assert summary["seconds_ratio"] == pytest.approx([4.5, 4.5, 4.5])
     assert [p["mean"] for p in sb3["success"]] == pytest.approx([0.1, 13 / 30, 2.0 / 3])
+    # the t interval of a rate stays within [0, 1] (0.8, 0.9, 0.3: t gives [-0.13, 1.47])
+    assert (sb3["success"][2]["low"], sb3["success"][2]["high"]) == (0.0, 1.0)
+    assert ours["success"][1]["high"] == pytest.approx(0.85)  # all equal: no spread
 
 
 def test_summarise_refuses_checkpoints_at_different_steps() -> None:

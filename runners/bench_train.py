@@ -199,6 +199,7 @@ def machine_facts() -> dict[str, Any]:
         "python": platform.python_version(),
         "torch": torch.__version__,
         "sb3": stable_baselines3.__version__,
+        "load_average_1min": round(os.getloadavg()[0], 2) if hasattr(os, "getloadavg") else None,
     }
 
 
@@ -225,6 +226,7 @@ def run_benchmark(args: argparse.Namespace, command: str) -> dict[str, Any]:
     )
     evaluate = EvalTimer(eval_env)
     runs: dict[str, list[dict[str, Any]]] = {"uavspec": [], "sb3": []}
+    machine = machine_facts()
     started = time.perf_counter()
     # Warm-up, discarded: one iteration of each, so first-call costs (imports, kernels, the
     # simulator's compiled paths) land in neither framework's first timed seed.
@@ -250,7 +252,8 @@ def run_benchmark(args: argparse.Namespace, command: str) -> dict[str, Any]:
             "json": Path(args.json).name,
             "commit": git_commit(),
             "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
-            "machine": machine_facts(),
+            "machine": machine,
+            "load_average_1min_end": machine_facts()["load_average_1min"],
             "total_wall_seconds": time.perf_counter() - started,
             "full_budget_options": FULL_BUDGET,
             "full_budget": all(getattr(args, k) == v for k, v in FULL_BUDGET.items()),

@@ -111,6 +111,7 @@ def _results() -> dict[str, Any]:
                 "sb3": "2",
             },
             "full_budget_options": {"seeds": 5},
+            "total_wall_seconds": 90.0,
             "full_budget": False,
         },
         "budget": {

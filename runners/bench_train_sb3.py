@@ -237,7 +237,9 @@ def build_sb3(hyper: dict[str, Any], venv: Any, seed: int) -> Any:
 
 def sb3_act(model: Any, norm: Any) -> Callable[[np.ndarray], np.ndarray]:
     """SB3's deterministic policy on raw observations (N, D): normalised first with the
-    ``VecNormalize`` statistics as they are (``normalize_obs`` does not update them)."""
+    ``VecNormalize`` statistics as they are (``normalize_obs`` does not update them), which is
+    what rl-zoo3's evaluation env does (``rl_zoo3/exp_manager.py``: a ``VecNormalize`` with
+    ``training=False`` whose statistics the eval callback syncs from the training env)."""
 
     def act(obs: np.ndarray) -> np.ndarray:
         action, _ = model.predict(norm.normalize_obs(obs), deterministic=True)

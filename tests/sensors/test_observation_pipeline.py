@@ -122,3 +122,29 @@ def test_deterministic_from_the_generator() -> None:
 
     np.testing.assert_array_equal(run(4), run(4))
     assert not np.array_equal(run(4), run(5))
+
+
+def test_scalar_noise_and_dropout_are_the_formula_before_per_env_levels() -> None:
+    """``x + rng.normal(0, std)`` then dropout, drawn for all envs: a number in the config
+    gives the same float32 numbers as before levels became per env."""
+    sensors = build_sensors([AltitudeConfig(noise_std=0.05, dropout=0.2)], make_scene())
+    frame = next(frames(64, 1))
+    obs = ObservationPipeline(sensors, 64, np.random.default_rng(9)).reset(frame, np.ones(64, bool))
+    rng = np.random.default_rng(9)
+    expected = sensors[0].read(frame).astype(np.float32)
+    expected = expected + rng.normal(0.0, 0.05, (64, 1)).astype(np.float32)
+    expected = np.where(rng.random((64, 1)) < 0.2, sensors[0].null_value(), expected)
+    np.testing.assert_array_equal(obs, expected)
+    assert (obs == 0).any() and (obs != 0).any()
+
+
+def test_levels_are_per_env() -> None:
+    """A distribution leaves its levels to ``set_levels``: env 0 clean, env 1 noisy."""
+    config = AltitudeConfig(noise_std={"dist": "uniform", "low": 0.0, "high": 0.1})
+    sensors = build_sensors([config], make_scene())
+    pipe = ObservationPipeline(sensors, 2, np.random.default_rng(0))
+    pipe.set_levels(np.ones(2, bool), np.array([[0.0, 0.1]]), np.array([[0.0, 0.0]]))
+    frame = next(frames(2, 1))
+    obs = pipe.reset(frame, np.ones(2, bool))
+    clean = sensors[0].read(frame)
+    assert obs[0, 0] == clean[0, 0] and obs[1, 0] != clean[1, 0]

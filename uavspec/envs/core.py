@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavspec.envs.compiler import CompiledAgent, compile_agent
+from uavspec.envs.randomise import DomainRandomiser, agent_parameters
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
 from uavspec.sim.events import detect_events
@@ -19,7 +20,7 @@ from uavspec.sim.geometry import obstacle_clearance
 from uavspec.sim.layout import sample_obstacles
 from uavspec.sim.spawn import sample_spawn
 from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
-from uavspec.sim.wind import air_velocity, wind_init, wind_step
+from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
 from uavspec.spec.models import Spec
 from uavspec.spec.scenario import FixedSpawn, SpawnDistribution
 
@@ -63,7 +64,9 @@ class BatchedSim:
 
     Randomness: one ``np.random.Generator`` seeded from ``seed`` spawns independent streams for
     scenario sampling, wind, sensor noise and reward weights, so the same seed and N give
-    bit-identical trajectories.
+    bit-identical trajectories. Randomised parameters (a distribution where the spec takes a
+    number: sensor noise and dropout, wind) are redrawn per env at each reset, each from its own
+    stream (:mod:`uavspec.envs.randomise`); :meth:`randomised` gives their current values.
     """
 
     def __init__(self, spec: Spec, num_envs: int, seed: int, agent_index: int = 0) -> None:
@@ -79,6 +82,8 @@ class BatchedSim:
             np.random.default_rng(s) for s in streams
         )
         self.pipeline = ObservationPipeline(self.compiled.sensors, num_envs, rng_obs)
+        self.randomiser = DomainRandomiser(agent_parameters(spec, agent_index), num_envs, seed)
+        self._apply_randomised(np.ones(num_envs, dtype=bool))
         self.rewards = RewardFunction(
             spec.agent_rewards(agent_index), self.scene, num_envs, rng_reward
         )
@@ -119,6 +124,8 @@ class BatchedSim:
         return self._observe(reset_mask=mask)
 
     def _reset_rows(self, mask: np.ndarray, m: int) -> None:
+        self.randomiser.reset(mask)
+        self._apply_randomised(mask)
         scenario = self.spec.scenario
         world, rng = scenario.world, self._rng_scenario
         agent = self.compiled.agent
@@ -145,8 +152,31 @@ class BatchedSim:
             getattr(self.obstacles, name)[mask] = getattr(layout, name)
         self.action[mask] = 0.0
         self.steps[mask] = 0
-        self.gust[mask] = wind_init(scenario.wind, m, self._rng_wind)
+        self.gust[mask] = wind_init(self.wind.take(mask), m, self._rng_wind)
         self.rewards.reset(mask)
+
+    def _apply_randomised(self, mask: np.ndarray) -> None:
+        """Hand the randomiser's values of the envs where ``mask`` is true to the sensors and
+        the wind (the whole wind is rebuilt: its rows of other envs keep their values)."""
+        values = self.randomiser.values
+        sensors = [p.rsplit(".", 1)[0] for p in values if p.endswith(".noise_std")]
+        self.pipeline.set_levels(
+            mask,
+            np.array([values[f"{s}.noise_std"][mask] for s in sensors]).reshape(len(sensors), -1),
+            np.array([values[f"{s}.dropout"][mask] for s in sensors]).reshape(len(sensors), -1),
+        )
+        wind = self.spec.scenario.wind
+        self.wind = WindParams.from_values(
+            wind,
+            values["scenario.wind.speed"],
+            values["scenario.wind.direction_deg"],
+            values["scenario.wind.gust_std"],
+        )
+
+    def randomised(self) -> dict[str, np.ndarray]:
+        """The current per-env values of every randomised parameter, dotted path -> (N,)
+        (empty when the spec randomises nothing)."""
+        return self.randomiser.current()
 
     @property
     def _spawn_gap(self) -> float:
@@ -189,7 +219,7 @@ class BatchedSim:
         action[:, self.compiled.locked] = 0.0
         before = self.frame
         physics = self.spec.scenario.physics
-        wind_cfg = self.spec.scenario.wind
+        wind_cfg = self.wind  # per env: the spec's wind with this episode's draws
         winds = np.empty((physics.action_repeat, self.num_envs, 3))
         for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
             self.gust = wind_step(self.gust, wind_cfg, physics.dt, self._rng_wind)

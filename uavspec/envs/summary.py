@@ -18,6 +18,24 @@ def _ranges(layout: list[tuple[str, slice]]) -> list[tuple[str, int, int, int]]:
     return groups
 
 
+def _randomised_lines(spec: Spec) -> list[str]:
+    """The parameters drawn per env at each reset, of the spec and of each curriculum stage
+    that adds or changes some (stage specs are resolved for this)."""
+    from uavspec.envs.randomise import describe_randomised
+    from uavspec.envs.stages import spec_for_stage, stage_list
+
+    own = describe_randomised(spec)
+    lines = ["randomised per episode: " + ("none" if not own else "")]
+    lines += [f"  {row}" for row in own]
+    if spec.curriculum is not None:
+        for index, stage in enumerate(stage_list(spec)):
+            rows = describe_randomised(spec_for_stage(spec, index))
+            if rows != own:
+                lines.append(f"  stage {stage.name!r}: " + ("none" if not rows else ""))
+                lines += [f"    {row}" for row in rows]
+    return [line.rstrip() for line in lines]
+
+
 def describe_spec(spec: Spec, *, layout: bool = False) -> str:
     """Observation size and layout, action space and reward terms of every agent of ``spec``;
     with ``layout`` also every observation component and its index range."""
@@ -67,6 +85,7 @@ def describe_spec(spec: Spec, *, layout: bool = False) -> str:
         for term in sim.rewards.terms:
             cfg = term.config
             lines.append(f"    {term.name:<24} {cfg.weight:>10g}  {cfg.objective or 'main'}")
+    lines += _randomised_lines(spec)
     lines.append(
         "algorithms: "
         + (", ".join(a.label for a in spec.algorithms) if spec.algorithms else "none")

@@ -7,7 +7,9 @@ and returns the last observation in ``infos["final_obs"]`` (masked by ``infos["_
 ``infos`` carries, every step: ``reward_terms`` (name -> (N,) weighted contribution; they sum to
 the reward), ``reward_vector`` (N, K) per objective and ``outcome`` (N,) names ("running" while
 an episode goes on); at the end of an episode, ``episode`` with ``r`` (return), ``l`` (length),
-``success`` and ``outcome``, masked by ``_episode``.
+``success`` and ``outcome``, masked by ``_episode``, and, when the spec randomises parameters
+per episode, ``randomised`` (dotted path -> (N,) value the ending episode drew; the reset's
+``infos["randomised"]`` holds the first episodes' values).
 """
 
 from __future__ import annotations
@@ -71,7 +73,8 @@ class UavVectorEnv(VectorEnv):
         self._needs_reset[:] = False
         self._return[:] = 0.0
         self._length[:] = 0
-        return obs, {}
+        randomised = self.sim.randomised()
+        return obs, ({"randomised": randomised} if randomised else {})
 
     def step(
         self, actions: np.ndarray
@@ -109,6 +112,9 @@ class UavVectorEnv(VectorEnv):
                 "success": done & (outcome == _SUCCESS),
                 "outcome": self.sim.outcome_names(outcome),
             }
+            randomised = self.sim.randomised()  # before SAME_STEP resets: the ending episodes'
+            if randomised:
+                infos["episode"]["randomised"] = randomised
             infos["_episode"] = done
             self._return[done], self._length[done] = 0.0, 0
         if self.autoreset_mode == AutoresetMode.SAME_STEP:

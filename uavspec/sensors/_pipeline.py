@@ -7,7 +7,11 @@ reading ``k`` steps old (``@t-0`` the newest).
 Each reading is corrupted once, when it is taken: ``x + N(0, noise_std^2)`` per element, then
 each element is replaced by the sensor's null value with probability ``dropout``. The history
 stores corrupted readings. Every random draw comes from the pipeline's own generator and is
-taken for all N envs, so a run is reproducible from the seed alone. A reset of some envs reads
+taken for all N envs, so a run is reproducible from the seed alone. ``noise_std`` and
+``dropout`` are per env (``(S, N)`` arrays, one row per sensor): a number in the config fills its
+row, a distribution leaves it to :meth:`ObservationPipeline.set_levels` (the simulator draws
+them at each reset). Whether a sensor draws noise at all is fixed by its config (a distribution
+or a number > 0), so the generator advances the same way whatever levels are drawn. A reset of some envs reads
 only those envs (sensors read every env on its own), with the same draws as a full read.
 """
 
@@ -17,6 +21,7 @@ import numpy as np
 
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
+from uavspec.spec.distributions import is_random
 from uavspec.sim.types import BodyState, Frame, SceneInfo
 
 
@@ -45,6 +50,19 @@ class ObservationPipeline:
         self._widths = {s.name: s.width for s in sensors}  # `width` walks the components
         self.layout = self._layout()
         self.size = sum(s.width * s.config.stack for s in sensors)
+        configs = [s.config for s in sensors]
+        shape = (len(sensors), num_envs)
+        self.noise_std = np.array([[_fixed(c.noise_std)] * num_envs for c in configs]).reshape(shape)
+        self.dropout = np.array([[_fixed(c.dropout)] * num_envs for c in configs]).reshape(shape)
+        self._noisy = [is_random(c.noise_std) or c.noise_std > 0 for c in configs]
+        self._lossy = [is_random(c.dropout) or c.dropout > 0 for c in configs]
+        self._index = {s.name: k for k, s in enumerate(sensors)}
+
+    def set_levels(self, mask: np.ndarray, noise_std: np.ndarray, dropout: np.ndarray) -> None:
+        """Set the noise std and dropout probability (S, M) of the M envs where ``mask`` (N,)
+        is true, one row per sensor in order (the values a reset drew)."""
+        self.noise_std[:, mask] = noise_std
+        self.dropout[:, mask] = dropout
 
     def _layout(self) -> list[tuple[str, slice]]:
         out: list[tuple[str, slice]] = []
@@ -71,13 +89,13 @@ class ObservationPipeline:
             raise ValueError(
                 f"sensor {sensor.name!r} must read shape {(m, width)}, but got {x.shape}"
             )
-        cfg = sensor.config
+        k = self._index[sensor.name]
         full = (self.num_envs, width)
-        if cfg.noise_std > 0:
-            noise = self.rng.normal(0.0, cfg.noise_std, full)
+        if self._noisy[k]:  # std * N(0, 1): the same numbers as rng.normal(0, std) for one std
+            noise = self.noise_std[k][:, None] * self.rng.standard_normal(full)
             x = x + (noise if rows is None else noise[rows]).astype(np.float32)
-        if cfg.dropout > 0:
-            lost = self.rng.random(full) < cfg.dropout
+        if self._lossy[k]:
+            lost = self.rng.random(full) < self.dropout[k][:, None]
             x = np.where(lost if rows is None else lost[rows], sensor.null_value(), x)
         return x.astype(np.float32, copy=False)
 
@@ -104,6 +122,11 @@ class ObservationPipeline:
             hist[:, 1:] = hist[:, :-1].copy()
             hist[:, 0] = x
         return self._assemble()
+
+
+def _fixed(value: object) -> float:
+    """A config's number; 0 for a distribution (its levels are set per env at reset)."""
+    return 0.0 if is_random(value) else float(value)  # type: ignore[arg-type]
 
 
 def _take(frame: Frame, rows: np.ndarray) -> Frame:

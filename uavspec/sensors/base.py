@@ -9,18 +9,23 @@ import numpy as np
 from pydantic import Field
 
 from uavspec.sim.types import Frame, SceneInfo
-from uavspec.spec.base import NonNegativeFloat, Probability, StrictModel
+from uavspec.spec.base import StrictModel
+from uavspec.spec.distributions import NonNegativeOrDist, ProbabilityOrDist
 
 
 class SensorConfig(StrictModel):
     """Fields every sensor has. Subclasses add ``kind: Literal[...]`` and their own fields."""
 
     name: str | None = Field(None, description="Unique name in the observation; default: kind.")
-    noise_std: NonNegativeFloat = Field(
-        0.0, description="Std of additive Gaussian noise, in the reading's normalised units."
+    noise_std: NonNegativeOrDist = Field(
+        0.0,
+        description="Std of additive Gaussian noise, in the reading's normalised units; a "
+        "distribution is drawn per env at each reset.",
     )
-    dropout: Probability = Field(
-        0.0, description="Probability that a reading element is lost (replaced by its null value)."
+    dropout: ProbabilityOrDist = Field(
+        0.0,
+        description="Probability that a reading element is lost (replaced by its null value); "
+        "a distribution is drawn per env at each reset.",
     )
     stack: int = Field(
         1, ge=1, le=16, description="Frame stack: the last k readings, newest first."

@@ -142,13 +142,21 @@ def resolve_loc(root: Any, loc: tuple[str | int, ...]) -> LocPath:
             else:
                 if union_at is None:
                     union_at, label = len(path), str(segment)
-                t = Any
+                # a number-or-distribution field: follow its mapping member
+                tagged = str(segment).startswith("tagged-union[")
+                t = _tagged_member(bare) if tagged else Any
             continue
         if segment == "[key]":
             continue
         path.append(segment)
         t = child(bare, segment)
     return LocPath(tuple(path), t, union_at, label)
+
+
+def _tagged_member(union: Any) -> Any:
+    """The discriminated union among a plain union's members (``Any`` if none or several)."""
+    found = [a for a in get_args(union) if unwrap(a)[1] is not None]
+    return found[0] if len(found) == 1 else Any
 
 
 def type_at(root: Any, path: KeyPath, data: Any) -> Any:
@@ -179,7 +187,7 @@ def _step(data: Any, segment: str | int) -> Any:
     return None
 
 
-def kind_label(members: list[Any]) -> tuple[str, list[str]]:
+def kind_label(members: list[Any], discriminator: str = "kind") -> tuple[str, list[str]]:
     """What the models are kinds of (``"dynamics"``, ``"spawn"``) and every known kind.
 
     Plugin configs are named after their registry; other unions after the common ending of
@@ -189,7 +197,7 @@ def kind_label(members: list[Any]) -> tuple[str, list[str]]:
         configs = {getattr(cls, "Config", None) for _, cls in registry.items()}
         if any(m in configs for m in members):
             return label, registry.names()
-    known = sorted({tag for m in members for tag in tags(m, "kind")})
+    known = sorted({tag for m in members for tag in tags(m, discriminator)})
     words = [re.findall(r"[A-Z][a-z0-9]*", m.__name__) for m in members if is_model(m)]
     common: list[str] = []
     while words and all(len(w) > len(common) for w in words):

@@ -63,9 +63,9 @@ def _noun(error_type: str) -> str | None:
     return None
 
 
-def _kind_message(members: list[Any], tag: Any) -> str:
-    label, known = kind_label(members)
-    what = f"{label} kind" if label else "kind"
+def _kind_message(members: list[Any], tag: Any, discriminator: str = "kind") -> str:
+    label, known = kind_label(members, discriminator)
+    what = f"{label} {discriminator}" if label and label != discriminator else discriminator
     return f"unknown {what} {show(tag)}{did_you_mean(str(tag), known)} (known: {', '.join(known)})"
 
 
@@ -125,12 +125,16 @@ def message(error: ErrorDetails, where: LocPath, parent_model: Any, value: Any) 
     """The message for one error at ``where``; ``value`` is the data written there."""
     kind = error["type"]
     key = str(where.path[-1]) if where.path else ""
-    members = union_members(unwrap(where.type)[0]) or []
+    bare, discriminator = unwrap(where.type)
+    members = union_members(bare) or []
+    tag_key = discriminator or "kind"
     handlers: dict[str, Callable[[], str]] = {
         "extra_forbidden": lambda: _unknown_key(key, parent_model),
         "missing": lambda: f"missing required key {key!r}",
-        "union_tag_invalid": lambda: _kind_message(members, error.get("ctx", {}).get("tag")),
-        "union_tag_not_found": lambda: _missing_tag(members),
+        "union_tag_invalid": lambda: _kind_message(
+            members, error.get("ctx", {}).get("tag"), tag_key
+        ),
+        "union_tag_not_found": lambda: _missing_tag(members, tag_key),
         "literal_error": lambda: _literal(error, where, parent_model),
         "too_short": lambda: _length(error, where, value),
         "too_long": lambda: _length(error, where, value),
@@ -152,9 +156,9 @@ def _unknown_key(key: str, model: Any) -> str:
     return f"unknown key {key!r} (allowed: {', '.join(names)})"
 
 
-def _missing_tag(members: list[Any]) -> str:
-    _, known = kind_label(members)
-    return f"missing required key 'kind' (one of: {', '.join(known)})"
+def _missing_tag(members: list[Any], discriminator: str = "kind") -> str:
+    _, known = kind_label(members, discriminator)
+    return f"missing required key {discriminator!r} (one of: {', '.join(known)})"
 
 
 def _lookup(data: Any, path: KeyPath) -> tuple[bool, Any]:
@@ -181,7 +185,8 @@ def _one(error: ErrorDetails, root: Any, data: Any) -> tuple[KeyPath, str, bool,
     where = resolve_loc(root, tuple(error["loc"]))
     path = where.path
     if error["type"] in ("union_tag_invalid", "union_tag_not_found"):
-        return (*path, "kind"), message(error, where, None, None), True, where
+        tag_key = unwrap(where.type)[1] or "kind"
+        return (*path, tag_key), message(error, where, None, None), True, where
     if error["type"] == "missing" and path and isinstance(_value_at(data, path[:-1]), list):
         # a fixed-length tuple given too few items: report the list, not the absent index
         where = resolve_loc(root, tuple(error["loc"])[:-1])
@@ -221,6 +226,11 @@ def problems_from(
     return problems
 
 
+def _breaks_rule(error: ErrorDetails) -> bool:
+    return error["type"] in ("finite_number", "value_error", *(f"{k}_than{e}" for k in ("greater", "less")
+                                                for e in ("", "_equal")))
+
+
 def _merge_union(
     base: KeyPath, branches: list[tuple[ErrorDetails, KeyPath, str, bool, LocPath]], data: Any
 ) -> list[tuple[KeyPath, str, bool]]:
@@ -228,6 +238,9 @@ def _merge_union(
     if deepest > len(base):
         labels = {w.label for _, path, _, _, w in branches if len(path) == deepest}
         return [(p, t, v) for _, p, t, v, w in branches if w.label in labels]
+    ruled = [(p, t, v) for d, p, t, v, _ in branches if _breaks_rule(d)]
+    if ruled:  # the value has a member's type but breaks its rule (a bound, finiteness)
+        return ruled
     nouns = [_noun(d["type"]) or d["msg"] for d, _, _, _, _ in branches]
     unique = list(dict.fromkeys(nouns))
     text = f"expected {' or '.join(unique)}, got {show(_value_at(data, base))}"

@@ -11,6 +11,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from uavspec.spec.base import NonNegativeFloat, PositiveFloat, Range, StrictModel, Vec3
+from uavspec.spec.distributions import FloatOrDist, NonNegativeOrDist
 from uavspec.spec.plugins import DynamicsConfig, SensorSpec
 from uavspec.spec.task import Rewards
 
@@ -173,10 +174,22 @@ class Target(StrictModel):
 
 
 class Wind(StrictModel):
-    """A constant wind plus Ornstein-Uhlenbeck gusts, applied as air velocity to drag."""
+    """A mean wind plus Ornstein-Uhlenbeck gusts, applied as air velocity to drag.
 
-    constant: Vec3 = Field((0.0, 0.0, 0.0), description="Mean wind velocity [m/s].")
-    gust_std: NonNegativeFloat = Field(0.0, description="Stationary std of gusts per axis [m/s].")
+    The mean is ``constant`` plus a horizontal ``speed`` towards ``direction_deg``; speed,
+    direction and gust std may be distributions, drawn per env at each reset.
+    """
+
+    constant: Vec3 = Field((0.0, 0.0, 0.0), description="Constant wind velocity [m/s].")
+    speed: NonNegativeOrDist = Field(
+        0.0, description="Horizontal mean wind speed added to `constant` [m/s]."
+    )
+    direction_deg: FloatOrDist = Field(
+        0.0, description="Direction the mean wind blows towards [deg], 0 = +x, 90 = +y."
+    )
+    gust_std: NonNegativeOrDist = Field(
+        0.0, description="Stationary std of gusts per axis [m/s]."
+    )
     gust_tau: PositiveFloat = Field(2.0, description="Gust correlation time [s].")
 
 

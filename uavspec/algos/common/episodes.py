@@ -64,6 +64,8 @@ class EpisodeTracker:
             if mask[i] and "outcome" in episode:
                 record["outcome"] = str(episode["outcome"][i])
             record["terms"] = {name: float(s[i]) for name, s in self.term_sums.items()}
+            if mask[i] and "randomised" in episode:
+                record["randomised"] = {k: float(v[i]) for k, v in episode["randomised"].items()}
             self.finished.append(record)
             self.recent.append(record)
         self.episodes += int(dones.sum())
@@ -85,7 +87,8 @@ class EpisodeTracker:
 
 def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
     """``charts/episodic_return``, ``charts/episode_length``, ``charts/success_rate``,
-    ``outcomes/<name>`` (fractions) and ``reward_terms/<name>`` (mean summed contribution)."""
+    ``outcomes/<name>`` (fractions), ``reward_terms/<name>`` (mean summed contribution) and
+    ``randomised/<path>`` (mean drawn value of each per-episode randomised parameter)."""
     if not records:
         return {}
     metrics = {
@@ -101,4 +104,7 @@ def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
     for name in sorted(records[-1]["terms"]):
         values = [r["terms"][name] for r in records if name in r["terms"]]
         metrics[f"reward_terms/{name}"] = fmean(values)
+    drawn = [r["randomised"] for r in records if "randomised" in r]
+    for name in sorted(drawn[-1] if drawn else []):
+        metrics[f"randomised/{name}"] = fmean([d[name] for d in drawn if name in d])
     return metrics

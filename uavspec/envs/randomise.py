@@ -1,0 +1,94 @@
+"""Per-episode domain randomisation: the per-env values of a spec's distributions.
+
+:func:`randomised` lists every distribution in a spec by its dotted path (what ``uavspec
+validate`` shows). :class:`DomainRandomiser` holds the current value of each parameter the
+simulator reads per env (sensor noise and dropout, wind) and redraws the randomised ones for
+the envs that reset. Each randomised parameter has its own generator, derived from the env seed
+and its path, so adding or removing one randomisation moves no other draw (nor the scenario,
+wind, noise or reward streams).
+"""
+
+from __future__ import annotations
+
+import zlib
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel
+
+from uavspec.spec.distributions import describe, draw, is_random
+from uavspec.spec.models import Spec
+
+_STREAM = 0x6452  # first spawn-key word of every randomisation stream ("dR")
+
+
+def randomised(model: Any, prefix: str = "") -> list[tuple[str, Any]]:
+    """Every distribution inside ``model`` (a spec or part of one) as ``(dotted path, dist)``,
+    in field order; list entries by index (the ``--set`` syntax)."""
+    if is_random(model):
+        return [(prefix, model)]
+    items: list[tuple[str, Any]] = []
+    if isinstance(model, BaseModel):
+        items = [(name, getattr(model, name)) for name in type(model).model_fields]
+    elif isinstance(model, list | tuple):
+        items = [(str(i), v) for i, v in enumerate(model)]
+    found: list[tuple[str, Any]] = []
+    for key, value in items:
+        found += randomised(value, f"{prefix}.{key}" if prefix else key)
+    return found
+
+
+def describe_randomised(spec: Spec) -> list[str]:
+    """One line per randomised parameter: ``path ~ distribution``."""
+    return [f"{path} ~ {describe(dist)}" for path, dist in randomised(spec)]
+
+
+def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
+    """The per-env parameters the simulator reads for agent ``agent_index``, path -> number or
+    distribution: each sensor's ``noise_std`` and ``dropout``, the wind's speed, direction and
+    gust std."""
+    agent = spec.scenario.agents[agent_index]
+    prefix = "sensors" if agent.sensors is None else f"scenario.agents.{agent_index}.sensors"
+    params: dict[str, Any] = {}
+    for k, cfg in enumerate(spec.agent_sensors(agent_index)):
+        params[f"{prefix}.{k}.noise_std"] = cfg.noise_std
+        params[f"{prefix}.{k}.dropout"] = cfg.dropout
+    wind = spec.scenario.wind
+    for name in ("speed", "direction_deg", "gust_std"):
+        params[f"scenario.wind.{name}"] = getattr(wind, name)
+    return params
+
+
+def _stream(seed: int, path: str) -> np.random.Generator:
+    key = (_STREAM, zlib.crc32(path.encode("utf-8")))
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
+
+
+class DomainRandomiser:
+    """Current per-env values ``values[path]`` (N,) of ``parameters`` (path -> number or
+    distribution). A number fills its row once; a distribution is drawn for every env now and
+    again for the envs of each :meth:`reset`."""
+
+    def __init__(self, parameters: dict[str, Any], num_envs: int, seed: int) -> None:
+        self.parameters = dict(parameters)
+        self.random = [path for path, value in self.parameters.items() if is_random(value)]
+        self._rngs = {path: _stream(seed, path) for path in self.random}
+        self.values = {
+            path: draw(value, num_envs, self._rngs[path])
+            if path in self._rngs
+            else np.full(num_envs, float(value))
+            for path, value in self.parameters.items()
+        }
+
+    def reset(self, mask: np.ndarray) -> None:
+        """Redraw every randomised parameter for the envs where ``mask`` (N,) is true."""
+        m = int(np.count_nonzero(mask))
+        for path in self.random:
+            self.values[path][mask] = draw(self.parameters[path], m, self._rngs[path])
+
+    def current(self) -> dict[str, np.ndarray]:
+        """A copy of the randomised parameters' current values, path -> (N,)."""
+        return {path: self.values[path].copy() for path in self.random}
+
+
+__all__ = ["DomainRandomiser", "agent_parameters", "describe_randomised", "randomised"]

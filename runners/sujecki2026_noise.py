@@ -66,7 +66,9 @@ def bootstrap(rates: list[float], rng: np.random.Generator) -> tuple[float, floa
     return float(np.quantile(means, 0.025)), float(np.quantile(means, 0.975))
 
 
-def run(checkpoints: dict[str, Path], levels: list[float], layouts: int, episodes: int) -> dict[str, Any]:
+def run(
+    checkpoints: dict[str, Path], levels: list[float], layouts: int, episodes: int
+) -> dict[str, Any]:
     """Every cell of the table, with per-layout counts."""
     rng = np.random.default_rng(SEED)
     rows: list[dict[str, Any]] = []
@@ -137,8 +139,14 @@ def _checkpoint(text: str) -> tuple[str, Path]:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--checkpoint", type=_checkpoint, action="append", required=True,
-                        metavar="LABEL=PATH", help="a checkpoint to evaluate (repeatable)")
+    parser.add_argument(
+        "--checkpoint",
+        type=_checkpoint,
+        action="append",
+        required=True,
+        metavar="LABEL=PATH",
+        help="a checkpoint to evaluate (repeatable)",
+    )
     parser.add_argument("--levels", type=float, nargs="+", default=list(LEVELS))
     parser.add_argument("--layouts", type=int, default=20, help="fixed layouts per cell")
     parser.add_argument("--episodes", type=int, default=25, help="attempts per layout")
@@ -152,7 +160,10 @@ def main() -> int:
     if missing:
         parser.error(f"no checkpoint file {', '.join(missing)}")
     results = run(checkpoints, args.levels, args.layouts, args.episodes)
-    for name, text in ((args.json, json.dumps(results, indent=2) + "\n"), (args.out, markdown(results))):
+    for name, text in (
+        (args.json, json.dumps(results, indent=2) + "\n"),
+        (args.out, markdown(results)),
+    ):
         Path(name).parent.mkdir(parents=True, exist_ok=True)
         Path(name).write_text(text, encoding="utf-8")
         print(f"wrote {name}")

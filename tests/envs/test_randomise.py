@@ -138,7 +138,10 @@ def test_wind_mean_follows_the_drawn_speed_and_direction() -> None:
     sim = BatchedSim(spec, N, 4)
     sim.reset()
     values = sim.randomised()
-    speed, heading = values["scenario.wind.speed"], np.deg2rad(values["scenario.wind.direction_deg"])
+    speed, heading = (
+        values["scenario.wind.speed"],
+        np.deg2rad(values["scenario.wind.direction_deg"]),
+    )
     expected = np.stack([0.5 + speed * np.cos(heading), speed * np.sin(heading), np.zeros(N)], 1)
     np.testing.assert_allclose(sim.wind.mean, expected, rtol=1e-12)
     np.testing.assert_array_equal(sim.wind.gust_std, values["scenario.wind.gust_std"])

@@ -21,8 +21,8 @@ import numpy as np
 
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
-from uavspec.spec.distributions import is_random
 from uavspec.sim.types import BodyState, Frame, SceneInfo
+from uavspec.spec.distributions import is_random
 
 
 def build_sensors(configs: list[SensorConfig], scene: SceneInfo) -> list[Sensor]:
@@ -52,10 +52,12 @@ class ObservationPipeline:
         self.size = sum(s.width * s.config.stack for s in sensors)
         configs = [s.config for s in sensors]
         shape = (len(sensors), num_envs)
-        self.noise_std = np.array([[_fixed(c.noise_std)] * num_envs for c in configs]).reshape(shape)
+        self.noise_std = np.array([[_fixed(c.noise_std)] * num_envs for c in configs]).reshape(
+            shape
+        )
         self.dropout = np.array([[_fixed(c.dropout)] * num_envs for c in configs]).reshape(shape)
-        self._noisy = [is_random(c.noise_std) or c.noise_std > 0 for c in configs]
-        self._lossy = [is_random(c.dropout) or c.dropout > 0 for c in configs]
+        self._noisy = [is_random(c.noise_std) or _fixed(c.noise_std) > 0 for c in configs]
+        self._lossy = [is_random(c.dropout) or _fixed(c.dropout) > 0 for c in configs]
         self._index = {s.name: k for k, s in enumerate(sensors)}
 
     def set_levels(self, mask: np.ndarray, noise_std: np.ndarray, dropout: np.ndarray) -> None:

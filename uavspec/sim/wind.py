@@ -40,8 +40,9 @@ class WindParams:
     gusty: bool
 
     @staticmethod
-    def from_values(config: Wind, speed: np.ndarray, direction_deg: np.ndarray,
-                    gust_std: np.ndarray) -> WindParams:
+    def from_values(
+        config: Wind, speed: np.ndarray, direction_deg: np.ndarray, gust_std: np.ndarray
+    ) -> WindParams:
         """The parameters of ``len(gust_std)`` envs from per-env ``speed`` [m/s] towards
         ``direction_deg`` [deg] and ``gust_std`` [m/s] (N,) each, on ``config.constant``."""
         n = gust_std.shape[0]

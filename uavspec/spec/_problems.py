@@ -227,8 +227,11 @@ def problems_from(
 
 
 def _breaks_rule(error: ErrorDetails) -> bool:
-    return error["type"] in ("finite_number", "value_error", *(f"{k}_than{e}" for k in ("greater", "less")
-                                                for e in ("", "_equal")))
+    return error["type"] in (
+        "finite_number",
+        "value_error",
+        *(f"{k}_than{e}" for k in ("greater", "less") for e in ("", "_equal")),
+    )
 
 
 def _merge_union(

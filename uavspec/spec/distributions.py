@@ -155,7 +155,9 @@ ProbabilityOrDist = Annotated[
 """A probability in [0, 1], or a distribution whose every draw lies in [0, 1]."""
 
 
-def draw(value: float | UniformDist | NormalDist | ChoiceDist, n: int, rng: np.random.Generator) -> np.ndarray:
+def draw(
+    value: float | UniformDist | NormalDist | ChoiceDist, n: int, rng: np.random.Generator
+) -> np.ndarray:
     """(n,) float64 values of ``value``: the number itself ``n`` times (``rng`` untouched), or
     ``n`` independent draws of the distribution from ``rng``."""
     if isinstance(value, UniformDist):

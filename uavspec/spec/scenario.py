@@ -187,9 +187,7 @@ class Wind(StrictModel):
     direction_deg: FloatOrDist = Field(
         0.0, description="Direction the mean wind blows towards [deg], 0 = +x, 90 = +y."
     )
-    gust_std: NonNegativeOrDist = Field(
-        0.0, description="Stationary std of gusts per axis [m/s]."
-    )
+    gust_std: NonNegativeOrDist = Field(0.0, description="Stationary std of gusts per axis [m/s].")
     gust_tau: PositiveFloat = Field(2.0, description="Gust correlation time [s].")
 
 

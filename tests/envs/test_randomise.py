@@ -180,3 +180,24 @@ def test_validate_summary_lists_randomised_parameters() -> None:
     study = describe_spec(load_spec("specs/sujecki2026/noise_dr.yaml")).splitlines()
     at = study.index("  stage 'trees':")
     assert study[at + 1] == "    sensors.0.noise_std ~ uniform[0, 0.08]"
+
+
+def test_airframe_factors_are_drawn_into_the_quadrotor_state() -> None:
+    spec = _spec(
+        {
+            "scenario.agents.0.mass_scale": {"dist": "uniform", "low": 0.8, "high": 1.2},
+            "scenario.agents.0.thrust_scale": {"dist": "choice", "values": [0.9, 1.1]},
+        }
+    )
+    sim = BatchedSim(spec, N, 8)
+    sim.reset()
+    values = sim.randomised()
+    scale = np.stack(
+        [values["scenario.agents.0.mass_scale"], values["scenario.agents.0.thrust_scale"]], 1
+    )
+    np.testing.assert_array_equal(sim.state["plant_scale"], scale)
+    assert len(set(scale[:, 0].tolist())) == N and set(scale[:, 1].tolist()) <= {0.9, 1.1}
+    mask = np.arange(N) < 2
+    sim.reset(mask)
+    assert np.all(sim.state["plant_scale"][mask, 0] != scale[mask, 0])
+    np.testing.assert_array_equal(sim.state["plant_scale"][~mask], scale[~mask])

@@ -15,6 +15,7 @@ from uavspec.envs.compiler import CompiledAgent, compile_agent
 from uavspec.envs.randomise import DomainRandomiser, agent_parameters
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
+from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
 from uavspec.sim.geometry import obstacle_clearance
 from uavspec.sim.layout import sample_obstacles
@@ -83,6 +84,11 @@ class BatchedSim:
         )
         self.pipeline = ObservationPipeline(self.compiled.sensors, num_envs, rng_obs)
         self.randomiser = DomainRandomiser(agent_parameters(spec, agent_index), num_envs, seed)
+        self._plant = (
+            f"scenario.agents.{agent_index}.mass_scale",
+            f"scenario.agents.{agent_index}.thrust_scale",
+        )
+        self._check_plant_factors()
         self._apply_randomised(np.ones(num_envs, dtype=bool))
         self.rewards = RewardFunction(
             spec.agent_rewards(agent_index), self.scene, num_envs, rng_reward
@@ -143,6 +149,8 @@ class BatchedSim:
             delta = target - start
             yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
         fresh = self.dynamics.initial_state(start, yaw)
+        if PLANT_SCALE in fresh:  # this episode's airframe (mass, thrust coefficient) factors
+            fresh[PLANT_SCALE] = np.stack([self.randomiser.values[p][mask] for p in self._plant], 1)
         if not self.state:
             self.state = {k: np.zeros((self.num_envs, *v.shape[1:])) for k, v in fresh.items()}
         for key, value in fresh.items():
@@ -172,6 +180,23 @@ class BatchedSim:
             values["scenario.wind.direction_deg"],
             values["scenario.wind.gust_std"],
         )
+
+    def _check_plant_factors(self) -> None:
+        """Airframe factors other than 1 need dynamics that carry them in their state."""
+        values = self.randomiser.parameters
+        changed = [p for p in self._plant if p in self.randomiser.random or values[p] != 1.0]
+        probe = self.dynamics.initial_state(np.zeros((1, 3)), np.zeros(1))
+        if changed and PLANT_SCALE not in probe:
+            from uavspec.errors import Problem, SpecError
+
+            kind = getattr(self.compiled.agent.dynamics, "kind", "?")
+            raise SpecError(
+                [
+                    Problem(self.spec.name, 0, 0, path, f"{kind} dynamics have no airframe "
+                            "factors; mass_scale and thrust_scale must be 1 (quadrotor has them)")
+                    for path in changed
+                ]
+            )  # fmt: skip
 
     def randomised(self) -> dict[str, np.ndarray]:
         """The current per-env values of every randomised parameter, dotted path -> (N,)

@@ -2,7 +2,7 @@
 
 :func:`randomised` lists every distribution in a spec by its dotted path (what ``uavspec
 validate`` shows). :class:`DomainRandomiser` holds the current value of each parameter the
-simulator reads per env (sensor noise and dropout, wind) and redraws the randomised ones for
+simulator reads per env (sensor noise and dropout, wind, airframe factors) and redraws the randomised ones for
 the envs that reset. Each randomised parameter has its own generator, derived from the env seed
 and its path, so adding or removing one randomisation moves no other draw (nor the scenario,
 wind, noise or reward streams).
@@ -46,7 +46,7 @@ def describe_randomised(spec: Spec) -> list[str]:
 def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
     """The per-env parameters the simulator reads for agent ``agent_index``, path -> number or
     distribution: each sensor's ``noise_std`` and ``dropout``, the wind's speed, direction and
-    gust std."""
+    gust std, the agent's airframe factors (``mass_scale``, ``thrust_scale``)."""
     agent = spec.scenario.agents[agent_index]
     prefix = "sensors" if agent.sensors is None else f"scenario.agents.{agent_index}.sensors"
     params: dict[str, Any] = {}
@@ -56,6 +56,8 @@ def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
     wind = spec.scenario.wind
     for name in ("speed", "direction_deg", "gust_std"):
         params[f"scenario.wind.{name}"] = getattr(wind, name)
+    for name in ("mass_scale", "thrust_scale"):
+        params[f"scenario.agents.{agent_index}.{name}"] = getattr(agent, name)
     return params
 
 

@@ -228,12 +228,43 @@ def algorithm_configs(spec: Spec, data: dict[str, Any], sources: SourceMap) -> l
     return problems
 
 
+def airframe_factors(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """An agent's ``mass_scale`` / ``thrust_scale`` other than 1 needs dynamics whose state
+    carries airframe factors (``plant_scale``: the quadrotor)."""
+    import numpy as np
+
+    from uavspec.spec.distributions import describe, is_random
+
+    problems = []
+    for i, agent in enumerate(spec.scenario.agents):
+        changed = [
+            name
+            for name in ("mass_scale", "thrust_scale")
+            if is_random(getattr(agent, name)) or getattr(agent, name) != 1.0
+        ]
+        if not changed:
+            continue
+        dynamics = DYNAMICS.get(_kind(agent.dynamics))(agent.dynamics)
+        if "plant_scale" in dynamics.initial_state(np.zeros((1, 3)), np.zeros(1)):
+            continue
+        for name in changed:
+            message = (
+                f"{_kind(agent.dynamics)} dynamics have no airframe factors: {name} must be 1, "
+                f"but got {describe(getattr(agent, name))} (the quadrotor has them)"
+            )
+            problems.append(
+                sources.problem(("scenario", "agents", i, name), message, at_value=True)
+            )
+    return problems
+
+
 def cross_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
     """Every cross-field check of a validated ``spec`` (``data`` is what was validated)."""
     return [
         *unique_names(spec, data, sources),
         *locked_actions(spec, sources),
         *positions_in_world(spec, sources),
+        *airframe_factors(spec, sources),
         *scalarisation_objectives(spec, data, sources),
         *algorithm_configs(spec, data, sources),
         *_study_checks(spec, data, sources),

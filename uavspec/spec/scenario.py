@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from uavspec.spec.base import NonNegativeFloat, PositiveFloat, Range, StrictModel, Vec3
-from uavspec.spec.distributions import FloatOrDist, NonNegativeOrDist
+from uavspec.spec.distributions import FloatOrDist, NonNegativeOrDist, PositiveOrDist
 from uavspec.spec.plugins import DynamicsConfig, SensorSpec
 from uavspec.spec.task import Rewards
 
@@ -200,6 +200,16 @@ class Agent(StrictModel):
     spawn: SpawnDistribution = Field(description="Start position distribution.")
     yaw_deg: Range = Field((0.0, 0.0), description="Initial heading range [deg], 0 = +x.")
     face_target: bool = Field(False, description="Start heading towards the target (adds yaw_deg).")
+    mass_scale: PositiveOrDist = Field(
+        1.0,
+        description="Factor on the airframe's mass as flown (the controller keeps the nominal "
+        "mass) [-]; dynamics with plant factors only (quadrotor).",
+    )
+    thrust_scale: PositiveOrDist = Field(
+        1.0,
+        description="Factor on the rotors' thrust coefficient as flown (the controller keeps "
+        "the nominal) [-]; dynamics with plant factors only (quadrotor).",
+    )
     sensors: list[SensorSpec] | None = Field(
         None, description="This agent's sensors; default: spec's."
     )

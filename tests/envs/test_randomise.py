@@ -201,3 +201,35 @@ def test_airframe_factors_are_drawn_into_the_quadrotor_state() -> None:
     sim.reset(mask)
     assert np.all(sim.state["plant_scale"][mask, 0] != scale[mask, 0])
     np.testing.assert_array_equal(sim.state["plant_scale"][~mask], scale[~mask])
+
+
+def test_fixed_obstacle_sizes_are_drawn_per_env() -> None:
+    radius = {"dist": "uniform", "low": 0.3, "high": 1.0}
+    fixed = [
+        {"kind": "cylinder", "position": [8, 3], "radius": radius, "height": 5},
+        {"kind": "box", "center": [0, 10, 2], "size": [1, {"dist": "choice", "values": [2, 4]}, 3]},
+        {"kind": "sphere", "center": [-5, -5, 4], "radius": 0.7},
+    ]
+    sim = BatchedSim(_spec({"scenario.obstacles.fixed": fixed}), N, 1)
+    sim.reset()
+    values = sim.randomised()
+    assert sorted(values) == [
+        "scenario.obstacles.fixed.0.radius",
+        "scenario.obstacles.fixed.1.size.1",
+    ]
+    cyl, box, sph = (
+        sim.obstacles.cylinders[:, 0].copy(),
+        sim.obstacles.boxes[:, 0],
+        sim.obstacles.spheres[:, 0],
+    )
+    np.testing.assert_array_equal(cyl[:, 2], values["scenario.obstacles.fixed.0.radius"])
+    np.testing.assert_array_equal(cyl[:, [0, 1, 3]], np.tile([8.0, 3.0, 5.0], (N, 1)))
+    np.testing.assert_array_equal(box[:, 4], 0.5 * values["scenario.obstacles.fixed.1.size.1"])
+    np.testing.assert_array_equal(box[:, [3, 5]], np.tile([0.5, 1.5], (N, 1)))
+    np.testing.assert_array_equal(sph[:, 3], np.full(N, 0.7))
+    assert len(set(cyl[:, 2].tolist())) == N
+    mask = np.arange(N) >= 3
+    sim.reset(mask)
+    after = sim.obstacles.cylinders[:, 0, 2]
+    np.testing.assert_array_equal(after[~mask], cyl[~mask, 2])
+    assert np.all(after[mask] != cyl[mask, 2])

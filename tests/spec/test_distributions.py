@@ -15,6 +15,7 @@ from uavspec.spec.distributions import (
     NormalDist,
     PositiveOrDist,
     ProbabilityOrDist,
+    SizeOrDist,
     UniformDist,
     describe,
     draw,
@@ -24,6 +25,7 @@ from uavspec.spec.loader import load_spec
 NON_NEGATIVE = TypeAdapter(NonNegativeOrDist)
 PROBABILITY = TypeAdapter(ProbabilityOrDist)
 POSITIVE = TypeAdapter(PositiveOrDist)
+SIZE = TypeAdapter(SizeOrDist)
 
 
 def test_a_number_stays_a_number_and_a_mapping_becomes_a_distribution() -> None:
@@ -44,6 +46,8 @@ def test_a_number_stays_a_number_and_a_mapping_becomes_a_distribution() -> None:
         (PROBABILITY, {"dist": "uniform", "low": 0.0, "high": 1.5}, "<= 1"),
         (PROBABILITY, {"dist": "normal", "mean": 0.5, "std": 1, "low": 0}, "<= 1"),
         (POSITIVE, {"dist": "uniform", "low": 0.0, "high": 1.0}, "must be > 0"),
+        (SIZE, {"dist": "normal", "mean": 1.0, "std": 0.2, "low": 0.2}, "needs a largest"),
+        (SIZE, {"dist": "choice", "values": [0.5, 0.0]}, "must be > 0"),
         (NON_NEGATIVE, {"dist": "uniform", "low": 0.2, "high": 0.1}, "low must be <= high"),
         (NON_NEGATIVE, {"dist": "normal", "mean": 0, "std": -1, "low": 0}, "greater than"),
         (NON_NEGATIVE, {"dist": "uniform", "low": 0, "high": math.inf}, "finite"),

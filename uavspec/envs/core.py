@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavspec.envs.compiler import CompiledAgent, compile_agent
-from uavspec.envs.randomise import DomainRandomiser, agent_parameters
+from uavspec.envs.randomise import DomainRandomiser, agent_parameters, fixed_sizes
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
@@ -141,6 +141,7 @@ class BatchedSim:
         layout = _padded(
             sample_obstacles(scenario.obstacles, world, m, rng, keep_out), self._obstacle_widths
         )
+        self._size_fixed_obstacles(layout, mask)
         keep_out = float(getattr(scenario.obstacles, "keep_out", 0.0))
         start = self._clear(start, agent.spawn, layout, max(keep_out, self._spawn_gap))
         target = self._clear(target, scenario.target.spawn, layout, keep_out)
@@ -180,6 +181,26 @@ class BatchedSim:
             values["scenario.wind.direction_deg"],
             values["scenario.wind.gust_std"],
         )
+
+    def _size_fixed_obstacles(self, layout: ObstacleArrays, mask: np.ndarray) -> None:
+        """Give the fixed obstacles of ``layout`` (the envs of ``mask``, laid out at their
+        largest sizes) each env's drawn sizes, in place; nothing when no size is random."""
+        values = self.randomiser.values
+        if not any(p.startswith("scenario.obstacles.fixed.") for p in self.randomiser.random):
+            return
+        seen = {"cylinder": 0, "box": 0, "sphere": 0}
+        arrays = {"cylinder": layout.cylinders, "box": layout.boxes, "sphere": layout.spheres}
+        for i, obstacle in enumerate(self.spec.scenario.obstacles.fixed):
+            j = seen[obstacle.kind]
+            seen[obstacle.kind] += 1
+            for col, (name, _) in enumerate(fixed_sizes(obstacle), start=3):
+                drawn = values[f"scenario.obstacles.fixed.{i}.{name}"][mask]
+                if obstacle.kind == "cylinder":  # (x, y, radius, height)
+                    arrays["cylinder"][:, j, col - 1] = drawn
+                elif obstacle.kind == "box":  # (cx, cy, cz, half sizes)
+                    arrays["box"][:, j, col] = 0.5 * drawn
+                else:  # (cx, cy, cz, radius)
+                    arrays["sphere"][:, j, col] = drawn
 
     def _check_plant_factors(self) -> None:
         """Airframe factors other than 1 need dynamics that carry them in their state."""

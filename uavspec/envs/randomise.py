@@ -2,7 +2,8 @@
 
 :func:`randomised` lists every distribution in a spec by its dotted path (what ``uavspec
 validate`` shows). :class:`DomainRandomiser` holds the current value of each parameter the
-simulator reads per env (sensor noise and dropout, wind, airframe factors) and redraws the randomised ones for
+simulator reads per env (sensor noise and dropout, wind, airframe factors, fixed obstacles'
+sizes) and redraws the randomised ones for
 the envs that reset. Each randomised parameter has its own generator, derived from the env seed
 and its path, so adding or removing one randomisation moves no other draw (nor the scenario,
 wind, noise or reward streams).
@@ -46,7 +47,8 @@ def describe_randomised(spec: Spec) -> list[str]:
 def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
     """The per-env parameters the simulator reads for agent ``agent_index``, path -> number or
     distribution: each sensor's ``noise_std`` and ``dropout``, the wind's speed, direction and
-    gust std, the agent's airframe factors (``mass_scale``, ``thrust_scale``)."""
+    gust std, the agent's airframe factors (``mass_scale``, ``thrust_scale``) and the fixed
+    obstacles' sizes."""
     agent = spec.scenario.agents[agent_index]
     prefix = "sensors" if agent.sensors is None else f"scenario.agents.{agent_index}.sensors"
     params: dict[str, Any] = {}
@@ -58,7 +60,20 @@ def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
         params[f"scenario.wind.{name}"] = getattr(wind, name)
     for name in ("mass_scale", "thrust_scale"):
         params[f"scenario.agents.{agent_index}.{name}"] = getattr(agent, name)
+    for i, obstacle in enumerate(spec.scenario.obstacles.fixed):
+        for name, value in fixed_sizes(obstacle):
+            params[f"scenario.obstacles.fixed.{i}.{name}"] = value
     return params
+
+
+def fixed_sizes(obstacle: Any) -> list[tuple[str, Any]]:
+    """A fixed obstacle's size fields, ``(name, number or distribution)``: a cylinder's radius
+    and height, a sphere's radius, a box's three edge lengths (``size.0`` .. ``size.2``)."""
+    if obstacle.kind == "box":
+        return [(f"size.{k}", v) for k, v in enumerate(obstacle.size)]
+    if obstacle.kind == "cylinder":
+        return [("radius", obstacle.radius), ("height", obstacle.height)]
+    return [("radius", obstacle.radius)]
 
 
 def _stream(seed: int, path: str) -> np.random.Generator:
@@ -93,4 +108,10 @@ class DomainRandomiser:
         return {path: self.values[path].copy() for path in self.random}
 
 
-__all__ = ["DomainRandomiser", "agent_parameters", "describe_randomised", "randomised"]
+__all__ = [
+    "DomainRandomiser",
+    "agent_parameters",
+    "describe_randomised",
+    "fixed_sizes",
+    "randomised",
+]

@@ -20,6 +20,7 @@ import numpy as np
 
 from uavspec.sim import _jit, _layout_kernel
 from uavspec.sim.types import ObstacleArrays
+from uavspec.spec.distributions import largest
 from uavspec.spec.scenario import (
     BoxObstacle,
     CylinderObstacle,
@@ -35,10 +36,21 @@ _FAR = 1e9  # m, where empty tree slots sit while the layout is drawn
 
 
 def _fixed(cfg: Obstacles, n: int) -> ObstacleArrays:
-    """The fixed obstacles, the same in each of ``n`` envs."""
-    cyl = [(*o.position, o.radius, o.height) for o in cfg.fixed if isinstance(o, CylinderObstacle)]
-    box = [(*o.center, *(0.5 * s for s in o.size)) for o in cfg.fixed if isinstance(o, BoxObstacle)]
-    sph = [(*o.center, o.radius) for o in cfg.fixed if isinstance(o, SphereObstacle)]
+    """The fixed obstacles, the same in each of ``n`` envs; a size given as a distribution at
+    its largest value (trees keep their spacing from that; the simulator then sets each env's
+    drawn size)."""
+    fixed = cfg.fixed
+    cyl = [
+        (*o.position, largest(o.radius), largest(o.height))
+        for o in fixed
+        if isinstance(o, CylinderObstacle)
+    ]
+    box = [
+        (*o.center, *(0.5 * largest(s) for s in o.size))
+        for o in fixed
+        if isinstance(o, BoxObstacle)
+    ]
+    sph = [(*o.center, largest(o.radius)) for o in fixed if isinstance(o, SphereObstacle)]  # fmt: skip
 
     def tile(rows: Sequence[tuple[float, ...]], width: int) -> tuple[np.ndarray, np.ndarray]:
         arr = np.asarray(rows, dtype=np.float64).reshape(1, len(rows), width)

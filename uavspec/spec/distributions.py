@@ -102,8 +102,11 @@ def is_random(value: object) -> bool:
     return isinstance(value, DISTRIBUTIONS)
 
 
-def _bounded(low: float | None, high: float | None, *, strict_low: bool = False) -> Any:
-    """A validator: every value a distribution can draw lies in the field's bounds."""
+def _bounded(
+    low: float | None, high: float | None, *, strict_low: bool = False, finite: bool = False
+) -> Any:
+    """A validator: every value a distribution can draw lies in the field's bounds (and, with
+    ``finite``, below a finite largest value)."""
     rule = " and ".join(
         part
         for part in (
@@ -119,6 +122,11 @@ def _bounded(low: float | None, high: float | None, *, strict_low: bool = False)
         lo, hi = value.support
         bad_low = low is not None and (lo <= low if strict_low else lo < low)
         bad_high = high is not None and hi > high
+        if finite and math.isinf(hi):
+            raise ValueError(
+                f"a distribution here needs a largest value, but {value.describe()} has none "
+                "(give high)"
+            )
         if bad_low or bad_high:
             hint = " (clip it with low and/or high)" if isinstance(value, NormalDist) else ""
             raise ValueError(
@@ -147,6 +155,13 @@ PositiveOrDist = Annotated[
 ]
 """A number > 0, or a distribution whose every draw is > 0."""
 
+SizeOrDist = Annotated[
+    Annotated[Finite, Field(gt=0)] | Distribution,
+    Field(union_mode="left_to_right"),
+    _bounded(0.0, None, strict_low=True, finite=True),
+]
+"""A size > 0, or a distribution whose every draw is > 0, with a finite largest value."""
+
 ProbabilityOrDist = Annotated[
     Annotated[Finite, Field(ge=0, le=1)] | Distribution,
     Field(union_mode="left_to_right"),
@@ -170,6 +185,11 @@ def draw(
     return np.full(n, float(value))
 
 
+def largest(value: float | UniformDist | NormalDist | ChoiceDist) -> float:
+    """The largest value ``value`` can take: the number itself or the top of the support."""
+    return value.support[1] if is_random(value) else float(value)  # type: ignore[union-attr, arg-type]
+
+
 def describe(value: object) -> str:
     """A short text of a number or distribution: ``0.05``, ``uniform[0, 0.08]``."""
     if is_random(value):
@@ -185,8 +205,10 @@ __all__ = [
     "NormalDist",
     "PositiveOrDist",
     "ProbabilityOrDist",
+    "SizeOrDist",
     "UniformDist",
     "describe",
     "draw",
     "is_random",
+    "largest",
 ]

@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from uavspec.spec.base import NonNegativeFloat, PositiveFloat, Range, StrictModel, Vec3
-from uavspec.spec.distributions import FloatOrDist, NonNegativeOrDist, PositiveOrDist
+from uavspec.spec.distributions import FloatOrDist, NonNegativeOrDist, PositiveOrDist, SizeOrDist
 from uavspec.spec.plugins import DynamicsConfig, SensorSpec
 from uavspec.spec.task import Rewards
 
@@ -97,8 +97,8 @@ class CylinderObstacle(StrictModel):
 
     kind: Literal["cylinder"] = "cylinder"
     position: tuple[float, float] = Field(description="Axis (x, y) [m].")
-    radius: PositiveFloat = Field(description="Radius [m].")
-    height: PositiveFloat = Field(description="Height above the ground [m].")
+    radius: SizeOrDist = Field(description="Radius [m]; a distribution: drawn per env and reset.")
+    height: SizeOrDist = Field(description="Height above the ground [m]; or a distribution.")
 
 
 class BoxObstacle(StrictModel):
@@ -106,8 +106,8 @@ class BoxObstacle(StrictModel):
 
     kind: Literal["box"] = "box"
     center: Vec3 = Field(description="Centre [m].")
-    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = Field(
-        description="Edge lengths [m]."
+    size: tuple[SizeOrDist, SizeOrDist, SizeOrDist] = Field(
+        description="Edge lengths [m]; each a number or a distribution (drawn per env and reset)."
     )
 
 
@@ -116,7 +116,7 @@ class SphereObstacle(StrictModel):
 
     kind: Literal["sphere"] = "sphere"
     center: Vec3 = Field(description="Centre [m].")
-    radius: PositiveFloat = Field(description="Radius [m].")
+    radius: SizeOrDist = Field(description="Radius [m]; a distribution: drawn per env and reset.")
 
 
 FixedObstacle = Annotated[

@@ -12,14 +12,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavspec.envs.compiler import CompiledAgent, compile_agent
+from uavspec.envs.randomise import DomainRandomiser, agent_parameters, fixed_sizes
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
+from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
 from uavspec.sim.geometry import obstacle_clearance
 from uavspec.sim.layout import sample_obstacles
 from uavspec.sim.spawn import sample_spawn
 from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
-from uavspec.sim.wind import air_velocity, wind_init, wind_step
+from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
 from uavspec.spec.models import Spec
 from uavspec.spec.scenario import FixedSpawn, SpawnDistribution
 
@@ -63,7 +65,9 @@ class BatchedSim:
 
     Randomness: one ``np.random.Generator`` seeded from ``seed`` spawns independent streams for
     scenario sampling, wind, sensor noise and reward weights, so the same seed and N give
-    bit-identical trajectories.
+    bit-identical trajectories. Randomised parameters (a distribution where the spec takes a
+    number: sensor noise and dropout, wind) are redrawn per env at each reset, each from its own
+    stream (:mod:`uavspec.envs.randomise`); :meth:`randomised` gives their current values.
     """
 
     def __init__(self, spec: Spec, num_envs: int, seed: int, agent_index: int = 0) -> None:
@@ -79,6 +83,13 @@ class BatchedSim:
             np.random.default_rng(s) for s in streams
         )
         self.pipeline = ObservationPipeline(self.compiled.sensors, num_envs, rng_obs)
+        self.randomiser = DomainRandomiser(agent_parameters(spec, agent_index), num_envs, seed)
+        self._plant = (
+            f"scenario.agents.{agent_index}.mass_scale",
+            f"scenario.agents.{agent_index}.thrust_scale",
+        )
+        self._check_plant_factors()
+        self._apply_randomised(np.ones(num_envs, dtype=bool))
         self.rewards = RewardFunction(
             spec.agent_rewards(agent_index), self.scene, num_envs, rng_reward
         )
@@ -119,6 +130,8 @@ class BatchedSim:
         return self._observe(reset_mask=mask)
 
     def _reset_rows(self, mask: np.ndarray, m: int) -> None:
+        self.randomiser.reset(mask)
+        self._apply_randomised(mask)
         scenario = self.spec.scenario
         world, rng = scenario.world, self._rng_scenario
         agent = self.compiled.agent
@@ -128,6 +141,7 @@ class BatchedSim:
         layout = _padded(
             sample_obstacles(scenario.obstacles, world, m, rng, keep_out), self._obstacle_widths
         )
+        self._size_fixed_obstacles(layout, mask)
         keep_out = float(getattr(scenario.obstacles, "keep_out", 0.0))
         start = self._clear(start, agent.spawn, layout, max(keep_out, self._spawn_gap))
         target = self._clear(target, scenario.target.spawn, layout, keep_out)
@@ -136,6 +150,8 @@ class BatchedSim:
             delta = target - start
             yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
         fresh = self.dynamics.initial_state(start, yaw)
+        if PLANT_SCALE in fresh:  # this episode's airframe (mass, thrust coefficient) factors
+            fresh[PLANT_SCALE] = np.stack([self.randomiser.values[p][mask] for p in self._plant], 1)
         if not self.state:
             self.state = {k: np.zeros((self.num_envs, *v.shape[1:])) for k, v in fresh.items()}
         for key, value in fresh.items():
@@ -145,8 +161,68 @@ class BatchedSim:
             getattr(self.obstacles, name)[mask] = getattr(layout, name)
         self.action[mask] = 0.0
         self.steps[mask] = 0
-        self.gust[mask] = wind_init(scenario.wind, m, self._rng_wind)
+        self.gust[mask] = wind_init(self.wind.take(mask), m, self._rng_wind)
         self.rewards.reset(mask)
+
+    def _apply_randomised(self, mask: np.ndarray) -> None:
+        """Hand the randomiser's values of the envs where ``mask`` is true to the sensors and
+        the wind (the whole wind is rebuilt: its rows of other envs keep their values)."""
+        values = self.randomiser.values
+        sensors = [p.rsplit(".", 1)[0] for p in values if p.endswith(".noise_std")]
+        self.pipeline.set_levels(
+            mask,
+            np.array([values[f"{s}.noise_std"][mask] for s in sensors]).reshape(len(sensors), -1),
+            np.array([values[f"{s}.dropout"][mask] for s in sensors]).reshape(len(sensors), -1),
+        )
+        wind = self.spec.scenario.wind
+        self.wind = WindParams.from_values(
+            wind,
+            values["scenario.wind.speed"],
+            values["scenario.wind.direction_deg"],
+            values["scenario.wind.gust_std"],
+        )
+
+    def _size_fixed_obstacles(self, layout: ObstacleArrays, mask: np.ndarray) -> None:
+        """Give the fixed obstacles of ``layout`` (the envs of ``mask``, laid out at their
+        largest sizes) each env's drawn sizes, in place; nothing when no size is random."""
+        values = self.randomiser.values
+        if not any(p.startswith("scenario.obstacles.fixed.") for p in self.randomiser.random):
+            return
+        seen = {"cylinder": 0, "box": 0, "sphere": 0}
+        arrays = {"cylinder": layout.cylinders, "box": layout.boxes, "sphere": layout.spheres}
+        for i, obstacle in enumerate(self.spec.scenario.obstacles.fixed):
+            j = seen[obstacle.kind]
+            seen[obstacle.kind] += 1
+            for col, (name, _) in enumerate(fixed_sizes(obstacle), start=3):
+                drawn = values[f"scenario.obstacles.fixed.{i}.{name}"][mask]
+                if obstacle.kind == "cylinder":  # (x, y, radius, height)
+                    arrays["cylinder"][:, j, col - 1] = drawn
+                elif obstacle.kind == "box":  # (cx, cy, cz, half sizes)
+                    arrays["box"][:, j, col] = 0.5 * drawn
+                else:  # (cx, cy, cz, radius)
+                    arrays["sphere"][:, j, col] = drawn
+
+    def _check_plant_factors(self) -> None:
+        """Airframe factors other than 1 need dynamics that carry them in their state."""
+        values = self.randomiser.parameters
+        changed = [p for p in self._plant if p in self.randomiser.random or values[p] != 1.0]
+        probe = self.dynamics.initial_state(np.zeros((1, 3)), np.zeros(1))
+        if changed and PLANT_SCALE not in probe:
+            from uavspec.errors import Problem, SpecError
+
+            kind = getattr(self.compiled.agent.dynamics, "kind", "?")
+            raise SpecError(
+                [
+                    Problem(self.spec.name, 0, 0, path, f"{kind} dynamics have no airframe "
+                            "factors; mass_scale and thrust_scale must be 1 (quadrotor has them)")
+                    for path in changed
+                ]
+            )  # fmt: skip
+
+    def randomised(self) -> dict[str, np.ndarray]:
+        """The current per-env values of every randomised parameter, dotted path -> (N,)
+        (empty when the spec randomises nothing)."""
+        return self.randomiser.current()
 
     @property
     def _spawn_gap(self) -> float:
@@ -189,7 +265,7 @@ class BatchedSim:
         action[:, self.compiled.locked] = 0.0
         before = self.frame
         physics = self.spec.scenario.physics
-        wind_cfg = self.spec.scenario.wind
+        wind_cfg = self.wind  # per env: the spec's wind with this episode's draws
         winds = np.empty((physics.action_repeat, self.num_envs, 3))
         for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
             self.gust = wind_step(self.gust, wind_cfg, physics.dt, self._rng_wind)

@@ -11,6 +11,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from uavspec.spec.base import NonNegativeFloat, PositiveFloat, Range, StrictModel, Vec3
+from uavspec.spec.distributions import FloatOrDist, NonNegativeOrDist, PositiveOrDist, SizeOrDist
 from uavspec.spec.plugins import DynamicsConfig, SensorSpec
 from uavspec.spec.task import Rewards
 
@@ -96,8 +97,8 @@ class CylinderObstacle(StrictModel):
 
     kind: Literal["cylinder"] = "cylinder"
     position: tuple[float, float] = Field(description="Axis (x, y) [m].")
-    radius: PositiveFloat = Field(description="Radius [m].")
-    height: PositiveFloat = Field(description="Height above the ground [m].")
+    radius: SizeOrDist = Field(description="Radius [m]; a distribution: drawn per env and reset.")
+    height: SizeOrDist = Field(description="Height above the ground [m]; or a distribution.")
 
 
 class BoxObstacle(StrictModel):
@@ -105,8 +106,8 @@ class BoxObstacle(StrictModel):
 
     kind: Literal["box"] = "box"
     center: Vec3 = Field(description="Centre [m].")
-    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = Field(
-        description="Edge lengths [m]."
+    size: tuple[SizeOrDist, SizeOrDist, SizeOrDist] = Field(
+        description="Edge lengths [m]; each a number or a distribution (drawn per env and reset)."
     )
 
 
@@ -115,7 +116,7 @@ class SphereObstacle(StrictModel):
 
     kind: Literal["sphere"] = "sphere"
     center: Vec3 = Field(description="Centre [m].")
-    radius: PositiveFloat = Field(description="Radius [m].")
+    radius: SizeOrDist = Field(description="Radius [m]; a distribution: drawn per env and reset.")
 
 
 FixedObstacle = Annotated[
@@ -173,10 +174,20 @@ class Target(StrictModel):
 
 
 class Wind(StrictModel):
-    """A constant wind plus Ornstein-Uhlenbeck gusts, applied as air velocity to drag."""
+    """A mean wind plus Ornstein-Uhlenbeck gusts, applied as air velocity to drag.
 
-    constant: Vec3 = Field((0.0, 0.0, 0.0), description="Mean wind velocity [m/s].")
-    gust_std: NonNegativeFloat = Field(0.0, description="Stationary std of gusts per axis [m/s].")
+    The mean is ``constant`` plus a horizontal ``speed`` towards ``direction_deg``; speed,
+    direction and gust std may be distributions, drawn per env at each reset.
+    """
+
+    constant: Vec3 = Field((0.0, 0.0, 0.0), description="Constant wind velocity [m/s].")
+    speed: NonNegativeOrDist = Field(
+        0.0, description="Horizontal mean wind speed added to `constant` [m/s]."
+    )
+    direction_deg: FloatOrDist = Field(
+        0.0, description="Direction the mean wind blows towards [deg], 0 = +x, 90 = +y."
+    )
+    gust_std: NonNegativeOrDist = Field(0.0, description="Stationary std of gusts per axis [m/s].")
     gust_tau: PositiveFloat = Field(2.0, description="Gust correlation time [s].")
 
 
@@ -189,6 +200,16 @@ class Agent(StrictModel):
     spawn: SpawnDistribution = Field(description="Start position distribution.")
     yaw_deg: Range = Field((0.0, 0.0), description="Initial heading range [deg], 0 = +x.")
     face_target: bool = Field(False, description="Start heading towards the target (adds yaw_deg).")
+    mass_scale: PositiveOrDist = Field(
+        1.0,
+        description="Factor on the airframe's mass as flown (the controller keeps the nominal "
+        "mass) [-]; dynamics with plant factors only (quadrotor).",
+    )
+    thrust_scale: PositiveOrDist = Field(
+        1.0,
+        description="Factor on the rotors' thrust coefficient as flown (the controller keeps "
+        "the nominal) [-]; dynamics with plant factors only (quadrotor).",
+    )
     sensors: list[SensorSpec] | None = Field(
         None, description="This agent's sensors; default: spec's."
     )

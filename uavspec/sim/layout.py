@@ -20,6 +20,7 @@ import numpy as np
 
 from uavspec.sim import _jit, _layout_kernel
 from uavspec.sim.types import ObstacleArrays
+from uavspec.spec.distributions import largest
 from uavspec.spec.scenario import (
     BoxObstacle,
     CylinderObstacle,
@@ -35,10 +36,21 @@ _FAR = 1e9  # m, where empty tree slots sit while the layout is drawn
 
 
 def _fixed(cfg: Obstacles, n: int) -> ObstacleArrays:
-    """The fixed obstacles, the same in each of ``n`` envs."""
-    cyl = [(*o.position, o.radius, o.height) for o in cfg.fixed if isinstance(o, CylinderObstacle)]
-    box = [(*o.center, *(0.5 * s for s in o.size)) for o in cfg.fixed if isinstance(o, BoxObstacle)]
-    sph = [(*o.center, o.radius) for o in cfg.fixed if isinstance(o, SphereObstacle)]
+    """The fixed obstacles, the same in each of ``n`` envs; a size given as a distribution at
+    its largest value (trees keep their spacing from that; the simulator then sets each env's
+    drawn size)."""
+    fixed = cfg.fixed
+    cyl = [
+        (*o.position, largest(o.radius), largest(o.height))
+        for o in fixed
+        if isinstance(o, CylinderObstacle)
+    ]
+    box = [
+        (*o.center, *(0.5 * largest(s) for s in o.size))
+        for o in fixed
+        if isinstance(o, BoxObstacle)
+    ]
+    sph = [(*o.center, largest(o.radius)) for o in fixed if isinstance(o, SphereObstacle)]  # fmt: skip
 
     def tile(rows: Sequence[tuple[float, ...]], width: int) -> tuple[np.ndarray, np.ndarray]:
         arr = np.asarray(rows, dtype=np.float64).reshape(1, len(rows), width)
@@ -201,9 +213,11 @@ def sample_obstacles(
     env's ``keep_out_points`` (N, P, 3) (spawns, the target). A tree with no valid candidate is
     masked out (see the module docstring), so ``cylinder_mask`` may hold fewer than drawn.
 
-    With ``cfg.layout_seed`` set, the random part is drawn once from
-    ``np.random.default_rng(layout_seed)`` against env 0's keep-out points and tiled to every
-    env; ``rng`` is then not used, and the caller must reject spawns that collide with it.
+    With ``cfg.layout_seed`` set, the random part is a fixed layout: drawn from
+    ``np.random.default_rng(layout_seed)`` alone, without keep-out points, and tiled to every
+    env, so that a layout seed gives the same trees whatever the env seed, the number of envs or
+    the episode; ``rng`` is then not used, and the caller redraws spawns and targets that come
+    within ``keep_out`` of a tree (:meth:`uavspec.envs.core.BatchedSim.reset`).
 
     Fixed cylinders come first in ``cylinders``, trees after them, padded to the largest count.
     """
@@ -213,7 +227,7 @@ def sample_obstacles(
         trees, mask = np.zeros((n, 0, 4)), np.zeros((n, 0), dtype=bool)
     elif cfg.layout_seed is not None:
         seeded = np.random.default_rng(cfg.layout_seed)
-        trees, mask = _random_trees(cfg, world, 1, seeded, keep_out[:1], fixed)
+        trees, mask = _random_trees(cfg, world, 1, seeded, keep_out[:1, :0], fixed)
         trees, mask = np.repeat(trees, n, axis=0), np.repeat(mask, n, axis=0)
     else:
         trees, mask = _random_trees(cfg, world, n, rng, keep_out, fixed)

@@ -178,9 +178,13 @@ def _env_step(
     wind: np.ndarray,
     s_in: tuple,
     s_out: tuple,
+    path: np.ndarray,
+    scale: np.ndarray,
 ) -> None:
     """``wind.shape[0]`` steps of ``n_inner`` inner steps each of env ``i``, step ``k`` under the
-    air velocity ``wind[k]``: reads row ``i`` of ``s_in``, writes ``s_out``."""
+    air velocity ``wind[k]``: reads row ``i`` of ``s_in``, writes ``s_out`` and the position
+    after step ``k`` to ``path[k, i]``. ``scale[i]`` = (mass, thrust) factors of the airframe
+    (the plant; the controller keeps the nominal values)."""
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_in
     px, py, pz = pos[i, 0], pos[i, 1], pos[i, 2]
     vx, vy, vz = vel[i, 0], vel[i, 1], vel[i, 2]
@@ -206,7 +210,10 @@ def _env_step(
     inv_kf = 1.0 / p[K_F]
     arm_share = 0.25 / p[HALF_ARM]
     yaw_share = -0.25 / p[KAPPA]
-    step = h / p[MASS]
+    mass_scale, thrust_scale = scale[i, 0], scale[i, 1]
+    step = h / (p[MASS] * mass_scale)
+    weight = p[HOVER_THRUST] * mass_scale
+    kf = p[K_F] * thrust_scale
     for j in range(wind.shape[0]):
         gx, gy, gz = wind[j, i, 0], wind[j, i, 1], wind[j, i, 2]
         for _ in range(n_inner):
@@ -306,7 +313,6 @@ def _env_step(
             o1 = c1 + (o1 - c1) * decay
             o2 = c2 + (o2 - c2) * decay
             o3 = c3 + (o3 - c3) * decay
-            kf = p[K_F]
             t0, t1, t2, t3 = kf * (o0 * o0), kf * (o1 * o1), kf * (o2 * o2), kf * (o3 * o3)
             collective = t0 + t1 + t2 + t3
             d, kappa = p[HALF_ARM], p[KAPPA]
@@ -317,7 +323,7 @@ def _env_step(
             dx, dy, dz = _drag(p, r, vx - gx, vy - gy, vz - gz)
             fx = r[2] * collective - dx
             fy = r[5] * collective - dy
-            fz = r[8] * collective - dz - p[HOVER_THRUST]
+            fz = r[8] * collective - dz - weight
             dr = DRAG_ROTATIONAL
             tx, ty, tz = tx - p[dr] * wx, ty - p[dr + 1] * wy, tz - p[dr + 2] * wz
             vx, vy, vz = vx + fx * step, vy + fy * step, vz + fz * step
@@ -337,6 +343,7 @@ def _env_step(
             nz = qw * dz + qx * dy - qy * dx + qz * dw
             inv = 1.0 / math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
             qw, qx, qy, qz = nw * inv, nx * inv, ny * inv, nz * inv
+        path[j, i, 0], path[j, i, 1], path[j, i, 2] = px, py, pz
     pos, vel, quat, omg, rot, acc, vref, vint, rint = s_out
     pos[i, 0], pos[i, 1], pos[i, 2] = px, py, pz
     vel[i, 0], vel[i, 1], vel[i, 2] = vx, vy, vz
@@ -350,9 +357,9 @@ def _env_step(
 
 
 @njit()
-def _step_serial(p, mode, n_inner, h, decay, action, wind, s_in, s_out):
+def _step_serial(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale):
     for i in range(action.shape[0]):
-        _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out)
+        _env_step(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale)
 
 
 # numba's inlining breaks a prange body that writes through a tuple of arrays: a plain call
@@ -360,9 +367,9 @@ _env_step_call = njit()(getattr(_env_step, "py_func", _env_step))
 
 
 @njit(parallel=True)
-def _step_parallel(p, mode, n_inner, h, decay, action, wind, s_in, s_out):
+def _step_parallel(p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale):
     for i in prange(action.shape[0]):
-        _env_step_call(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out)
+        _env_step_call(i, p, mode, n_inner, h, decay, action, wind, s_in, s_out, path, scale)
 
 
 STATE_KEYS = (
@@ -378,6 +385,10 @@ STATE_KEYS = (
 )
 """The state entries in kernel order."""
 
+PLANT_SCALE = "plant_scale"
+"""The state entry (N, 2) of per-env (mass, thrust coefficient) factors: the airframe as it
+is, which the controller does not know (it keeps the nominal values). Read, never changed."""
+
 
 def quadrotor_step(
     params: np.ndarray,
@@ -388,8 +399,9 @@ def quadrotor_step(
     n_inner: int,
     h: float,
     motor_decay: float,
-) -> dict[str, np.ndarray]:
-    """A new state dict after ``n_inner`` inner steps of ``h`` s (inputs are not modified);
+) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """A new state dict after ``n_inner`` inner steps of ``h`` s (inputs are not modified) and
+    the path: the positions (R, N, 3) after each of the ``R`` steps.
     ``motor_decay = exp(-h / motor_time_constant)``, the rotor lag factor of one inner step.
     ``wind`` is (N, 3) (or broadcasts to it), or (R, N, 3) for ``R`` consecutive steps of
     ``n_inner`` inner steps, step ``k`` under ``wind[k]`` (the same numbers as ``R`` calls)."""
@@ -399,9 +411,16 @@ def quadrotor_step(
     n = action.shape[0]
     shape = wind.shape if np.ndim(wind) == 3 else (1, n, 3)
     wind = np.ascontiguousarray(np.broadcast_to(wind, shape), dtype=np.float64)
+    path = np.empty((shape[0], n, 3))
+    scale = state.get(PLANT_SCALE)
+    scale = np.ones((n, 2)) if scale is None else np.ascontiguousarray(scale, dtype=np.float64)
     kernel = _step_parallel if use_parallel(n) else _step_serial
-    kernel(params, MODES.index(mode), n_inner, h, motor_decay, action, wind, s_in, s_out)
-    return dict(zip(STATE_KEYS, s_out, strict=True))
+    args = (action, wind, s_in, s_out, path, scale)
+    kernel(params, MODES.index(mode), n_inner, h, motor_decay, *args)
+    out = dict(zip(STATE_KEYS, s_out, strict=True))
+    if PLANT_SCALE in state:
+        out[PLANT_SCALE] = state[PLANT_SCALE]
+    return out, path
 
 
-__all__ = ["MODES", "N_PARAMETERS", "STATE_KEYS", "parameters", "quadrotor_step"]
+__all__ = ["MODES", "N_PARAMETERS", "PLANT_SCALE", "STATE_KEYS", "parameters", "quadrotor_step"]

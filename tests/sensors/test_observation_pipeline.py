@@ -172,3 +172,17 @@ def test_levels_are_per_env() -> None:
     obs = pipe.reset(frame, np.ones(2, bool))
     clean = sensors[0].read(frame)
     assert obs[0, 0] == clean[0, 0] and obs[1, 0] != clean[1, 0]
+
+
+def test_a_noise_distribution_widens_the_bounds_by_its_largest_std() -> None:
+    scene = make_scene()
+    uniform = AltitudeConfig(noise_std={"dist": "uniform", "low": 0.0, "high": 0.1})
+    choice = AltitudeConfig(name="b", noise_std={"dist": "choice", "values": [0.0, 0.3]})
+    normal = AltitudeConfig(
+        name="c", noise_std={"dist": "normal", "mean": 0.1, "std": 0.1, "low": 0}
+    )
+    pipe = ObservationPipeline(
+        build_sensors([uniform, choice, normal], scene), 2, np.random.default_rng(0)
+    )
+    np.testing.assert_allclose(pipe.low, [-1.0 - 0.5, -1.0 - 1.5, -np.inf])
+    np.testing.assert_allclose(pipe.high, [2.0 + 0.5, 2.0 + 1.5, np.inf])  # unclipped normal

@@ -125,9 +125,11 @@ def _stage_rows(results: dict[str, Any], paper: dict[str, Any]) -> list[str]:
             trial = next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), {})
             ours = trial.get("final_metrics", {})
             theirs = paper.get("stages", {}).get(stage["name"], {}).get(label, {})
+            decided = stage.get("decided_by")
+            how = "" if decided in (None, stage["select"]["metric"]) else f" ({decided})"
             rows.append(
                 f"| {label} | {stage['name']} | slot {stage['selected_slot']} of "
-                f"{len(stage['trials'])} | {theirs.get('charts/episodic_return', '–')} | "
+                f"{len(stage['trials'])}{how} | {theirs.get('charts/episodic_return', '–')} | "
                 f"{ours.get('eval/episodic_return', float('nan')):.1f} | "
                 f"{theirs.get('charts/episode_length', '–')} | "
                 f"{ours.get('eval/episode_length', float('nan')):.1f} | "

@@ -204,3 +204,70 @@ def test_history_free_slots_follow_the_start_up_phases() -> None:
     assert history_free_slots("tpe", 3, "median", 5, sampled=True) == 3
     assert history_free_slots("tpe", 3, "none", 5, sampled=False) > 10**6  # nothing sampled
     assert history_free_slots("random", 0, "none", 0, sampled=True) > 10**6
+
+
+def _evals(success: float, ret: float) -> list[dict[str, float]]:
+    return [
+        {"step": s, "eval/success_rate": success, "charts/episodic_return": ret + s}
+        for s in (1, 2)
+    ]
+
+
+def test_tie_breakers_decide_between_trials_whose_metric_ties() -> None:
+    """The trees-stage case: both trials 0 % success, slot 1 has the better return."""
+    from uavspec.spec.study import TieBreaker
+    from uavspec.study.objective import SLOT_ORDER, selection
+
+    study = _study()
+    _trial(study, 0, TrialState.COMPLETE, objective=0.0, evaluations=_evals(0.0, -100.0))
+    _trial(study, 1, TrialState.COMPLETE, objective=0.0, evaluations=_evals(0.0, -35.0))
+    trials = study.get_trials()
+    plain = selection(trials, Select(last_k=2))
+    assert plain is not None and plain.trial.user_attrs["slot"] == 0
+    assert plain.decided_by == SLOT_ORDER
+    breaker = TieBreaker(metric="charts/episodic_return", mode="max")
+    rule = Select(last_k=2, tie_breakers=[breaker])
+    chosen = selection(trials, rule)
+    assert chosen is not None and chosen.trial.user_attrs["slot"] == 1
+    assert chosen.decided_by == "charts/episodic_return"
+    lowest = selection(trials, Select(last_k=2, tie_breakers=[TieBreaker(metric=breaker.metric, mode="min")]))
+    assert lowest is not None and lowest.trial.user_attrs["slot"] == 0
+    assert lowest.decided_by == "charts/episodic_return"
+
+
+def test_a_metric_that_differs_decides_before_any_tie_breaker() -> None:
+    from uavspec.spec.study import TieBreaker
+    from uavspec.study.objective import selection
+
+    study = _study()
+    _trial(study, 0, TrialState.COMPLETE, objective=0.1, evaluations=_evals(0.1, -100.0))
+    _trial(study, 1, TrialState.COMPLETE, objective=0.0, evaluations=_evals(0.0, 50.0))
+    _trial(study, 2, TrialState.COMPLETE, objective=0.1, evaluations=[{"step": 1}])
+    rule = Select(tie_breakers=[TieBreaker(metric="charts/episodic_return")])
+    chosen = selection(study.get_trials(), rule)
+    # slots 0 and 2 tie on the metric; slot 2 never reported the tie-breaker: it ranks last
+    assert chosen is not None and chosen.trial.user_attrs["slot"] == 0
+    assert chosen.decided_by == "charts/episodic_return"
+    study = _study()
+    _trial(study, 0, TrialState.COMPLETE, objective=0.1, evaluations=_evals(0.1, -100.0))
+    _trial(study, 1, TrialState.COMPLETE, objective=0.3, evaluations=_evals(0.3, -200.0))
+    chosen = selection(study.get_trials(), rule)
+    assert chosen is not None and chosen.trial.user_attrs["slot"] == 1
+    assert chosen.decided_by == "eval/success_rate"
+
+
+def test_a_pinned_slot_is_selected_whatever_the_metrics() -> None:
+    from uavspec.study.objective import PINNED, selection
+
+    study = _study()
+    _trial(study, 0, TrialState.COMPLETE, objective=0.9)
+    _trial(study, 1, TrialState.COMPLETE, objective=0.1)
+    _trial(study, 2, TrialState.FAIL)
+    trials = study.get_trials()
+    chosen = selection(trials, Select(slot=1))
+    assert chosen is not None and chosen.trial.user_attrs["slot"] == 1
+    assert chosen.decided_by == PINNED
+    # a pinned slot that did not finish (failed, or dropped by --quick): the metric decides
+    fallback = selection(trials, Select(slot=2))
+    assert fallback is not None and fallback.trial.user_attrs["slot"] == 0
+    assert fallback.decided_by == "eval/success_rate"

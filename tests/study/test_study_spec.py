@@ -174,3 +174,86 @@ def test_parameter_schedule_is_validated(tmp_path: Path) -> None:
         ("curriculum.stages.0.parameter_schedule.1.until_episode", 8),
         ("curriculum.stages.0.parameter_schedule.2.path", 9),
     }
+
+
+def test_select_slot_and_tie_breakers_are_checked_at_their_lines(tmp_path: Path) -> None:
+    path = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              trials: 2
+              select:
+                slot: 2
+                tie_breakers: [{metric: returns/x, mode: max}]
+        """,
+    )
+    found = {(key, line): message for key, line, message in _problems(path)}
+    assert set(found) == {
+        ("curriculum.stages.0.select.slot", 8),
+        ("curriculum.stages.0.select.tie_breakers.0.metric", 9),
+    }
+    assert "select.slot must be < trials" in found[("curriculum.stages.0.select.slot", 8)]
+    ok = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              trials: 2
+              select:
+                slot: 1
+                tie_breakers: [{metric: charts/episodic_return, mode: max}]
+        """,
+        name="ok.yaml",
+    )
+    rule = stage_list(load_spec(ok))[0].select
+    assert rule.slot == 1 and rule.tie_breakers[0].metric == "charts/episodic_return"
+
+
+def test_validate_warns_when_a_stage_sampler_or_pruner_cannot_act(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from uavspec.cli import main
+
+    path = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: idle
+              trials: 4
+              search:
+                ppo:
+                  learning_rate: {kind: log_uniform, low: 1.0e-4, high: 1.0e-3}
+            - name: active
+              trials: 4
+              sampler: {kind: tpe, n_startup_trials: 2}
+              pruner: {kind: median, n_startup_trials: 1, n_warmup_steps: 100}
+              search:
+                ppo:
+                  learning_rate: {kind: log_uniform, low: 1.0e-4, high: 1.0e-3}
+            - name: replayed
+              trials: 2
+              pruner: {kind: none}
+              search:
+                ppo:
+                  learning_rate: {kind: per_trial, values: [1.0e-4, 1.0e-3]}
+            - name: late
+              trials: 3
+              budget: {total_timesteps: 500}
+              sampler: {kind: random}
+              pruner: {kind: median, n_startup_trials: 1, n_warmup_steps: 500}
+        """,
+    )
+    assert main(["validate", str(path)]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert [line.split(": ")[1] for line in err] == [
+        "curriculum.stages.0.sampler",
+        "curriculum.stages.0.pruner",
+        "curriculum.stages.3.pruner",
+    ]
+    assert err[0].startswith(f"{path}:5:") and "n_startup_trials=10" in err[0]
+    assert "random search" in err[0] and "never prunes" in err[1]
+    assert "n_warmup_steps=500" in err[2]

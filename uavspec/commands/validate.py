@@ -1,12 +1,15 @@
 """``uavspec validate SPEC [--set PATH=VALUE ...]``: check a spec without running anything.
 
 A valid spec prints a one-screen summary and exits 0. An invalid one prints every problem,
-one per line (``file:line:column: key.path: message``), to stderr and exits 2.
+one per line (``file:line:column: key.path: message``), to stderr and exits 2. Warnings (a
+stage whose sampler or pruner cannot act within its trials) go to stderr in the same form
+and leave the exit code 0.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 
 from uavspec.commands._options import add_set_argument
 
@@ -47,5 +50,9 @@ def run(args: argparse.Namespace) -> int:
     print(describe_spec(spec, layout=args.layout))
     if len(source.files) > 1:
         print(f"extends: {' <- '.join(reversed(source.files))}")
+    from uavspec.spec._study_warnings import study_warnings
+
+    for warning in study_warnings(spec, source.sources):
+        print(warning, file=sys.stderr)
     print(f"{source.file}: ok")
     return 0

@@ -131,6 +131,20 @@ def hyperparameter_table(label: str, stage: Mapping[str, Any]) -> Table:
     )
 
 
+def decision_note(stage: Mapping[str, Any]) -> str | None:
+    """A note when the selected slot was not decided by the select metric alone: pinned by
+    ``select.slot``, by a tie-breaker, or by slot order after a tie (None otherwise)."""
+    decided, rule = stage.get("decided_by"), stage.get("select") or {}
+    slot = stage.get("selected_slot")
+    if decided is None or decided == rule.get("metric"):
+        return None
+    if decided == "slot":
+        return f"Slot {slot} selected as pinned by select.slot (not by the metrics)."
+    if decided == "slot order":
+        return f"Slot {slot} selected by slot order: every select metric and tie-breaker tied."
+    return f"Slot {slot} selected by the tie-breaker {decided}: {rule.get('metric')} tied."
+
+
 def _objective_label(stage: Mapping[str, Any]) -> str:
     rule = stage.get("select") or {}
     if not rule:
@@ -180,6 +194,9 @@ def mean_results_table(run_dir: Path, label: str, stage: Mapping[str, Any]) -> T
     failed = [f"slot {t['slot']}: {t['fail_reason']}" for t in trials if t.get("fail_reason")]
     if failed:
         notes.append(f"Failed: {'; '.join(failed)}.")
+    decision = decision_note(stage)
+    if decision:
+        notes.append(decision)
     return Table(
         key=table_key(f"s{int(stage.get('index', 0)) + 1}", stage["name"], label, "results"),
         title=f"{_stage_title(stage)}: mean results of each trial of {label}",
@@ -201,12 +218,17 @@ def comparison_table(run_dir: Path, results: Results, stage_name: str) -> Table:
         (_objective_label(first), *(t.get("objective") if t else None for t in chosen)),
     ]
     rows += _metric_rows(chosen, means)
+    decisions = [
+        f"{label}: {note}"
+        for label, s in zip(labels, stages, strict=True)
+        if s and (note := decision_note(s))
+    ]
     return Table(
         key=table_key(f"s{int(first.get('index', 0)) + 1}", stage_name, "comparison"),
         title=f"{_stage_title(first)}: comparison of the selected trials",
         header=("Metric", *labels),
         rows=tuple(rows),
-        notes=(MEANS_NOTE, TIMING_NOTE),
+        notes=(MEANS_NOTE, TIMING_NOTE, *decisions),
     )
 
 

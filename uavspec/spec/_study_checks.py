@@ -167,9 +167,7 @@ def _budgets(spec: Spec, stage: Stage, path: KeyPath, sources: SourceMap) -> lis
     return problems
 
 
-def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
-    metric = stage.select.metric
-    here = (*path, "select", "metric")
+def _metric(metric: str, stage: Stage, here: KeyPath, sources: SourceMap) -> list[Problem]:
     if not metric.startswith(METRIC_PREFIXES):
         message = f"metric must start with one of {', '.join(METRIC_PREFIXES)}, got {metric!r}"
         return [sources.problem(here, message, at_value=True)]
@@ -177,6 +175,21 @@ def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
         message = f"{metric} needs eval_episodes > 0 (or select a charts/* training metric)"
         return [sources.problem(here, message, at_value=True)]
     return []
+
+
+def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
+    rule = stage.select
+    problems = _metric(rule.metric, stage, (*path, "select", "metric"), sources)
+    for j, breaker in enumerate(rule.tie_breakers):
+        here = (*path, "select", "tie_breakers", j, "metric")
+        problems += _metric(breaker.metric, stage, here, sources)
+    if rule.slot is not None and rule.slot >= stage.trials:
+        message = (
+            f"select.slot must be < trials, but got select.slot={rule.slot}, "
+            f"trials={stage.trials} (slots count from 0)"
+        )
+        problems.append(sources.problem((*path, "select", "slot"), message, at_value=True))
+    return problems
 
 
 def _schedule(

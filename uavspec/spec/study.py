@@ -127,18 +127,46 @@ class Pruner(StrictModel):
     )
 
 
+_METRIC_PATTERN = r"^[A-Za-z0-9_]+/[A-Za-z0-9_.]+$"
+
+
+class TieBreaker(StrictModel):
+    """A metric that decides between trials whose select metric ties (mean over the same
+    ``last_k`` evaluations as the select metric)."""
+
+    metric: str = Field(
+        pattern=_METRIC_PATTERN,
+        description="Evaluation metric, as select.metric, e.g. charts/episodic_return.",
+    )
+    mode: Literal["max", "min"] = Field("max", description="Larger or smaller is better.")
+
+
 class Select(StrictModel):
     """Which trial of a stage is the best: ``mode`` of the mean of ``metric`` over each
-    trial's last ``last_k`` evaluations (a larger ``last_k`` favours stable learners)."""
+    trial's last ``last_k`` evaluations (a larger ``last_k`` favours stable learners); trials
+    that tie are ranked by ``tie_breakers`` in order, then by the lowest slot. ``slot`` pins
+    the carried trial instead (a replay of published choices)."""
 
     metric: str = Field(
         "eval/success_rate",
-        pattern=r"^[A-Za-z0-9_]+/[A-Za-z0-9_.]+$",
+        pattern=_METRIC_PATTERN,
         description="Evaluation metric: eval/* (deterministic evaluation episodes) or charts/* "
         "(the last 100 training episodes), e.g. eval/success_rate, eval/episodic_return.",
     )
     mode: Literal["max", "min"] = Field("max", description="Larger or smaller is better.")
     last_k: int = Field(1, ge=1, description="Evaluations averaged (the stability criterion).")
+    tie_breakers: list[TieBreaker] = Field(
+        default_factory=list,
+        description="Metrics that decide, in order, between trials whose metric ties exactly; "
+        "after them the lowest slot wins.",
+    )
+    slot: int | None = Field(
+        None,
+        ge=0,
+        description="Select this trial slot whatever the metrics (it must be < the stage's "
+        "trials); the metric is still the trial's Optuna objective. If the slot did not "
+        "finish (or --quick dropped it) the metric rule selects.",
+    )
 
 
 class Advance(StrictModel):

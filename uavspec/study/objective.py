@@ -20,34 +20,90 @@ from uavspec.spec.study import Advance, Select
 OBJECTIVE = "objective"
 
 
-def objective(evaluations: Sequence[dict[str, Any]], rule: Select) -> float | None:
-    """Mean of ``rule.metric`` over the last ``rule.last_k`` evaluations that report it
-    (finite values only); None if none does."""
+PINNED = "slot"
+"""``decided_by`` of a selection pinned by ``select.slot``."""
+SLOT_ORDER = "slot order"
+"""``decided_by`` when every ranked metric tied and the lowest slot won."""
+
+
+def metric_mean(evaluations: Sequence[dict[str, Any]], metric: str, last_k: int) -> float | None:
+    """Mean of ``metric`` over the last ``last_k`` evaluations that report it (finite values
+    only); None if none does."""
     values = [
-        float(e[rule.metric])
+        float(e[metric])
         for e in evaluations
-        if isinstance(e.get(rule.metric), int | float) and math.isfinite(e[rule.metric])
+        if isinstance(e.get(metric), int | float) and math.isfinite(e[metric])
     ]
     if not values:
         return None
-    return fmean(values[-rule.last_k :])
+    return fmean(values[-last_k:])
 
 
-def _rank(trial: FrozenTrial, rule: Select) -> tuple[float, int]:
-    value = trial.user_attrs.get(OBJECTIVE)
+def objective(evaluations: Sequence[dict[str, Any]], rule: Select) -> float | None:
+    """Mean of ``rule.metric`` over the last ``rule.last_k`` evaluations that report it
+    (finite values only); None if none does."""
+    return metric_mean(evaluations, rule.metric, rule.last_k)
+
+
+@dataclass(frozen=True)
+class Selection:
+    """The selected trial and what decided it: :data:`PINNED`, the select metric, the first
+    tie-breaker metric that differed, or :data:`SLOT_ORDER`."""
+
+    trial: FrozenTrial
+    decided_by: str
+
+
+def _signed(value: Any, mode: str) -> float:
+    """Sort key of a metric value: smaller is better; missing or non-finite last."""
     if not isinstance(value, int | float) or not math.isfinite(value):
-        return (math.inf, int(trial.user_attrs.get("slot", 0)))
-    return (-float(value) if rule.mode == "max" else float(value), int(trial.user_attrs["slot"]))
+        return math.inf
+    return -float(value) if mode == "max" else float(value)
+
+
+def _levels(trial: FrozenTrial, rule: Select) -> tuple[float, ...]:
+    """The trial's sort keys: the objective, then each tie-breaker's mean over the trial's
+    own recorded evaluations (a finished trial's attributes only: --jobs safe)."""
+    evaluations = trial.user_attrs.get("evaluations") or []
+    keys = [_signed(trial.user_attrs.get(OBJECTIVE), rule.mode)]
+    for breaker in rule.tie_breakers:
+        value = metric_mean(evaluations, breaker.metric, rule.last_k)
+        keys.append(_signed(value, breaker.mode))
+    return tuple(keys)
+
+
+def _decider(ranked: Sequence[FrozenTrial], rule: Select) -> str:
+    if len(ranked) < 2:
+        return rule.metric
+    names = [rule.metric, *(b.metric for b in rule.tie_breakers)]
+    best, runner_up = _levels(ranked[0], rule), _levels(ranked[1], rule)
+    for name, a, b in zip(names, best, runner_up, strict=True):
+        if a != b:
+            return name
+    return SLOT_ORDER
+
+
+def selection(trials: Sequence[FrozenTrial], rule: Select) -> Selection | None:
+    """The trial of slot ``rule.slot`` if it finished (COMPLETE or PRUNED); else the best
+    COMPLETE trial by ``rule`` (ties: ``rule.tie_breakers`` in order, then the lowest slot);
+    if none completed, the best PRUNED one; None when neither exists."""
+    finished = (TrialState.COMPLETE, TrialState.PRUNED)
+    if rule.slot is not None:
+        pinned = [t for t in trials if t.state in finished and t.user_attrs.get("slot") == rule.slot]
+        if pinned:
+            return Selection(pinned[0], PINNED)
+    for state in finished:
+        pool = [t for t in trials if t.state == state]
+        if pool:
+            ranked = sorted(pool, key=lambda t: (*_levels(t, rule), int(t.user_attrs["slot"])))
+            return Selection(ranked[0], _decider(ranked, rule))
+    return None
 
 
 def select(trials: Sequence[FrozenTrial], rule: Select) -> FrozenTrial | None:
-    """The best COMPLETE trial by ``rule`` (ties: lowest slot); if none completed, the best
-    PRUNED one; None when neither exists."""
-    for state in (TrialState.COMPLETE, TrialState.PRUNED):
-        pool = [t for t in trials if t.state == state]
-        if pool:
-            return min(pool, key=lambda t: _rank(t, rule))
-    return None
+    """The trial :func:`selection` selects (None when there is none)."""
+    chosen = selection(trials, rule)
+    return None if chosen is None else chosen.trial
 
 
 class EpisodeWindow(VectorWrapper):

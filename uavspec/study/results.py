@@ -21,7 +21,7 @@ from typing import Any
 from optuna.trial import FrozenTrial
 
 from uavspec.study import storage as store
-from uavspec.study.objective import select
+from uavspec.study.objective import selection
 from uavspec.study.plan import Plan, Unit
 from uavspec.study.slots import FAIL_REASON, slot_states
 from uavspec.study.trial import Context, clean
@@ -92,7 +92,8 @@ def stage_entry(ctx: Context, unit: Unit) -> dict[str, Any]:
     study = store.load(ctx.storage, unit)
     states = slot_states(study.get_trials(deepcopy=False), unit.trials)
     finished = [s.finished for s in states if s.finished is not None]
-    best = select(finished, unit.stage.select)
+    chosen = selection(finished, unit.stage.select)
+    best = None if chosen is None else chosen.trial
     return {
         "name": unit.stage.name,
         "index": unit.stage_index,
@@ -100,6 +101,7 @@ def stage_entry(ctx: Context, unit: Unit) -> dict[str, Any]:
         "planned_trials": unit.trials,
         "trials": [trial_entry(t) for t in finished],
         "selected_slot": None if best is None else best.user_attrs["slot"],
+        "decided_by": None if chosen is None else chosen.decided_by,
         "select": unit.stage.select.model_dump(),
     }
 

@@ -257,3 +257,36 @@ def test_validate_warns_when_a_stage_sampler_or_pruner_cannot_act(
     assert err[0].startswith(f"{path}:5:") and "n_startup_trials=10" in err[0]
     assert "random search" in err[0] and "never prunes" in err[1]
     assert "n_warmup_steps=500" in err[2]
+
+
+def test_a_pinned_slot_per_algorithm_label(tmp_path: Path) -> None:
+    path = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              trials: 2
+              select: {slot: {ppo: 1, reinforse: 0}}
+            - name: b
+              trials: 2
+              select: {slot: {ppo: 2}}
+        """,
+    )
+    found = {(key, line): message for key, line, message in _problems(path)}
+    assert set(found) == {
+        ("curriculum.stages.0.select.slot.reinforse", 7),
+        ("curriculum.stages.1.select.slot.ppo", 10),
+    }
+    assert "did you mean 'reinforce'?" in found[("curriculum.stages.0.select.slot.reinforse", 7)]
+    ok = _write(
+        tmp_path,
+        "curriculum: {stages: [{name: a, trials: 2, select: {slot: {ppo: 1}}}]}\n",
+        name="ok.yaml",
+    )
+    rule = stage_list(load_spec(ok))[0].select
+    assert rule.for_label("ppo").slot == 1 and rule.for_label("reinforce").slot is None
+    from uavspec.study.plan import build_plan
+
+    units = {u.label: u for u in build_plan(load_spec(ok)).units}
+    assert units["ppo"].select.slot == 1 and units["reinforce"].select.slot is None

@@ -183,12 +183,15 @@ def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
     for j, breaker in enumerate(rule.tie_breakers):
         here = (*path, "select", "tie_breakers", j, "metric")
         problems += _metric(breaker.metric, stage, here, sources)
-    if rule.slot is not None and rule.slot >= stage.trials:
-        message = (
-            f"select.slot must be < trials, but got select.slot={rule.slot}, "
-            f"trials={stage.trials} (slots count from 0)"
-        )
-        problems.append(sources.problem((*path, "select", "slot"), message, at_value=True))
+    slots = rule.slot if isinstance(rule.slot, dict) else {"": rule.slot}
+    for label, slot in slots.items():
+        if slot is not None and slot >= stage.trials:
+            here = (*path, "select", "slot", *((label,) if label else ()))
+            message = (
+                f"select.slot must be < trials, but got select.slot={slot}, "
+                f"trials={stage.trials} (slots count from 0)"
+            )
+            problems.append(sources.problem(here, message, at_value=True))
     return problems
 
 
@@ -297,6 +300,8 @@ def _stage(
     overrides = {k: v for k, v in stage.overrides.items() if k.split(".")[0] in STAGE_ROOTS}
     problems += _labels(list(stage.budgets), labels, (*path, "budgets"), sources)
     problems += _labels(list(stage.search), labels, (*path, "search"), sources)
+    if isinstance(stage.select.slot, dict):
+        problems += _labels(list(stage.select.slot), labels, (*path, "select", "slot"), sources)
     problems += _search(spec, data, stage, path, sources)
     problems += _budgets(spec, stage, path, sources)
     problems += _select(stage, path, sources)

@@ -128,6 +128,7 @@ class Pruner(StrictModel):
 
 
 _METRIC_PATTERN = r"^[A-Za-z0-9_]+/[A-Za-z0-9_.]+$"
+NonNegativeInt = Annotated[int, Field(ge=0)]
 
 
 class TieBreaker(StrictModel):
@@ -160,13 +161,18 @@ class Select(StrictModel):
         description="Metrics that decide, in order, between trials whose metric ties exactly; "
         "after them the lowest slot wins.",
     )
-    slot: int | None = Field(
+    slot: NonNegativeInt | dict[str, NonNegativeInt] | None = Field(
         None,
-        ge=0,
-        description="Select this trial slot whatever the metrics (it must be < the stage's "
-        "trials); the metric is still the trial's Optuna objective. If the slot did not "
-        "finish (or --quick dropped it) the metric rule selects.",
+        description="Select this trial slot whatever the metrics, or a slot per algorithm "
+        "label (each < the stage's trials); the metric is still the trials' Optuna objective. "
+        "If the slot did not finish (or --quick dropped it) the metric rule selects.",
     )
+
+    def for_label(self, label: str) -> Select:
+        """This rule for algorithm ``label``: ``slot`` an int (its entry) or None."""
+        if not isinstance(self.slot, dict):
+            return self
+        return self.model_copy(update={"slot": self.slot.get(label)})
 
 
 class Advance(StrictModel):

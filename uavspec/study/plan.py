@@ -23,7 +23,7 @@ import numpy as np
 from uavspec.algos import algorithm_config
 from uavspec.envs.stages import apply_to_spec, spec_for_stage
 from uavspec.spec.models import AlgorithmSpec, Spec
-from uavspec.spec.study import Evaluation, Stage, stages_of
+from uavspec.spec.study import Evaluation, Select, Stage, stages_of
 
 QUICK = {
     "budget_divisor": 10,
@@ -87,6 +87,11 @@ class Unit:
     @property
     def label(self) -> str:
         return self.algo.label
+
+    @property
+    def select(self) -> Select:
+        """The stage's select rule for this unit's algorithm (its pinned slot resolved)."""
+        return self.stage.select.for_label(self.label)
 
     def seed(self, spec_seed: int, slot: int) -> int:
         return trial_seed(spec_seed, self.stage_index, slot)

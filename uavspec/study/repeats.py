@@ -108,7 +108,7 @@ def _selected_hyperparameters(ctx: Context, label: str, stage_index: int) -> dic
     unit = ctx.plan.unit(label, stage_index)
     study = store.load(ctx.storage, unit)
     states = slot_states(study.get_trials(deepcopy=False), unit.trials)
-    best = select([s.finished for s in states if s.finished], unit.stage.select)
+    best = select([s.finished for s in states if s.finished], unit.select)
     if best is None:
         raise StudyFailed(f"stage {unit.stage.name!r} of {label!r} has no selected trial")
     return dict(best.user_attrs["hyperparameters"])

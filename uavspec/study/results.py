@@ -92,7 +92,7 @@ def stage_entry(ctx: Context, unit: Unit) -> dict[str, Any]:
     study = store.load(ctx.storage, unit)
     states = slot_states(study.get_trials(deepcopy=False), unit.trials)
     finished = [s.finished for s in states if s.finished is not None]
-    chosen = selection(finished, unit.stage.select)
+    chosen = selection(finished, unit.select)
     best = None if chosen is None else chosen.trial
     return {
         "name": unit.stage.name,

@@ -115,7 +115,7 @@ def scan(ctx: Context) -> Scan:
         finished += sum(s.done for s in states)
         if all_done(states):
             done.add((unit.label, unit.stage_index))
-            best = select([s.finished for s in states if s.finished], unit.stage.select)
+            best = select([s.finished for s in states if s.finished], unit.select)
             if best is None:
                 failed[unit.label] = (
                     f"stage {unit.stage.name!r} of {unit.label!r}: all {unit.trials} trials "

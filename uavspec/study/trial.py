@@ -104,7 +104,7 @@ def selected_checkpoint(ctx: Context, unit: Unit) -> Path:
     """Checkpoint of the selected trial of ``unit`` (its stage must be finished)."""
     study = store.load(ctx.storage, unit)
     states = slot_states(study.get_trials(deepcopy=False), unit.trials)
-    best = select([s.finished for s in states if s.finished], unit.stage.select)
+    best = select([s.finished for s in states if s.finished], unit.select)
     if best is None or not best.user_attrs.get("checkpoint"):
         raise StudyFailed(
             f"stage {unit.stage.name!r} of {unit.label!r}: no trial completed or was pruned, "

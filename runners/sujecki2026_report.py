@@ -345,8 +345,9 @@ def comparison(
         "## What differs and is not explained by the protocol",
         "",
         "- REINFORCE: a Monte-Carlo policy gradient with a fixed exploration std and a mean "
-        "baseline, as in the paper; it has no critic and learns from whole episodes, and with "
-        "the paper's episode budgets it sees few samples: "
+        "baseline in study.yaml (the paper's has no baseline and a 'dynamic' std: replay.yaml "
+        "runs that variant, baseline none and a learned std); it has no critic and learns from "
+        "whole episodes, and with the paper's episode budgets it sees few samples: "
         f"{_steps_line(results, 'reinforce')} env steps in its selected trials, against "
         f"{_steps_line(results, 'ppo')} for PPO.",
         "- Hardware: the paper trains in Unity on a GPU (Tables 3-15 give minutes per test); "

@@ -32,6 +32,18 @@ algorithms:
     normalize_obs: true
     std: 0.3
 
+# Search within the trials a stage has: Optuna's defaults (TPE's 10 random start-up trials, the
+# median pruner from the 6th trial) never act in stages of 4 and 2 trials. Stages 1-2: TPE
+# models slots 2-3 on slots 0-1 (n_startup_trials 2) and the median pruner compares them with
+# slots 0-1 from their second evaluation on (both make slots 2-3 wait for 0-1 under --jobs; with
+# two algorithms the two processes still run side by side, and these stages are short). PPO
+# reports at the same steps in every trial; REINFORCE's evaluation steps depend on its episode
+# lengths, so Optuna's median (taken at equal steps) rarely has a REINFORCE trial to compare.
+# Stage 3 has 2 trials: declared random (TPE would be random there too, and a median of one
+# trial would make slot 1 wait for slot 0: the two 2.5M-step trials would run one after the
+# other), no pruning. Ties of the select metric are broken by the deterministic evaluation
+# return, then the training return (the issue: two REINFORCE trials at 0 % success, -100 and
+# -35, and slot order carried the -100 one).
 curriculum:
   stages:
     # Stage 1 (Tables 2-6): forward/backward only, target straight ahead.
@@ -62,7 +74,15 @@ curriculum:
           std: {kind: uniform, low: 0.1, high: 0.92}
       eval_every: 10000
       eval_episodes: 20
-      select: {metric: eval/success_rate, mode: max, last_k: 2}   # performance and stability
+      sampler: {kind: tpe, n_startup_trials: 2}
+      pruner: {kind: median, n_startup_trials: 2, n_warmup_steps: 20000}   # from the 2nd eval
+      select: &select                         # performance and stability, then the returns
+        metric: eval/success_rate
+        mode: max
+        last_k: 2
+        tie_breakers:
+          - {metric: eval/episodic_return, mode: max}
+          - {metric: charts/episodic_return, mode: max}
       carry: best
     # Stage 2 (Tables 7-11): adds the vertical axis, target ahead at a varying height.
     - name: vertical
@@ -82,7 +102,9 @@ curriculum:
           max_steps: {kind: fixed, value: 250}
       eval_every: 26000
       eval_episodes: 20
-      select: {metric: eval/success_rate, mode: max, last_k: 2}
+      sampler: {kind: tpe, n_startup_trials: 2}
+      pruner: {kind: median, n_startup_trials: 2, n_warmup_steps: 52000}   # from the 2nd eval
+      select: *select
       carry: best
     # Stage 3 (Tables 12-16): trees in a new random layout every episode, all four channels.
     - name: trees
@@ -112,7 +134,9 @@ curriculum:
           max_steps: {kind: fixed, value: 250}
       eval_every: 125000                      # 20 evaluations of a PPO trial (REINFORCE: one at
       eval_episodes: 30                       #   its end when its episodes end early)
-      select: {metric: eval/success_rate, mode: max, last_k: 2}
+      sampler: {kind: random}                 # 2 trials: no model to fit (see above)
+      pruner: {kind: none}
+      select: *select
 
 # Table 17: 100 attempts in the unseen scenario; and the selected chain retrained with 3 seeds.
 evaluation:

@@ -36,9 +36,7 @@ class RecordActions(VectorWrapper):
 
 
 def _trainer(tmp_path: Path, **overrides: Any) -> Trainer:
-    config = algorithm_config(
-        AlgorithmSpec.model_validate(fast_config("reinforce", **overrides))
-    )
+    config = algorithm_config(AlgorithmSpec.model_validate(fast_config("reinforce", **overrides)))
     return Trainer(
         config,
         lambda n, seed: RecordActions(make_pendulum(n, seed)),

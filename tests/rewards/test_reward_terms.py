@@ -419,8 +419,13 @@ def test_stable_flight_pays_only_when_every_criterion_holds() -> None:
         [[0, 0, 5]] * 5,
         velocity=[[1.1, 0, 0], [1, 0, 0], [1.5, 0, 0], [1, 0, 0], [1.29, 0, 0]],
         omega=[[0, 0, 0], [0, 0, math.radians(90.0)], [0, 0, 0], [0, 0, 0], [rate, 0, 0]],
-        action=[[0.0, 0, 0.2, 0], [0.0, 0, 0.1, 0], [0.0, 0, 0.1, 0], [0.0, 0, 0.6, 0],
-                [0.29, 0, 0.1, 0]],
+        action=[
+            [0.0, 0, 0.2, 0],
+            [0.0, 0, 0.1, 0],
+            [0.0, 0, 0.1, 0],
+            [0.0, 0, 0.6, 0],
+            [0.29, 0, 0.1, 0],
+        ],
     )
     term = build("stable_flight")
     np.testing.assert_allclose(term(make_transition(before, after)), [1, 0, 0, 0, 1])

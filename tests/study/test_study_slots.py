@@ -208,8 +208,7 @@ def test_history_free_slots_follow_the_start_up_phases() -> None:
 
 def _evals(success: float, ret: float) -> list[dict[str, float]]:
     return [
-        {"step": s, "eval/success_rate": success, "charts/episodic_return": ret + s}
-        for s in (1, 2)
+        {"step": s, "eval/success_rate": success, "charts/episodic_return": ret + s} for s in (1, 2)
     ]
 
 
@@ -230,7 +229,9 @@ def test_tie_breakers_decide_between_trials_whose_metric_ties() -> None:
     chosen = selection(trials, rule)
     assert chosen is not None and chosen.trial.user_attrs["slot"] == 1
     assert chosen.decided_by == "charts/episodic_return"
-    lowest = selection(trials, Select(last_k=2, tie_breakers=[TieBreaker(metric=breaker.metric, mode="min")]))
+    lowest = selection(
+        trials, Select(last_k=2, tie_breakers=[TieBreaker(metric=breaker.metric, mode="min")])
+    )
     assert lowest is not None and lowest.trial.user_attrs["slot"] == 0
     assert lowest.decided_by == "charts/episodic_return"
 

@@ -17,7 +17,9 @@ from uavspec.spec.study import Stage
 def _sampled(stage: Stage) -> bool:
     """Whether any algorithm's search of ``stage`` has a parameter the sampler draws."""
     return any(
-        p.kind not in ("fixed", "per_trial") for space in stage.search.values() for p in space.values()
+        p.kind not in ("fixed", "per_trial")
+        for space in stage.search.values()
+        for p in space.values()
     )
 
 

@@ -89,7 +89,9 @@ def selection(trials: Sequence[FrozenTrial], rule: Select) -> Selection | None:
     if none completed, the best PRUNED one; None when neither exists."""
     finished = (TrialState.COMPLETE, TrialState.PRUNED)
     if rule.slot is not None:
-        pinned = [t for t in trials if t.state in finished and t.user_attrs.get("slot") == rule.slot]
+        pinned = [
+            t for t in trials if t.state in finished and t.user_attrs.get("slot") == rule.slot
+        ]
         if pinned:
             return Selection(pinned[0], PINNED)
     for state in finished:

@@ -7,11 +7,16 @@ signal-to-noise ratio ``‖ḡ‖² / (tr Cov(h) / N)`` (below 1: the noise outw
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import torch
 
 
 def per_group_gradients(
-    loss_terms: torch.Tensor, groups: torch.Tensor, num_groups: int, params: list[torch.Tensor]
+    loss_terms: torch.Tensor,
+    groups: torch.Tensor,
+    num_groups: int,
+    params: Sequence[torch.Tensor],
 ) -> torch.Tensor:
     """Flat gradients (G, P) of ``Σ_{rows in group g} loss_terms`` for each group ``g``.
 

@@ -15,6 +15,7 @@ from uavspec.report.results import load_results, read_curves
 from uavspec.report.table import Seconds, Table
 from uavspec.report.tables import (
     comparison_table,
+    decision_note,
     effectiveness_table,
     flatten,
     hyperparameter_table,
@@ -190,3 +191,16 @@ def test_read_curves_skips_non_finite(tmp_path: Path) -> None:
     path.write_text('{"step": 1, "a": 1.5, "b": "nan"}\n\n{"step": 2, "a": 2.5, "b": 3}\n')
     assert read_curves(path) == {"a": [(1, 1.5), (2, 2.5)], "b": [(2, 3.0)]}
     assert read_curves(tmp_path / "none.jsonl") == {}
+
+
+def test_decision_note_says_when_the_metric_alone_did_not_decide() -> None:
+    rule = {"metric": "eval/success_rate"}
+    stage = {"selected_slot": 1, "select": rule}
+    assert decision_note({**stage, "decided_by": "eval/success_rate"}) is None
+    assert decision_note(stage) is None  # results written before decided_by existed
+    note = decision_note({**stage, "decided_by": "charts/episodic_return"})
+    assert note == (
+        "Slot 1 selected by the tie-breaker charts/episodic_return: eval/success_rate tied."
+    )
+    assert "pinned by select.slot" in str(decision_note({**stage, "decided_by": "slot"}))
+    assert "slot order" in str(decision_note({**stage, "decided_by": "slot order"}))

@@ -83,6 +83,8 @@ def test_results_follow_the_plan(twice: tuple[Path, Path]) -> None:
         selected = near["trials"][near["selected_slot"]]
         objectives = [t["objective"] for t in near["trials"]]
         assert selected["objective"] == max(objectives)
+        tied = len(set(objectives)) == 1  # no tie-breakers here: the lowest slot then
+        assert near["decided_by"] == ("slot order" if tied else near["select"]["metric"])
         # carry-over: every trial of stage 2 starts from stage 1's selected checkpoint
         assert {t["init_from"] for t in full["trials"]} == {selected["checkpoint"]}
         assert all(t["init_from"] is None for t in near["trials"])

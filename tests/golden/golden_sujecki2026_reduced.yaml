@@ -3,7 +3,7 @@ format: 1
 generator: uavspec 0.1.0 (uavspec golden)
 spec:
   name: sujecki2026-reduced
-  hash: b869a366277693718ca88fd606cf15f2d2f047ee036a3f474f9e325b3f7a684c
+  hash: c9094bda2487c89c5dbbc59da53f44dec89d0aceb9f8cb31c765a3a075f8cbc4
   seed: 2026
 tolerance:
   rtol: 1.0e-09
@@ -91,7 +91,7 @@ numbers:
               seed: 108373516
               objective: 0.0
         vertical:
-          selected_slot: 0
+          selected_slot: 1
           selected_objective: 0.0
           trials:
             '0':
@@ -123,11 +123,11 @@ numbers:
           crash_obstacle: 0
           out_of_bounds: 0
           timeout: 20
-        mean_return: -6.333398923200482
+        mean_return: -3.093226520807556
         mean_length: 250.0
         mean_time_to_target_s: null
-        mean_path_length_m: 12.154017830854672
-        mean_action_change: 2.3405030850006625e-05
+        mean_path_length_m: 9.961302856779355
+        mean_action_change: 1.0926595053713584e-05
       seed_repeats:
         seeds:
         - 1

@@ -100,7 +100,9 @@ class Trainer(BaseTrainer):
 
     def iteration(self) -> dict[str, float]:
         c = self.config
-        if c.std_schedule != "learned":
+        if c.std_schedule == "learned":
+            std = float(self.actor.log_std.detach().exp().mean())  # before this update
+        else:
             std = scheduled_value(c.std_schedule, c.std, c.std_final, self.progress_fraction())
             self.actor.log_std.fill_(float(np.log(std)))
         if self.iteration_index > 0:  # every iteration starts fresh episodes
@@ -112,7 +114,7 @@ class Trainer(BaseTrainer):
         t1 = time.perf_counter()
         returns = discounted_returns(self.rew_buf[:steps], self.done_buf[:steps], c.gamma)
         metrics = self.update(steps, returns)
-        metrics["losses/std"] = float(self.actor.log_std.detach().exp().mean())
+        metrics["losses/std"] = std
         metrics["perf/rollout_s"] = t1 - t0
         metrics["perf/update_s"] = time.perf_counter() - t1
         return metrics

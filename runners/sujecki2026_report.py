@@ -125,9 +125,11 @@ def _stage_rows(results: dict[str, Any], paper: dict[str, Any]) -> list[str]:
             trial = next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), {})
             ours = trial.get("final_metrics", {})
             theirs = paper.get("stages", {}).get(stage["name"], {}).get(label, {})
+            decided = stage.get("decided_by")
+            how = "" if decided in (None, stage["select"]["metric"]) else f" ({decided})"
             rows.append(
                 f"| {label} | {stage['name']} | slot {stage['selected_slot']} of "
-                f"{len(stage['trials'])} | {theirs.get('charts/episodic_return', '–')} | "
+                f"{len(stage['trials'])}{how} | {theirs.get('charts/episodic_return', '–')} | "
                 f"{ours.get('eval/episodic_return', float('nan')):.1f} | "
                 f"{theirs.get('charts/episode_length', '–')} | "
                 f"{ours.get('eval/episode_length', float('nan')):.1f} | "
@@ -343,8 +345,9 @@ def comparison(
         "## What differs and is not explained by the protocol",
         "",
         "- REINFORCE: a Monte-Carlo policy gradient with a fixed exploration std and a mean "
-        "baseline, as in the paper; it has no critic and learns from whole episodes, and with "
-        "the paper's episode budgets it sees few samples: "
+        "baseline in study.yaml (the paper's has no baseline and a 'dynamic' std: replay.yaml "
+        "runs that variant, baseline none and a learned std); it has no critic and learns from "
+        "whole episodes, and with the paper's episode budgets it sees few samples: "
         f"{_steps_line(results, 'reinforce')} env steps in its selected trials, against "
         f"{_steps_line(results, 'ppo')} for PPO.",
         "- Hardware: the paper trains in Unity on a GPU (Tables 3-15 give minutes per test); "

@@ -167,9 +167,7 @@ def _budgets(spec: Spec, stage: Stage, path: KeyPath, sources: SourceMap) -> lis
     return problems
 
 
-def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
-    metric = stage.select.metric
-    here = (*path, "select", "metric")
+def _metric(metric: str, stage: Stage, here: KeyPath, sources: SourceMap) -> list[Problem]:
     if not metric.startswith(METRIC_PREFIXES):
         message = f"metric must start with one of {', '.join(METRIC_PREFIXES)}, got {metric!r}"
         return [sources.problem(here, message, at_value=True)]
@@ -177,6 +175,24 @@ def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
         message = f"{metric} needs eval_episodes > 0 (or select a charts/* training metric)"
         return [sources.problem(here, message, at_value=True)]
     return []
+
+
+def _select(stage: Stage, path: KeyPath, sources: SourceMap) -> list[Problem]:
+    rule = stage.select
+    problems = _metric(rule.metric, stage, (*path, "select", "metric"), sources)
+    for j, breaker in enumerate(rule.tie_breakers):
+        here = (*path, "select", "tie_breakers", j, "metric")
+        problems += _metric(breaker.metric, stage, here, sources)
+    slots = rule.slot if isinstance(rule.slot, dict) else {"": rule.slot}
+    for label, slot in slots.items():
+        if slot is not None and slot >= stage.trials:
+            here = (*path, "select", "slot", *((label,) if label else ()))
+            message = (
+                f"select.slot must be < trials, but got select.slot={slot}, "
+                f"trials={stage.trials} (slots count from 0)"
+            )
+            problems.append(sources.problem(here, message, at_value=True))
+    return problems
 
 
 def _schedule(
@@ -284,6 +300,8 @@ def _stage(
     overrides = {k: v for k, v in stage.overrides.items() if k.split(".")[0] in STAGE_ROOTS}
     problems += _labels(list(stage.budgets), labels, (*path, "budgets"), sources)
     problems += _labels(list(stage.search), labels, (*path, "search"), sources)
+    if isinstance(stage.select.slot, dict):
+        problems += _labels(list(stage.select.slot), labels, (*path, "select", "slot"), sources)
     problems += _search(spec, data, stage, path, sources)
     problems += _budgets(spec, stage, path, sources)
     problems += _select(stage, path, sources)

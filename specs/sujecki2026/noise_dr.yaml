@@ -3,17 +3,17 @@
 # of the ray reading's normalised units. A ray's distance element is distance / max_length, so
 # noise_std 0.05 is 5 % of the 30 m range (1.5 m); the noise is added to every element of a
 # ray's reading (its one-hot tag and miss flag too), as a noisy range sensor's filter would see.
-# Everything else (stages, search, selection, budgets, test) is study.yaml. REINFORCE trains
-# too: the stages name its budgets and search, and an override cannot remove a key, so a spec
-# that extends study.yaml cannot drop an algorithm (it costs a few minutes of the study).
+# Everything else (stages, search, selection, budgets, test) is study.yaml; REINFORCE is
+# switched off (enabled: false), its noise-free numbers are the study's.
 #   uavspec run specs/sujecki2026/noise_dr.yaml --jobs 2
 #   python runners/sujecki2026_noise.py --checkpoint ppo=... --checkpoint ppo_noise_dr=...
 extends: study.yaml
 name: sujecki2026-noise-dr
 description: >
-  The quadrotor study (PPO and REINFORCE) with the ray sensor's noise std drawn per env at each reset,
+  The quadrotor study's PPO with the ray sensor's noise std drawn per env at each reset,
   uniform in [0, 0.08] of the ray range, in the trees stage; evaluated against noise level.
 overrides:
+  algorithms.reinforce.enabled: false
   # The trees stage's overrides of study.yaml, plus the randomised ray noise.
   curriculum.stages.trees.overrides:
     scenario.obstacles.count: [4, 12]

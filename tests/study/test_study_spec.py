@@ -290,3 +290,18 @@ def test_a_pinned_slot_per_algorithm_label(tmp_path: Path) -> None:
 
     units = {u.label: u for u in build_plan(load_spec(ok)).units}
     assert units["ppo"].select.slot == 1 and units["reinforce"].select.slot is None
+
+
+def test_a_disabled_algorithm_is_checked_but_not_planned() -> None:
+    """``enabled: false`` keeps an entry (stages may still name it) out of the study."""
+    from uavspec.study.plan import build_plan
+
+    spec = load_spec("specs/sujecki2026/noise_dr.yaml")
+    plan = build_plan(spec)
+    assert plan.labels == ["ppo"]
+    assert {u.label for u in plan.units} == {"ppo"}
+    assert "enabled" not in next(u for u in plan.units).hyperparameters({})
+    both = build_plan(load_spec("specs/sujecki2026/study.yaml"))
+    assert both.labels == ["ppo", "reinforce"]
+    with pytest.raises(SpecError, match="algorithms.0.enabled"):
+        load_spec("specs/sujecki2026/study.yaml", {"algorithms.ppo.enabled": "sometimes"})

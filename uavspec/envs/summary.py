@@ -88,6 +88,10 @@ def describe_spec(spec: Spec, *, layout: bool = False) -> str:
     lines += _randomised_lines(spec)
     lines.append(
         "algorithms: "
-        + (", ".join(a.label for a in spec.algorithms) if spec.algorithms else "none")
+        + (
+            ", ".join(a.label + ("" if a.enabled else " (disabled)") for a in spec.algorithms)
+            if spec.algorithms
+            else "none"
+        )
     )
     return "\n".join(lines)

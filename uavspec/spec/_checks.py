@@ -304,6 +304,7 @@ def algorithm_configs(spec: Spec, data: dict[str, Any], sources: SourceMap) -> l
             continue
         config = ALGORITHM_CONFIGS.get(algorithm.kind)
         entry = dict(_get(data, "algorithms", i) or {})
+        entry.pop("enabled", None)  # the study's switch, not a hyperparameter
         for key in ("kind", "name"):
             if key not in config.model_fields:
                 entry.pop(key, None)

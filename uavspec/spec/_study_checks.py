@@ -87,6 +87,7 @@ def _labels(
 def _entry(data: dict[str, Any], index: int, config: Any) -> dict[str, Any]:
     entries = data.get("algorithms") or []
     entry = dict(entries[index]) if index < len(entries) else {}
+    entry.pop("enabled", None)  # the study's switch, not a hyperparameter
     for key in ("kind", "name"):
         if key not in config.model_fields:
             entry.pop(key, None)

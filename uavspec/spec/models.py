@@ -28,6 +28,12 @@ class AlgorithmSpec(BaseModel):
 
     kind: str = Field(description="Algorithm kind, e.g. ppo, reinforce, sac, ddpg.")
     name: str | None = Field(None, description="Unique name in the study; default: kind.")
+    enabled: bool = Field(
+        True,
+        description="Train and evaluate it; false keeps the entry (and the stages' budgets and "
+        "searches that name it) but leaves it out of the study, e.g. in a variant that extends "
+        "a study to rerun one algorithm.",
+    )
 
     @property
     def label(self) -> str:
@@ -57,6 +63,11 @@ class Spec(StrictModel):
         None, description="Final test of the selected policies; none: 100 episodes, last stage."
     )
     report: Report | None = Field(None, description="Report title and paper reference numbers.")
+
+    @property
+    def active_algorithms(self) -> list[AlgorithmSpec]:
+        """The algorithms the study trains: those not switched off with ``enabled: false``."""
+        return [a for a in self.algorithms if a.enabled]
 
     def agent_sensors(self, agent_index: int = 0) -> list[Any]:
         agent = self.scenario.agents[agent_index]

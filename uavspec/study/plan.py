@@ -136,7 +136,7 @@ class Plan:
 
     @property
     def labels(self) -> list[str]:
-        return [a.label for a in self.spec.algorithms]
+        return [a.label for a in self.spec.active_algorithms]
 
     def unit(self, label: str, stage_index: int) -> Unit:
         for unit in self.units:
@@ -200,7 +200,7 @@ def build_plan(spec: Spec, *, evaluation_base: Spec | None = None, quick: bool =
     units = [
         _unit(spec, algo, index, stage, quick)
         for index, stage in enumerate(stages)
-        for algo in spec.algorithms
+        for algo in spec.active_algorithms
     ]
     evaluation = spec.evaluation or Evaluation()
     base = evaluation_base

@@ -114,7 +114,7 @@ def build_results(
 ) -> dict[str, Any]:
     plan = ctx.plan
     algorithms: dict[str, Any] = {}
-    for algo in plan.spec.algorithms:
+    for algo in plan.spec.active_algorithms:
         units = [u for u in plan.units if u.label == algo.label]
         algorithms[algo.label] = {
             "kind": algo.kind,

@@ -77,8 +77,11 @@ def load_plan(
                     "cannot sample parameters per episode yet (planned for a later issue); "
                     "split the schedule into stages with fixed overrides meanwhile"
                 )
-    if not spec.algorithms:
-        raise UavspecError("the spec has no `algorithms` entry: nothing to train")
+    if not spec.active_algorithms:
+        raise UavspecError(
+            "the spec has no enabled `algorithms` entry: nothing to train"
+            + (" (every entry has enabled: false)" if spec.algorithms else "")
+        )
     return build_plan(spec, evaluation_base=base, quick=quick)
 
 

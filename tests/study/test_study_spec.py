@@ -303,5 +303,5 @@ def test_a_disabled_algorithm_is_checked_but_not_planned() -> None:
     assert "enabled" not in next(u for u in plan.units).hyperparameters({})
     both = build_plan(load_spec("specs/sujecki2026/study.yaml"))
     assert both.labels == ["ppo", "reinforce"]
-    with pytest.raises(SpecError, match="algorithms.0.enabled"):
+    with pytest.raises(SpecError, match=r"algorithms\.0\.enabled"):
         load_spec("specs/sujecki2026/study.yaml", {"algorithms.ppo.enabled": "sometimes"})

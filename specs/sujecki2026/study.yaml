@@ -2,15 +2,16 @@
 #   uavspec run specs/sujecki2026/study.yaml            (--quick: a smoke run, budgets / 10)
 # REINFORCE vs PPO through three curriculum stages (open field -> vertical axis -> trees), 4, 4
 # and 2 Optuna candidates per stage, the selected (best) policy of a stage initialising every
-# candidate of the next, then 100 deterministic attempts in the unseen test scenario, repeated
-# over 3 training seeds. The stage overrides are copies of open_field.yaml, vertical.yaml and
-# trees.yaml (which stay standalone scenario specs); the test scenario is test_unseen.yaml.
+# candidate of the next, then a development set and a final held-out suite of evaluation
+# scenarios, repeated over 3 training seeds. The stage overrides are copies of open_field.yaml,
+# vertical.yaml and trees.yaml (which stay standalone scenario specs).
 extends: base.yaml
 name: sujecki2026
 description: >
   REINFORCE (actor 147-64-32-16-4) vs PPO (actor 147-64-32-16-4, critic 147-64-32-16-1), ReLU,
-  in three curriculum stages with Optuna candidates and best-policy carry-over; final test in an
-  unseen tree layout with an unseen target region and varied start positions.
+  in three curriculum stages with Optuna candidates and best-policy carry-over; final held-out
+  suite of seven cells (in distribution, denser trees, thicker trunks, farther targets, higher
+  targets, ray noise, wind), 20 fixed layouts x 25 starts each, plus a development set.
 
 algorithms:
   - kind: ppo
@@ -114,12 +115,60 @@ curriculum:
       eval_episodes: 30                       #   its end when its episodes end early)
       select: {metric: eval/success_rate, mode: max, last_k: 2}
 
-# Table 17: 100 attempts in the unseen scenario; and the selected chain retrained with 3 seeds.
+# The evaluation protocol (final_suite.md beside this file says why each cell is there).
+# Development set: what every choice made while building the study was checked on. Final
+# held-out suite: run once at the end; its cells differ from training in ways the policy can
+# perceive (training: 4-12 trees of radius 0.3-0.6 m in x 4..30 m, targets x 14..30 m at
+# height 2-10 m, starts x -2..2 m, no sensor noise, no wind). Every cell has fixed tree layouts
+# (each its own layout seed, derived from the evaluation seed and the cell's name) with start
+# and target draws around each; intervals are bootstraps over layouts (and over the 3 training
+# seeds), never a binomial interval over episodes that share a layout.
 evaluation:
-  spec: test_unseen.yaml
-  episodes: 100
   deterministic: true
   repeat_seeds: [1, 2, 3]
+  trajectories: 5
+  scenarios:
+    # --- final held-out suite: 20 layouts x 25 starts each ---
+    - {name: in_distribution, set: final, episodes: 500, layouts: 20}
+    - name: dense_trees                 # 14-18 trees (training: 4-12)
+      set: final
+      episodes: 500
+      layouts: 20
+      overrides: {scenario.obstacles.count: [14, 18]}
+    - name: thick_trunks                # trunk radius 0.7-1.0 m (training: 0.3-0.6 m)
+      set: final
+      episodes: 500
+      layouts: 20
+      overrides: {scenario.obstacles.radius: [0.7, 1.0]}
+    - name: far_targets                 # starts 10-14 m further back: 24-44 m to the target
+      set: final                        #   (training: 12-32 m)
+      episodes: 500
+      layouts: 20
+      overrides:
+        scenario.agents.uav.spawn: {kind: uniform_box, low: [-14, -4, 3], high: [-10, 4, 7]}
+    - name: high_targets                # targets 11-14 m high (training: 2-10 m)
+      set: final
+      episodes: 500
+      layouts: 20
+      overrides:
+        scenario.target.spawn: {kind: uniform_box, low: [14, -12, 11], high: [30, 12, 14]}
+    - name: ray_noise                   # Gaussian noise of 5 % of the range on every ray reading
+      set: final
+      episodes: 500
+      layouts: 20
+      overrides: {sensors.0.noise_std: 0.05}
+    - name: wind                        # 2 m/s crosswind with 1 m/s gusts (training: still air)
+      set: final
+      episodes: 500
+      layouts: 20
+      overrides: {scenario.wind: {constant: [0.0, 2.0, 0.0], gust_std: 1.0, gust_tau: 2.0}}
+    # --- development set ---
+    - {name: in_distribution_dev, set: development, episodes: 100, layouts: 10}
+    - name: mirrored                    # the old "unseen" test: training rotated by 180 degrees,
+      set: development                  #   which egocentric sensors cannot tell apart
+      spec: test_unseen.yaml
+      episodes: 100
+      layouts: 10
 
 report:
   title: "Sujecki & Frąszczak (Sensors 2026) reproduced: REINFORCE vs PPO, three stages"

@@ -72,7 +72,7 @@ def test_evaluate_prints_and_saves_the_table(
     assert record["scenario"] == "tiny_evaluate" and record["seed"] == 5
     assert record["deterministic"] is True
     printed = capsys.readouterr().out
-    assert "Success rate, Wilson 95 % low" in printed and "Attempts (episodes)" in printed
+    assert "Success rate, 95 % low" in printed and "Attempts (episodes)" in printed
 
 
 def test_evaluate_rejects_a_spec_of_another_size(

@@ -2,7 +2,10 @@
 
 The spec may be any spec (or curriculum stage) whose observation and action sizes match the
 checkpoint's; otherwise a :class:`~uavspec.errors.CompatibilityError` names both sizes and
-both observation layouts.
+both observation layouts. ``--set`` overrides apply last, over a stage's or a scenario's own.
+``--scenario NAME`` evaluates one scenario of the study spec's evaluation set exactly as
+``uavspec run`` does: the run's evaluation seed, episodes, layouts, envs and action mode
+(each can still be changed by its option), so a run's checkpoint gives its results.json entry.
 """
 
 from __future__ import annotations
@@ -23,14 +26,32 @@ def register(sub: argparse._SubParsersAction) -> None:
         "evaluate",
         help="evaluate a checkpoint on a spec (success rate, outcomes, path, smoothness)",
         description="Run a saved policy for N episodes on SPEC (deterministic actions unless "
-        "--stochastic) and print successes with a Wilson 95 % interval, failures by outcome, "
-        "mean return, time to target, path length and control smoothness.",
+        "--stochastic) and print successes with a 95 % interval (Wilson; a bootstrap over "
+        "layouts for a scenario with fixed layouts), failures by outcome, mean return, time to "
+        "target, path length and control smoothness. --set values apply last.",
     )
     p.add_argument("checkpoint", help="checkpoint.pt written by a trainer")
     p.add_argument("spec", help="spec YAML file")
-    p.add_argument("--episodes", type=int, default=100, help="episodes to run (default 100)")
-    p.add_argument("--seed", type=int, default=None, help="env seed (default: the spec's seed)")
+    p.add_argument(
+        "--episodes", type=int, default=None, help="episodes (default 100; a scenario's own)"
+    )
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=None,
+        help="env seed (default: the spec's seed; with --scenario the run's evaluation seed)",
+    )
     p.add_argument("--stage", default=None, help="curriculum stage name or index")
+    p.add_argument(
+        "--scenario",
+        default=None,
+        metavar="NAME",
+        help="a scenario of the spec's evaluation set (`evaluation` without a set): the run's "
+        "final evaluation of it, reproduced",
+    )
+    p.add_argument(
+        "--quick", action="store_true", help="with --scenario: the scenario of a --quick run"
+    )
     p.add_argument(
         "--num-envs", type=int, default=None, help="envs stepped at once (default min(N, 100))"
     )
@@ -106,22 +127,69 @@ def print_evaluation(record: dict[str, Any], title: str) -> None:
     Console().print(table)
 
 
-def run(args: argparse.Namespace) -> int:
+def _scenario_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The results.json evaluation of ``--scenario`` as ``uavspec run`` computes it."""
+    from dataclasses import replace
+
     from uavspec.algos import load_policy
-    from uavspec.commands._options import parse_overrides
+    from uavspec.envs.stages import apply_to_spec
+    from uavspec.errors import did_you_mean
+    from uavspec.study.final import scenario_envs
+    from uavspec.study.plan import EVALUATION_SEED_OFFSET
+    from uavspec.study.runner import load_plan
+    from uavspec.study.scenarios import evaluate_scenario
+
+    if args.stage is not None:
+        raise UavspecError("give --stage or --scenario, not both (a scenario names its spec)")
+    plan = load_plan(args.spec, quick=args.quick)
+    names = [s.name for s in plan.scenarios]
+    if args.scenario not in names:
+        raise UavspecError(
+            f"no evaluation scenario {args.scenario!r}{did_you_mean(args.scenario, names)} "
+            f"(scenarios of {args.spec}: {', '.join(names)})"
+        )
+    scenario = plan.scenario(args.scenario)
+    spec = apply_to_spec(scenario.spec, overrides, "--set")
+    episodes = scenario.episodes if args.episodes is None else args.episodes
+    if scenario.layouts is not None and episodes % scenario.layouts:
+        raise UavspecError(
+            f"--episodes must be a multiple of the scenario's {scenario.layouts} layouts, but "
+            f"got --episodes={episodes}"
+        )
+    scenario = replace(scenario, spec=spec, episodes=episodes)
+    seed = plan.evaluation.seed
+    seed = plan.spec.seed + EVALUATION_SEED_OFFSET if seed is None else seed
+    seed = seed if args.seed is None else args.seed
+    deterministic = plan.evaluation.deterministic and not args.stochastic
+    policy = load_policy(Path(args.checkpoint), seed=seed)
+    record = evaluate_scenario(
+        policy,
+        scenario,
+        seed=seed,
+        num_envs=args.num_envs or scenario_envs(plan.evaluation, scenario),
+        deterministic=deterministic,
+        trajectories=0,
+    )
+    record.update(checkpoint=str(args.checkpoint), deterministic=deterministic)
+    return record
+
+
+def _spec_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The evaluation of the spec (or its ``--stage``), ``--set`` applied last."""
+    from uavspec.algos import load_policy
     from uavspec.envs.factory import make_vec_env
+    from uavspec.envs.stages import apply_to_spec, spec_for_stage
     from uavspec.spec.loader import load_spec
     from uavspec.study.evaluate import evaluate
 
-    if args.episodes < 1:
-        raise UavspecError(f"--episodes must be >= 1, but got --episodes={args.episodes}")
-    num_envs = args.num_envs if args.num_envs is not None else min(args.episodes, 100)
-    if num_envs < 1:
-        raise UavspecError(f"--num-envs must be >= 1, but got --num-envs={num_envs}")
-    spec = load_spec(args.spec, parse_overrides(args.overrides))
+    episodes = 100 if args.episodes is None else args.episodes
+    num_envs = args.num_envs if args.num_envs is not None else min(episodes, 100)
+    spec = load_spec(args.spec, overrides)  # --set problems shown with their marks
+    if args.stage is not None:  # the stage's overrides, then --set again over them
+        spec = apply_to_spec(spec_for_stage(spec, args.stage), overrides, "--set")
     seed = spec.seed if args.seed is None else args.seed
     policy = load_policy(Path(args.checkpoint), seed=seed)
-    env = make_vec_env(spec, num_envs, stage=args.stage, seed=seed)
+    env = make_vec_env(spec, num_envs, seed=seed)
     env_sizes = (env.sim.observation_size, env.sim.action_size)
     check_compatible(
         (policy.observation_size, policy.action_size),
@@ -130,11 +198,27 @@ def run(args: argparse.Namespace) -> int:
         env.observation_layout,
     )
     deterministic = not args.stochastic
-    result = evaluate(env, lambda obs: policy.act(obs, deterministic=deterministic), args.episodes)
+    result = evaluate(env, lambda obs: policy.act(obs, deterministic=deterministic), episodes)
     scenario = spec.name if args.stage is None else f"{spec.name}:{args.stage}"
     record = evaluation_record(result, scenario)
     record.update(checkpoint=str(args.checkpoint), seed=seed, deterministic=deterministic)
-    print_evaluation(record, f"uavspec evaluate: {Path(args.checkpoint).name} on {scenario}")
+    return record
+
+
+def run(args: argparse.Namespace) -> int:
+    from uavspec.commands._options import parse_overrides
+
+    if args.episodes is not None and args.episodes < 1:
+        raise UavspecError(f"--episodes must be >= 1, but got --episodes={args.episodes}")
+    if args.num_envs is not None and args.num_envs < 1:
+        raise UavspecError(f"--num-envs must be >= 1, but got --num-envs={args.num_envs}")
+    overrides = parse_overrides(args.overrides)
+    if args.scenario is not None:
+        record = _scenario_record(args, overrides)
+    else:
+        record = _spec_record(args, overrides)
+    name = Path(args.checkpoint).name
+    print_evaluation(record, f"uavspec evaluate: {name} on {record['scenario']}")
     if args.json:
         out = Path(args.json)
         out.parent.mkdir(parents=True, exist_ok=True)

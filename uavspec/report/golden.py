@@ -3,7 +3,9 @@
 A golden file (YAML, or JSON when its name ends in ``.json``) holds, per algorithm: per stage
 the selected slot and its objective, every trial's state, seed and objective; the final
 evaluation's episodes, successes, success rate and interval, mean return, outcome counts and
-episode statistics; the repeated-seed success rates when present. No timing field is kept.
+episode statistics; the repeated-seed success rates when present; with named evaluation
+scenarios, the same numbers per scenario (plus each interval's method) under ``scenarios``.
+No timing field is kept.
 Numbers match when ``|run - golden| <= atol + rtol * |golden|`` (NaN matches NaN); strings,
 booleans and None must be equal; a key on one side only is a difference.
 """
@@ -22,6 +24,7 @@ import yaml
 from uavspec import __version__
 from uavspec.errors import UavspecError
 from uavspec.report.results import Results, load_results
+from uavspec.spec.study import EVALUATION_SCENARIO
 
 GOLDEN_FORMAT = 1
 DEFAULT_RTOL = 1e-9
@@ -59,20 +62,35 @@ def _stage_numbers(stage: Mapping[str, Any]) -> dict[str, Any]:
     return {"selected_slot": chosen, "selected_objective": objective, "trials": trials}
 
 
+REPEAT_KEYS = ("seeds", "success_rates", "mean", "interval")
+
+
+def _evaluation_numbers(
+    evaluation: Mapping[str, Any] | None, repeats: Mapping[str, Any] | None, extra: tuple[str, ...]
+) -> dict[str, Any]:
+    entry: dict[str, Any] = {}
+    if evaluation:
+        entry["evaluation"] = {
+            k: evaluation[k] for k in (*EVALUATION_KEYS, *extra) if k in evaluation
+        }
+    if repeats:
+        entry["seed_repeats"] = {k: repeats[k] for k in (*REPEAT_KEYS, *extra) if k in repeats}
+    return entry
+
+
 def golden_numbers(results: Results) -> dict[str, Any]:
     """The key numbers of ``results`` (see the module docstring), keyed by algorithm label."""
     numbers: dict[str, Any] = {}
     for label, algo in results["algorithms"].items():
         entry: dict[str, Any] = {"stages": {s["name"]: _stage_numbers(s) for s in algo["stages"]}}
-        evaluation = algo.get("evaluation")
-        if evaluation:
-            entry["evaluation"] = {k: evaluation[k] for k in EVALUATION_KEYS if k in evaluation}
-        repeats = algo.get("seed_repeats")
-        if repeats:
-            entry["seed_repeats"] = {
-                k: repeats[k]
-                for k in ("seeds", "success_rates", "mean", "interval")
-                if k in repeats
+        entry.update(_evaluation_numbers(algo.get("evaluation"), algo.get("seed_repeats"), ()))
+        scenarios = algo.get("scenarios") or {}
+        if set(scenarios) - {EVALUATION_SCENARIO}:
+            entry["scenarios"] = {
+                name: _evaluation_numbers(
+                    cell.get("evaluation"), cell.get("seed_repeats"), ("interval_method",)
+                )
+                for name, cell in scenarios.items()
             }
         numbers[label] = entry
     return {"algorithms": numbers}

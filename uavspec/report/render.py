@@ -18,6 +18,7 @@ from uavspec.report.results import (
     report_settings,
     stage_names,
 )
+from uavspec.report.scenario_tables import scenario_table
 from uavspec.report.table import TIMING_MARK, Table, to_csv, to_latex, to_markdown
 from uavspec.report.tables import (
     effectiveness_table,
@@ -83,9 +84,13 @@ def _stage_sections(run_dir: Path, results: Results, out: Path) -> list[str]:
 
 def _evaluation_sections(run_dir: Path, results: Results, out: Path) -> list[str]:
     lines: list[str] = []
+    scenarios = scenario_table(results)
+    if scenarios is not None:
+        lines += ["## Evaluation scenarios", "", _write_table(scenarios, out), ""]
     table = effectiveness_table(results)
     if table is not None:
-        lines += ["## Evaluation", "", _write_table(table, out), ""]
+        heading = "## Evaluation" if scenarios is None else "## Headline scenario in detail"
+        lines += [heading, "", _write_table(table, out), ""]
         figure = plot_outcomes(results, out / "plots" / "outcomes.png")
         lines += [_figure(figure, out, "episodes by outcome"), ""]
         for label, algo in results["algorithms"].items():

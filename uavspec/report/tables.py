@@ -216,8 +216,9 @@ EVALUATION_ROWS: tuple[tuple[str, str], ...] = (
     ("successes", "Successes"),
     ("failures", "Failures"),
     ("success_rate", "Success rate"),
-    ("interval_low", "Success rate, Wilson 95 % low"),
-    ("interval_high", "Success rate, Wilson 95 % high"),
+    ("interval_low", "Success rate, 95 % low"),
+    ("interval_high", "Success rate, 95 % high"),
+    ("interval_method", "Interval method"),
     ("crash_ground", "Failures: ground"),
     ("crash_obstacle", "Failures: obstacle"),
     ("out_of_bounds", "Failures: out of bounds"),
@@ -239,7 +240,8 @@ def evaluation_values(evaluation: Mapping[str, Any]) -> dict[str, Cell]:
     values.update({k: outcomes.get(k) for k in ("out_of_bounds", "timeout")})
     episodes, successes = evaluation.get("episodes"), evaluation.get("successes")
     failures = episodes - successes if episodes is not None and successes is not None else None
-    values.update(failures=failures, interval_low=lo, interval_high=hi)
+    method = evaluation.get("interval_method", "wilson")  # results of one scenario: Wilson
+    values.update(failures=failures, interval_low=lo, interval_high=hi, interval_method=method)
     return values
 
 

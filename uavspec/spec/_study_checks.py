@@ -234,20 +234,17 @@ def _compatible(
     return [Problem(where.file, where.line, where.column, where.key, message)]
 
 
-def _evaluation_base(
-    spec: Spec, data: dict[str, Any], sources: SourceMap
+def _spec_file(
+    spec_name: str, key: KeyPath, sources: SourceMap
 ) -> tuple[dict[str, Any], SourceMap] | list[Problem]:
-    """The data the evaluation's overrides apply to: its spec file's, or ``data``."""
+    """The data and marks of the spec file named at ``key`` (relative to the file naming it)."""
     from uavspec.spec.loader import load_spec_with_source
 
-    assert spec.evaluation is not None
-    if spec.evaluation.spec is None:
-        return data, sources
-    where = sources.problem(("evaluation", "spec"), "", at_value=True)
-    path = Path(where.file).parent / spec.evaluation.spec
+    where = sources.problem(key, "", at_value=True)
+    path = Path(where.file).parent / spec_name
     if not path.is_file():
-        message = f"evaluation spec {spec.evaluation.spec!r} not found (looked for {path})"
-        return [sources.problem(("evaluation", "spec"), message, at_value=True)]
+        message = f"evaluation spec {spec_name!r} not found (looked for {path})"
+        return [sources.problem(key, message, at_value=True)]
     try:
         _, info = load_spec_with_source(path, overrides=None)
     except SpecError as error:
@@ -255,24 +252,81 @@ def _evaluation_base(
     return info.data, info.sources
 
 
-def _evaluation(
-    spec: Spec, data: dict[str, Any], sources: SourceMap, last: tuple[dict[str, Any], SourceMap]
-) -> tuple[list[Problem], Spec | None]:
-    if spec.evaluation is None:
-        return [], None
-    base = _evaluation_base(spec, data, sources) if spec.evaluation.spec is not None else last
-    if isinstance(base, list):
-        return base, None
-    problems = _roots(spec.evaluation.overrides, ("evaluation", "overrides"), sources)
+def _evaluation_base(
+    spec: Spec, data: dict[str, Any], sources: SourceMap
+) -> tuple[dict[str, Any], SourceMap] | list[Problem]:
+    """The data the evaluation's overrides apply to: its spec file's, or ``data``."""
+    assert spec.evaluation is not None
+    if spec.evaluation.spec is None:
+        return data, sources
+    return _spec_file(spec.evaluation.spec, ("evaluation", "spec"), sources)
+
+
+def _resolve(
+    base: tuple[dict[str, Any], SourceMap],
+    overrides: dict[str, Any],
+    path: KeyPath,
+    sources: SourceMap,
+) -> tuple[list[Problem], tuple[Spec, dict[str, Any], SourceMap] | None]:
+    problems = _roots(overrides, path, sources)
     if problems:
         return problems, None
     try:
-        evaluated, _, _ = resolve_overrides(
+        return [], resolve_overrides(base[0], base[1], overrides, path, sources)
+    except SpecError as error:
+        return list(error.problems), None
+
+
+def _scenarios(
+    spec: Spec, sources: SourceMap, base: tuple[dict[str, Any], SourceMap]
+) -> tuple[list[Problem], list[tuple[str, Spec, Problem]]]:
+    """Every named evaluation scenario: ``base`` (the evaluation scenario), or its own spec
+    file with the evaluation's overrides, with its overrides applied."""
+    assert spec.evaluation is not None
+    problems: list[Problem] = []
+    resolved: list[tuple[str, Spec, Problem]] = []
+    for index, cell in enumerate(spec.evaluation.scenarios):
+        path: KeyPath = ("evaluation", "scenarios", index)
+        own = base
+        if cell.spec is not None:
+            found = _spec_file(cell.spec, (*path, "spec"), sources)
+            if isinstance(found, list):
+                problems += found
+                continue
+            shared = ("evaluation", "overrides")
+            errors, done = _resolve(found, spec.evaluation.overrides, shared, sources)
+            if done is None:
+                problems += errors
+                continue
+            own = (done[1], done[2])
+        errors, done = _resolve(own, cell.overrides, (*path, "overrides"), sources)
+        if done is None:
+            problems += errors
+            continue
+        where = sources.problem((*path, "name"), "")
+        resolved.append((f"evaluation scenario {cell.name!r}", done[0], where))
+    return problems, resolved
+
+
+def _evaluation(
+    spec: Spec, data: dict[str, Any], sources: SourceMap, last: tuple[dict[str, Any], SourceMap]
+) -> tuple[list[Problem], Spec | None, list[tuple[str, Spec, Problem]]]:
+    if spec.evaluation is None:
+        return [], None, []
+    base = _evaluation_base(spec, data, sources) if spec.evaluation.spec is not None else last
+    if isinstance(base, list):
+        return base, None, []
+    problems = _roots(spec.evaluation.overrides, ("evaluation", "overrides"), sources)
+    if problems:
+        return problems, None, []
+    try:
+        evaluated, new, new_sources = resolve_overrides(
             base[0], base[1], spec.evaluation.overrides, ("evaluation", "overrides"), sources
         )
     except SpecError as error:
-        return list(error.problems), None
-    return [], evaluated
+        return list(error.problems), None, []
+    found, scenarios = _scenarios(spec, sources, (new, new_sources))
+    return found, evaluated, scenarios
 
 
 def _stage(
@@ -325,11 +379,12 @@ def study_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[P
                 specs.append((stage.name, resolved[0], where))
     else:
         specs.append(("main", spec, sources.problem((), "")))
-    found, evaluated = _evaluation(spec, data, sources, (last[1], last[2]))
+    found, evaluated, scenarios = _evaluation(spec, data, sources, (last[1], last[2]))
     problems += found
     if evaluated is not None:
         key = "spec" if spec.evaluation and spec.evaluation.spec else "overrides"
         specs.append(("evaluation", evaluated, sources.problem(("evaluation", key), "")))
+    specs += scenarios
     if problems or not specs:
         return list(dict.fromkeys(problems))
     try:
@@ -337,6 +392,11 @@ def study_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[P
     except SpecError as error:
         return list(error.problems)
     for name, stage_spec, where in specs[1:]:
-        what = "the evaluation scenario" if name == "evaluation" else f"stage {name!r}"
+        if name == "evaluation":
+            what = "the evaluation scenario"
+        elif name.startswith("evaluation scenario"):
+            what = name
+        else:
+            what = f"stage {name!r}"
         problems += _compatible(reference, stage_spec, what, where)
     return list(dict.fromkeys(problems))

@@ -238,18 +238,68 @@ def stages_of(curriculum: Curriculum | None) -> list[Stage]:
 # --- evaluation and report ----------------------------------------------------------------
 
 
+EVALUATION_SCENARIO = "evaluation"
+"""The name of the one scenario of an evaluation without ``scenarios`` (its own fields)."""
+
+
+class EvaluationScenario(StrictModel):
+    """One named cell of the evaluation set.
+
+    Its scenario is ``spec`` (a spec file, relative to the file that names it), else the
+    evaluation's base (``evaluation.spec`` or the last stage), with ``evaluation.overrides``
+    and then its own ``overrides`` applied over it. With
+    ``layouts`` the cell has that many fixed tree layouts, each with its own
+    ``scenario.obstacles.layout_seed`` derived from the evaluation seed and the cell's name,
+    and ``episodes / layouts`` start and target draws around each.
+    """
+
+    name: str = Field(
+        pattern=r"^[A-Za-z0-9_.-]+$", description="Scenario name (results, reports, --scenario)."
+    )
+    spec: str | None = Field(
+        None, description="Spec file of this scenario; null: evaluation.spec or the last stage."
+    )
+    overrides: dict[str, Any] = Field(
+        default_factory=dict, description="Dotted-path changes applied over the scenario's spec."
+    )
+    episodes: int | None = Field(
+        None, ge=1, description="Episodes of this scenario; null: evaluation.episodes."
+    )
+    layouts: int | None = Field(
+        None,
+        ge=1,
+        description="Fixed tree layouts (each its own layout_seed; episodes must be a multiple); "
+        "null: the spec's own layout rule (a new random layout every episode, or its seed).",
+    )
+    set: Literal["development", "final"] = Field(
+        "final",
+        description="development: used while building the study; final: the held-out suite, "
+        "run once at the end.",
+    )
+
+
 class Evaluation(StrictModel):
-    """The final test of each algorithm's selected policy, in an unseen scenario.
+    """The final test of each algorithm's selected policy, in unseen scenarios.
 
     The scenario is ``spec`` (a spec file, relative to the file that names it) or else the
-    last stage's spec, with ``overrides`` applied on top (e.g. other start positions).
+    last stage's spec, with ``overrides`` applied on top (e.g. other start positions). Without
+    ``scenarios`` that is the one scenario, named ``evaluation``, with ``episodes`` and
+    ``layouts``; with ``scenarios`` it is their base and each named cell is evaluated.
     """
 
     spec: str | None = Field(None, description="Spec file of the evaluation scenario.")
     overrides: dict[str, Any] = Field(
         default_factory=dict, description="Dotted-path changes for the evaluation scenario."
     )
-    episodes: int = Field(100, ge=1, description="Evaluation episodes.")
+    episodes: int = Field(100, ge=1, description="Evaluation episodes (per scenario by default).")
+    layouts: int | None = Field(
+        None, ge=1, description="Fixed tree layouts of the scenario named `evaluation`."
+    )
+    scenarios: list[EvaluationScenario] = Field(
+        default_factory=list,
+        description="Named evaluation scenarios (development and final sets); empty: the one "
+        "scenario `evaluation` made of this section's own fields.",
+    )
     num_envs: int | None = Field(None, ge=1, description="Parallel envs; null: min(episodes, 100).")
     deterministic: bool = Field(True, description="Mean action instead of sampling.")
     seed: int | None = Field(None, ge=0, description="Env seed; null: spec seed + 1.")
@@ -259,9 +309,35 @@ class Evaluation(StrictModel):
     )
     trajectories: int = Field(5, ge=0, description="Episodes whose paths are kept for plots.")
 
+    @model_validator(mode="after")
+    def _scenarios(self) -> Evaluation:
+        names = [s.name for s in self.scenarios]
+        for name in names:
+            if names.count(name) > 1:
+                raise ValueError(f"duplicate scenario name {name!r}; give each a unique name")
+        for cell in self.scenario_list:
+            episodes = cell.episodes or self.episodes
+            if cell.layouts is not None and episodes % cell.layouts:
+                raise ValueError(
+                    f"scenario {cell.name!r}: episodes must be a multiple of layouts, but got "
+                    f"episodes={episodes}, layouts={cell.layouts}"
+                )
+        return self
+
     @property
     def envs(self) -> int:
         return self.num_envs or min(self.episodes, 100)
+
+    @property
+    def scenario_list(self) -> list[EvaluationScenario]:
+        """The named scenarios, or the one scenario ``evaluation`` of this section's fields."""
+        if self.scenarios:
+            return list(self.scenarios)
+        return [
+            EvaluationScenario(
+                name=EVALUATION_SCENARIO, episodes=self.episodes, layouts=self.layouts
+            )
+        ]
 
 
 class PaperReference(StrictModel):
@@ -288,12 +364,14 @@ class Report(StrictModel):
 
 
 __all__ = [
+    "EVALUATION_SCENARIO",
     "MAIN_STAGE",
     "Advance",
     "Budget",
     "CategoricalParam",
     "Curriculum",
     "Evaluation",
+    "EvaluationScenario",
     "FixedParam",
     "IntParam",
     "LogUniformParam",

@@ -65,6 +65,21 @@ def obstacle_lists(obstacles: ObstacleArrays, env_index: int) -> dict[str, list[
     }
 
 
+Row = tuple[str, float, int, float, float]
+"""One finished episode: outcome, return, length (decisions), path length [m], mean squared
+action change."""
+
+
+@dataclass
+class Episodes:
+    """The finished episodes of :func:`run_episodes`, before they are summarised."""
+
+    rows: list[Row]
+    control_period: float
+    trajectories: list[dict[str, object]] = field(default_factory=list)
+    obstacles: dict[str, list[list[float]]] = field(default_factory=dict)
+
+
 def evaluate(env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int = 0) -> Evaluation:
     """Run exactly ``episodes`` episodes (the first ones to finish on each env slot are kept in
     order of env index so the result is deterministic) and summarise them.
@@ -72,6 +87,13 @@ def evaluate(env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int 
     ``trajectories``: keep the positions (rounded to mm) of the first episode of envs
     ``0 .. trajectories-1`` (at most ``num_envs``) and the obstacles of env 0.
     """
+    return summarise(run_episodes(env, act, episodes, trajectories=trajectories))
+
+
+def run_episodes(
+    env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int = 0
+) -> Episodes:
+    """The episodes of :func:`evaluate`, unsummarised (several runs can be pooled)."""
     n = env.num_envs
     per_env = -(-episodes // n)
     obs, _ = env.reset()
@@ -84,7 +106,7 @@ def evaluate(env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int 
     path = np.zeros(n)
     smooth = np.zeros(n)
     prev_action = np.zeros((n, sim.action_size))
-    finished: list[list[tuple[str, float, int, float, float]]] = [[] for _ in range(n)]
+    finished: list[list[Row]] = [[] for _ in range(n)]
     period = sim.scene.control_period
     ret = np.zeros(n)
     length = np.zeros(n, dtype=np.int64)
@@ -122,7 +144,16 @@ def evaluate(env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int 
     rows = [
         row for slot in range(per_env) for env_rows in finished for row in env_rows[slot : slot + 1]
     ]
-    rows = rows[:episodes]
+    kept_paths = [
+        {"outcome": finished[i][0][0], "positions": paths[i], "target": targets[i]}
+        for i in range(kept)
+    ]
+    return Episodes(rows[:episodes], period, kept_paths, obstacles)
+
+
+def summarise(episodes: Episodes) -> Evaluation:
+    """Success rate with its Wilson interval, outcome counts and episode means of ``episodes``."""
+    rows, period = episodes.rows, episodes.control_period
     outcomes = {name: 0 for name in OUTCOMES[1:]}
     for row in rows:
         outcomes[row[0]] += 1
@@ -140,9 +171,6 @@ def evaluate(env: UavVectorEnv, act: ActFn, episodes: int, *, trajectories: int 
         mean_path_length_m=fmean([r[3] for r in rows]),
         mean_action_change=fmean([r[4] for r in rows]),
         returns=[r[1] for r in rows],
-        trajectories=[
-            {"outcome": finished[i][0][0], "positions": paths[i], "target": targets[i]}
-            for i in range(kept)
-        ],
-        obstacles=obstacles,
+        trajectories=list(episodes.trajectories),
+        obstacles=dict(episodes.obstacles),
     )

@@ -1,5 +1,6 @@
-"""The final test: each algorithm's selected policy of the last stage on the evaluation
-scenario (the repeated-seed test is :mod:`uavspec.study.repeats`), and the intervals both use."""
+"""The final test: each algorithm's selected policy of the last stage on every evaluation
+scenario (the repeated-seed test is :mod:`uavspec.study.repeats`), and the t interval over
+seeds of scenarios without fixed layouts."""
 
 from __future__ import annotations
 
@@ -11,10 +12,9 @@ from typing import Any
 import numpy as np
 
 from uavspec.algos import load_policy
-from uavspec.envs.factory import make_vec_env
-from uavspec.errors import CompatibilityError
-from uavspec.study.evaluate import evaluate
-from uavspec.study.plan import EVALUATION_SEED_OFFSET
+from uavspec.spec.study import Evaluation
+from uavspec.study.plan import EVALUATION_SEED_OFFSET, PlannedScenario
+from uavspec.study.scenarios import evaluate_scenario
 from uavspec.study.trial import Context, selected_checkpoint
 
 _T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
@@ -49,35 +49,33 @@ def evaluation_seed(ctx: Context) -> int:
     return ctx.plan.spec.seed + EVALUATION_SEED_OFFSET if seed is None else seed
 
 
-def evaluate_checkpoint(ctx: Context, checkpoint: Path, *, trajectories: int) -> dict[str, Any]:
-    """The evaluation dict (results.json schema) of one checkpoint on the evaluation scenario."""
-    evaluation, spec = ctx.plan.evaluation, ctx.plan.evaluation_spec
-    seed = evaluation_seed(ctx)
-    policy = load_policy(checkpoint, device=ctx.device, seed=seed)
-    env = make_vec_env(spec, evaluation.envs, seed=seed)
-    obs_size = int(env.sim.observation_size)
-    act_size = int(env.sim.action_size)
-    if (obs_size, act_size) != (policy.observation_size, policy.action_size):
-        raise CompatibilityError(
-            f"the evaluation scenario {spec.name!r} has {obs_size} observations and {act_size} "
-            f"actions, the policy {policy.observation_size} and {policy.action_size}"
+def scenario_envs(evaluation: Evaluation, scenario: PlannedScenario) -> int:
+    """Envs stepped at once on ``scenario``: ``num_envs``, else min(its episodes, 100)."""
+    return evaluation.num_envs or min(scenario.episodes, 100)
+
+
+def evaluate_checkpoint(
+    ctx: Context, checkpoint: Path, *, trajectories: int
+) -> dict[str, dict[str, Any]]:
+    """Scenario name -> evaluation dict (results.json schema) of one checkpoint on every
+    evaluation scenario of the plan, in the spec's order."""
+    evaluation, seed = ctx.plan.evaluation, evaluation_seed(ctx)
+    out: dict[str, dict[str, Any]] = {}
+    for scenario in ctx.plan.scenarios:
+        policy = load_policy(checkpoint, device=ctx.device, seed=seed)
+        out[scenario.name] = evaluate_scenario(
+            policy,
+            scenario,
+            seed=seed,
+            num_envs=scenario_envs(evaluation, scenario),
+            deterministic=evaluation.deterministic,
+            trajectories=trajectories,
         )
-
-    def act(obs: np.ndarray) -> np.ndarray:
-        return policy.act(obs, deterministic=evaluation.deterministic)
-
-    result = evaluate(env, act, evaluation.episodes, trajectories=trajectories)
-    env.close()
-    out = {"scenario": ctx.plan.evaluation_scenario, **result.as_dict()}
-    out["success_interval"] = list(result.success_interval)
-    out.pop("returns")
-    if not trajectories:
-        out.pop("trajectories")
-        out.pop("obstacles")
     return out
 
 
-def final_evaluation(ctx: Context, label: str) -> dict[str, Any]:
+def final_evaluation(ctx: Context, label: str) -> dict[str, dict[str, Any]]:
+    """Every scenario's evaluation of ``label``'s selected policy of the last stage."""
     last = ctx.plan.unit(label, len(ctx.plan.stages) - 1)
     checkpoint = selected_checkpoint(ctx, last)
     return evaluate_checkpoint(ctx, checkpoint, trajectories=ctx.plan.evaluation.trajectories)

@@ -15,15 +15,16 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from uavspec.algos import algorithm_config
 from uavspec.envs.stages import apply_to_spec, spec_for_stage
 from uavspec.spec.models import AlgorithmSpec, Spec
-from uavspec.spec.study import Evaluation, Stage, stages_of
+from uavspec.spec.study import EVALUATION_SCENARIO, Evaluation, EvaluationScenario, Stage, stages_of
 
 QUICK = {
     "budget_divisor": 10,
@@ -31,10 +32,12 @@ QUICK = {
     "max_eval_episodes": 10,
     "max_evaluation_episodes": 20,
     "max_repeat_seeds": 2,
+    "max_layouts": 4,
+    "max_episodes_per_layout": 5,
 }
 """``--quick``: budgets (timesteps, episodes) and ``eval_every`` divided by 10, at most 2
 trials per stage, at most 10 episodes per evaluation during training, at most 20 final
-evaluation episodes and 2 repeat seeds."""
+evaluation episodes per scenario (at most 4 layouts x 5 episodes) and 2 repeat seeds."""
 
 EVALUATION_SEED_OFFSET = 1
 """The final evaluation's env seed is ``spec.seed + 1`` unless ``evaluation.seed`` is set."""
@@ -107,6 +110,19 @@ class Unit:
 
 
 @dataclass(frozen=True)
+class PlannedScenario:
+    """One evaluation scenario, resolved: its spec, episodes and fixed layouts."""
+
+    name: str
+    set: Literal["development", "final"]
+    spec: Spec
+    episodes: int
+    layouts: int | None
+    description: str
+    """What results.json records as the ``scenario`` of its evaluations."""
+
+
+@dataclass(frozen=True)
 class Plan:
     """Every unit of a study, stage-major (stage 0 of every algorithm first)."""
 
@@ -117,17 +133,27 @@ class Plan:
     units: tuple[Unit, ...]
     evaluation: Evaluation
     evaluation_spec: Spec
+    scenarios: tuple[PlannedScenario, ...] = ()
+
+    def scenario(self, name: str) -> PlannedScenario:
+        """The evaluation scenario ``name`` (KeyError if there is none)."""
+        for scenario in self.scenarios:
+            if scenario.name == name:
+                return scenario
+        raise KeyError(name)
+
+    @property
+    def headline(self) -> PlannedScenario:
+        """The scenario results.json repeats as ``evaluation``: the first of the final set,
+        else the first scenario."""
+        finals = [s for s in self.scenarios if s.set == "final"]
+        return (finals or list(self.scenarios))[0]
 
     @property
     def evaluation_scenario(self) -> str:
         """The evaluation scenario's name: its spec file's name, else the last stage's spec
         name and stage, ``+overrides`` when the evaluation changes it."""
-        if self.spec.evaluation is not None and self.spec.evaluation.spec is not None:
-            return self.evaluation_spec.name
-        name = self.spec.name
-        if self.spec.curriculum is not None:
-            name += f":{self.stages[-1].name}"
-        return name + ("+overrides" if self.evaluation.overrides else "")
+        return _description(self.spec, self.stages, self.evaluation_spec)
 
     @property
     def labels(self) -> list[str]:
@@ -188,9 +214,55 @@ def _quick_evaluation(evaluation: Evaluation) -> Evaluation:
     )
 
 
-def build_plan(spec: Spec, *, evaluation_base: Spec | None = None, quick: bool = False) -> Plan:
+def _description(spec: Spec, stages: Sequence[Stage], evaluation_spec: Spec) -> str:
+    """See :attr:`Plan.evaluation_scenario`."""
+    if spec.evaluation is not None and spec.evaluation.spec is not None:
+        return evaluation_spec.name
+    name = spec.name
+    if spec.curriculum is not None:
+        name += f":{stages[-1].name}"
+    return name + ("+overrides" if spec.evaluation and spec.evaluation.overrides else "")
+
+
+def _quick_scenario(episodes: int, layouts: int | None) -> tuple[int, int | None]:
+    if layouts is None:
+        return min(episodes, QUICK["max_evaluation_episodes"]), None
+    per_layout = min(episodes // layouts, QUICK["max_episodes_per_layout"])
+    layouts = min(layouts, QUICK["max_layouts"])
+    return layouts * per_layout, layouts
+
+
+def _scenario(
+    cell: EvaluationScenario,
+    evaluation: Evaluation,
+    base: Spec,
+    own: Spec | None,
+    description: str,
+    quick: bool,
+) -> PlannedScenario:
+    """``base`` is the evaluation scenario (its overrides applied); ``own`` the cell's own
+    spec file, which gets the evaluation's overrides first."""
+    if own is not None:
+        base = apply_to_spec(own, evaluation.overrides, "evaluation.overrides")
+    where = f"evaluation.scenarios.{cell.name}.overrides"
+    spec = apply_to_spec(base, cell.overrides, where)
+    episodes, layouts = cell.episodes or evaluation.episodes, cell.layouts
+    if quick:
+        episodes, layouts = _quick_scenario(episodes, layouts)
+    name = cell.name if cell.name != EVALUATION_SCENARIO or evaluation.scenarios else description
+    return PlannedScenario(cell.name, cell.set, spec, episodes, layouts, name)
+
+
+def build_plan(
+    spec: Spec,
+    *,
+    evaluation_base: Spec | None = None,
+    scenario_bases: Mapping[str, Spec] | None = None,
+    quick: bool = False,
+) -> Plan:
     """The plan of ``spec``. ``evaluation_base`` is the loaded ``evaluation.spec`` file (the
-    caller resolves its path); without it the evaluation starts from the last stage's spec."""
+    caller resolves its path); without it the evaluation starts from the last stage's spec.
+    ``scenario_bases``: the loaded ``spec`` file of each evaluation scenario that names one."""
     stages = stages_of(spec.curriculum)
     units = [
         _unit(spec, algo, index, stage, quick)
@@ -202,6 +274,12 @@ def build_plan(spec: Spec, *, evaluation_base: Spec | None = None, quick: bool =
     if base is None:
         base = spec_for_stage(spec, len(stages) - 1) if spec.curriculum else spec
     evaluation_spec = apply_to_spec(base, evaluation.overrides, "evaluation.overrides")
+    description = _description(spec, stages, evaluation_spec)
+    own = dict(scenario_bases or {})
+    scenarios = tuple(
+        _scenario(cell, evaluation, evaluation_spec, own.get(cell.name), description, quick)
+        for cell in evaluation.scenario_list
+    )
     if quick:
         evaluation = _quick_evaluation(evaluation)
     return Plan(
@@ -212,4 +290,5 @@ def build_plan(spec: Spec, *, evaluation_base: Spec | None = None, quick: bool =
         units=tuple(units),
         evaluation=evaluation,
         evaluation_spec=evaluation_spec,
+        scenarios=scenarios,
     )

@@ -87,9 +87,13 @@ def _fmt(value: Any, spec: str = ".3g") -> str:
     return str(value)
 
 
+def _interval(interval: list[float] | None) -> str:
+    return "-" if interval is None else f"[{interval[0]:.2f}, {interval[1]:.2f}]"
+
+
 def print_summary(results: dict[str, Any], run_dir: str) -> None:
     """Per algorithm and stage: trial states, selected slot and objective; then the final
-    evaluation (success rate with its Wilson interval)."""
+    evaluation of every scenario (success rate with its interval)."""
     from rich.console import Console
     from rich.table import Table
 
@@ -112,29 +116,34 @@ def print_summary(results: dict[str, Any], run_dir: str) -> None:
     console = Console()
     console.print(table)
     final = Table(title="final evaluation")
-    for column in ("algorithm", "scenario", "successes", "success rate", "95 % interval"):
+    for column in ("algorithm", "scenario", "set", "successes", "success rate", "95 % interval"):
         final.add_column(column, no_wrap=column != "scenario")
     for label, algo in results["algorithms"].items():
-        ev = algo.get("evaluation")
-        if ev:
-            lo, hi = ev["success_interval"]
-            final.add_row(
-                label,
-                ev["scenario"],
-                f"{ev['successes']}/{ev['episodes']}",
-                f"{ev['success_rate']:.0%}",
-                f"[{lo:.2f}, {hi:.2f}]",
-            )
-        repeats = algo.get("seed_repeats")
-        if repeats:
-            interval = repeats["interval"]
-            text = "-" if interval is None else f"[{interval[0]:.2f}, {interval[1]:.2f}]"
-            final.add_row(
-                f"{label} ({len(repeats['seeds'])} seeds)",
-                "",
-                "",
-                f"{repeats['mean']:.0%}",
-                text,
-            )
+        scenarios = algo.get("scenarios") or {
+            "evaluation": {
+                "evaluation": algo.get("evaluation"),
+                "seed_repeats": algo.get("seed_repeats"),
+            }
+        }
+        for name, entry in scenarios.items():
+            ev, repeats = entry.get("evaluation"), entry.get("seed_repeats")
+            if ev:
+                final.add_row(
+                    label,
+                    ev["scenario"],
+                    ev.get("set", "final"),
+                    f"{ev['successes']}/{ev['episodes']}",
+                    f"{ev['success_rate']:.0%}",
+                    _interval(ev["success_interval"]),
+                )
+            if repeats:
+                final.add_row(
+                    f"{label} ({len(repeats['seeds'])} seeds)",
+                    name,
+                    "",
+                    "",
+                    f"{repeats['mean']:.0%}",
+                    _interval(repeats["interval"]),
+                )
     console.print(final)
     console.print(f"run folder: {run_dir}  (tensorboard --logdir {run_dir}/tb)")

@@ -1,11 +1,14 @@
 """The repeated-seed test: each algorithm's selected chain (the selected hyperparameters of
 every stage, carried over as in the study) retrained from scratch with other seeds, each
-result evaluated on the evaluation scenario; reported as the mean success rate with a
-Student-t interval over seeds and a Wilson interval on the pooled episodes.
+result evaluated on every evaluation scenario; reported per scenario as the mean success rate
+with an interval over seeds: the two-level bootstrap (seeds, then layouts within each seed) for
+scenarios with fixed layouts, else a Student-t interval over the seeds' rates beside a Wilson
+interval on the pooled (independent) episodes.
 
 A chain ``(algorithm, seed)`` is one job, run by whichever local process of ``uavspec run``
 claims it first: the claim is the file ``repeats/seed-S/ALGO.claim``, created exclusively.
-Each finished stage leaves ``done.json`` and the evaluated chain ``ALGO.evaluation.json``, so a
+Each finished stage leaves ``done.json`` and the evaluated chain ``ALGO.evaluation.json``
+(``{"scenarios": {NAME: evaluation}}``), so a
 killed run resumes where it was (``uavspec run`` removes the claims it finds at start).
 """
 
@@ -21,6 +24,7 @@ from typing import Any
 from uavspec.algos import algorithm_config, train
 from uavspec.spec.models import AlgorithmSpec
 from uavspec.study import storage as store
+from uavspec.study.bootstrap import SEED_LAYOUT_METHOD, seed_layout_interval
 from uavspec.study.evaluate import wilson_interval
 from uavspec.study.final import evaluate_checkpoint, t_interval
 from uavspec.study.objective import EvalCallback, select
@@ -65,8 +69,18 @@ def chains(ctx: Context, labels: list[str]) -> list[tuple[str, int]]:
     return [(label, seed) for label in sorted(labels, key=cost, reverse=True) for seed in seeds]
 
 
+def _read_evaluations(path: Path) -> dict[str, dict[str, Any]] | None:
+    """The scenarios of a chain's evaluation file; None if absent or of the one-scenario
+    format of earlier versions (the chain is evaluated again)."""
+    if not path.is_file():
+        return None
+    data = json.loads(path.read_text(encoding="utf-8"))
+    scenarios = data.get("scenarios") if isinstance(data, dict) else None
+    return dict(scenarios) if isinstance(scenarios, dict) else None
+
+
 def finished(ctx: Context, label: str, seed: int) -> bool:
-    return _evaluation_file(ctx, label, seed).is_file()
+    return _read_evaluations(_evaluation_file(ctx, label, seed)) is not None
 
 
 def finished_count(ctx: Context) -> int:
@@ -145,38 +159,59 @@ def _retrain_chain(ctx: Context, label: str, seed: int) -> Path:
     return checkpoint
 
 
-def run_chain(ctx: Context, label: str, seed: int) -> dict[str, Any]:
-    """Retrain (or resume) one chain and evaluate it; the evaluation is kept on disk."""
+def run_chain(ctx: Context, label: str, seed: int) -> dict[str, dict[str, Any]]:
+    """Retrain (or resume) one chain and evaluate it on every scenario (scenario name ->
+    evaluation); the evaluations are kept on disk."""
     path = _evaluation_file(ctx, label, seed)
-    if path.is_file():
-        return dict(json.loads(path.read_text(encoding="utf-8")))
+    kept = _read_evaluations(path)
+    if kept is not None and set(kept) == {s.name for s in ctx.plan.scenarios}:
+        return kept
     ctx.hooks.chain_started(label, seed)
-    evaluation = evaluate_checkpoint(ctx, _retrain_chain(ctx, label, seed), trajectories=0)
+    evaluations = evaluate_checkpoint(ctx, _retrain_chain(ctx, label, seed), trajectories=0)
     tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(evaluation), encoding="utf-8")
+    tmp.write_text(json.dumps({"scenarios": evaluations}), encoding="utf-8")
     os.replace(tmp, path)
     ctx.hooks.chain_finished(label, seed)
-    return evaluation
+    return evaluations
 
 
-def seed_repeats(ctx: Context, label: str) -> dict[str, Any] | None:
-    """The repeated-seed evaluation of ``label`` (None without ``evaluation.repeat_seeds``);
-    chains not run yet are run here."""
-    seeds = list(ctx.plan.evaluation.repeat_seeds)
-    if not seeds:
-        return None
-    evaluations = [run_chain(ctx, label, seed) for seed in seeds]
+def summarise_seeds(seeds: list[int], evaluations: list[dict[str, Any]]) -> dict[str, Any]:
+    """The repeated-seed summary of one scenario: ``evaluations[k]`` is seed ``seeds[k]``'s."""
     rates = [float(e["success_rate"]) for e in evaluations]
     successes = sum(int(e["successes"]) for e in evaluations)
     episodes = sum(int(e["episodes"]) for e in evaluations)
-    interval = t_interval(rates)
+    summary: dict[str, Any] = {"seeds": seeds, "success_rates": rates, "mean": fmean(rates)}
+    if all(e.get("layouts") for e in evaluations):
+        per_seed = [
+            ([x["successes"] for x in e["layouts"]], [x["episodes"] for x in e["layouts"]])
+            for e in evaluations
+        ]
+        interval = seed_layout_interval(per_seed)
+        pooled = None  # the episodes share layouts: no binomial interval over them
+        method = SEED_LAYOUT_METHOD
+    else:
+        interval = t_interval(rates)
+        pooled = list(wilson_interval(successes, episodes))
+        method = "student_t"
+    summary.update(
+        interval=list(interval) if interval is not None else None,
+        interval_method=method,
+        pooled_successes=successes,
+        pooled_episodes=episodes,
+        pooled_interval=pooled,
+        evaluations=evaluations,
+    )
+    return summary
+
+
+def seed_repeats(ctx: Context, label: str) -> dict[str, dict[str, Any]] | None:
+    """Scenario name -> the repeated-seed evaluation of ``label`` on it (None without
+    ``evaluation.repeat_seeds``); chains not run yet are run here."""
+    seeds = list(ctx.plan.evaluation.repeat_seeds)
+    if not seeds:
+        return None
+    chains = [run_chain(ctx, label, seed) for seed in seeds]
     return {
-        "seeds": seeds,
-        "success_rates": rates,
-        "mean": fmean(rates),
-        "interval": list(interval) if interval is not None else None,
-        "pooled_successes": successes,
-        "pooled_episodes": episodes,
-        "pooled_interval": list(wilson_interval(successes, episodes)),
-        "evaluations": evaluations,
+        scenario.name: summarise_seeds(seeds, [chain[scenario.name] for chain in chains])
+        for scenario in ctx.plan.scenarios
     }

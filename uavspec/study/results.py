@@ -104,27 +104,53 @@ def stage_entry(ctx: Context, unit: Unit) -> dict[str, Any]:
     }
 
 
+def scenario_entries(
+    plan: Plan,
+    evaluations: dict[str, dict[str, Any]] | None,
+    repeats: dict[str, dict[str, Any]] | None,
+) -> dict[str, Any]:
+    """Scenario name -> ``{set, episodes, layouts, evaluation, seed_repeats}`` of one
+    algorithm, in the spec's order."""
+    return {
+        s.name: {
+            "set": s.set,
+            "episodes": s.episodes,
+            "layouts": s.layouts,
+            "evaluation": (evaluations or {}).get(s.name),
+            "seed_repeats": (repeats or {}).get(s.name),
+        }
+        for s in plan.scenarios
+    }
+
+
 def build_results(
     ctx: Context,
-    evaluations: dict[str, dict[str, Any] | None],
-    repeats: dict[str, dict[str, Any] | None],
+    evaluations: dict[str, dict[str, dict[str, Any]] | None],
+    repeats: dict[str, dict[str, dict[str, Any]] | None],
     timing: dict[str, Any],
 ) -> dict[str, Any]:
+    """The results document. Per algorithm, ``scenarios`` holds every evaluation scenario;
+    ``evaluation`` and ``seed_repeats`` repeat the headline scenario's (the first of the
+    final set), as results of one scenario had them."""
     plan = ctx.plan
+    headline = plan.headline.name
     algorithms: dict[str, Any] = {}
     for algo in plan.spec.algorithms:
         units = [u for u in plan.units if u.label == algo.label]
+        scenarios = scenario_entries(plan, evaluations.get(algo.label), repeats.get(algo.label))
         algorithms[algo.label] = {
             "kind": algo.kind,
             "stages": [stage_entry(ctx, u) for u in units],
-            "evaluation": evaluations.get(algo.label),
-            "seed_repeats": repeats.get(algo.label),
+            "evaluation": scenarios[headline]["evaluation"],
+            "seed_repeats": scenarios[headline]["seed_repeats"],
+            "scenarios": scenarios,
         }
     return {
         "schema": SCHEMA_VERSION,
         "spec": {"name": plan.spec.name, "hash": plan.spec_hash, "seed": plan.spec.seed},
         "quick": plan.quick,
         "stages": [{"index": i, "name": s.name} for i, s in enumerate(plan.stages)],
+        "headline_scenario": headline,
         "algorithms": algorithms,
         "timing": timing,
     }
@@ -190,6 +216,10 @@ def write_manifest(
         "quick": plan.quick,
         "spec": plan.spec.model_dump(mode="json"),
         "evaluation_scenario": plan.evaluation_scenario,
+        "evaluation_scenarios": {
+            s.name: {"set": s.set, "episodes": s.episodes, "layouts": s.layouts}
+            for s in plan.scenarios
+        },
         "packages": _versions(),
         "git": _git_commit(),
         "platform": {

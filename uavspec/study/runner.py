@@ -39,6 +39,7 @@ from optuna.trial import TrialState
 
 from uavspec.errors import UavspecError
 from uavspec.spec.loader import load_spec, load_spec_with_source
+from uavspec.spec.models import Spec
 from uavspec.study import repeats as chains
 from uavspec.study import storage as store
 from uavspec.study.final import final_evaluation
@@ -66,9 +67,14 @@ def load_plan(
     file that names it."""
     spec, info = load_spec_with_source(spec_file, overrides, overrides_origin="--set")
     base = None
+    scenario_bases: dict[str, Spec] = {}
     if spec.evaluation is not None and spec.evaluation.spec is not None:
         where = info.sources.problem(("evaluation", "spec"), "")
         base = load_spec(Path(where.file).parent / spec.evaluation.spec)
+    for index, cell in enumerate(spec.evaluation.scenarios if spec.evaluation else []):
+        if cell.spec is not None:
+            where = info.sources.problem(("evaluation", "scenarios", index, "spec"), "")
+            scenario_bases[cell.name] = load_spec(Path(where.file).parent / cell.spec)
     if spec.curriculum is not None:
         for stage in spec.curriculum.stages:
             if stage.parameter_schedule:
@@ -79,7 +85,7 @@ def load_plan(
                 )
     if not spec.algorithms:
         raise UavspecError("the spec has no `algorithms` entry: nothing to train")
-    return build_plan(spec, evaluation_base=base, quick=quick)
+    return build_plan(spec, evaluation_base=base, scenario_bases=scenario_bases, quick=quick)
 
 
 def default_run_dir(plan: Plan) -> Path:
@@ -290,8 +296,8 @@ def run_study(
     with progress_hooks(plan, progress, units, trials) as hooks, _helpers(jobs - 1, args, device):
         ctx.hooks = hooks
         failed = work(ctx, poll_s=poll_s, max_idle_s=max_idle_s, repeats=True)
-    evaluations: dict[str, dict[str, Any] | None] = {}
-    repeats: dict[str, dict[str, Any] | None] = {}
+    evaluations: dict[str, dict[str, dict[str, Any]] | None] = {}
+    repeats: dict[str, dict[str, dict[str, Any]] | None] = {}
     for label in plan.labels:
         if label not in failed:
             evaluations[label] = final_evaluation(ctx, label)

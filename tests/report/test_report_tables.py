@@ -102,7 +102,7 @@ def test_effectiveness_table_counts_and_interval(fake_run: Path) -> None:  # noq
     assert table is not None
     column = [r[1] for r in table.rows]
     assert column == [
-        "unseen_ppo", 10, 7, 3, 0.7, 0.3968, 0.8922, 1, 1, 0, 1,
+        "unseen_ppo", 10, 7, 3, 0.7, 0.3968, 0.8922, "wilson", 1, 1, 0, 1,
         load_results(fake_run)["algorithms"]["ppo"]["evaluation"]["mean_return"],
         81.5, 8.15, 12.25, 0.0125,
     ]  # fmt: skip

@@ -277,6 +277,15 @@ class EvaluationScenario(StrictModel):
         "run once at the end.",
     )
 
+    @model_validator(mode="after")
+    def _divisible(self) -> EvaluationScenario:
+        if self.episodes is not None and self.layouts is not None and self.episodes % self.layouts:
+            raise ValueError(
+                f"episodes must be a multiple of layouts, but got episodes={self.episodes}, "
+                f"layouts={self.layouts}"
+            )
+        return self
+
 
 class Evaluation(StrictModel):
     """The final test of each algorithm's selected policy, in unseen scenarios.
@@ -315,12 +324,11 @@ class Evaluation(StrictModel):
         for name in names:
             if names.count(name) > 1:
                 raise ValueError(f"duplicate scenario name {name!r}; give each a unique name")
-        for cell in self.scenario_list:
-            episodes = cell.episodes or self.episodes
-            if cell.layouts is not None and episodes % cell.layouts:
+        for cell in self.scenario_list:  # cells with their own episodes checked themselves
+            if cell.layouts is not None and self.episodes % cell.layouts and not cell.episodes:
                 raise ValueError(
-                    f"scenario {cell.name!r}: episodes must be a multiple of layouts, but got "
-                    f"episodes={episodes}, layouts={cell.layouts}"
+                    f"scenario {cell.name!r}: evaluation.episodes must be a multiple of its "
+                    f"layouts, but got episodes={self.episodes}, layouts={cell.layouts}"
                 )
         return self
 

@@ -37,12 +37,17 @@ LAYOUT_METHOD = "layout_bootstrap"
 SEED_LAYOUT_METHOD = "seed_layout_bootstrap"
 """The name of :func:`seed_layout_interval` in results and reports."""
 
+ONE_LAYOUT_METHOD = "wilson_one_layout"
+"""A Wilson interval over the episodes of one fixed layout (a scenario's own ``layout_seed``)."""
+
 METHOD_TEXT = {
     LAYOUT_METHOD: f"percentile bootstrap over layouts ({RESAMPLES:,} resamples, seed "
     f"{BOOTSTRAP_SEED})",
     SEED_LAYOUT_METHOD: f"two-level percentile bootstrap, seeds then layouts within each seed "
     f"({RESAMPLES:,} resamples, seed {BOOTSTRAP_SEED})",
     "wilson": "Wilson score interval (independent episodes, a new layout each)",
+    ONE_LAYOUT_METHOD: "Wilson score interval over the starts of one fixed layout (says "
+    "nothing about other layouts)",
     "student_t": "Student-t interval over the seeds' success rates",
 }
 """One line per interval method, for reports."""
@@ -126,6 +131,7 @@ __all__ = [
     "LAYOUT_METHOD",
     "LEVEL",
     "METHOD_TEXT",
+    "ONE_LAYOUT_METHOD",
     "RESAMPLES",
     "SEED_LAYOUT_METHOD",
     "layout_interval",

@@ -6,8 +6,9 @@ its own env seed (its start and target draws), both derived from the evaluation 
 scenario's name only: every algorithm and every training seed meets the same layouts. The
 episodes of all layouts are pooled into one summary; the success interval is the cluster
 bootstrap over layouts (:mod:`uavspec.study.bootstrap`). Without layouts the scenario's spec
-keeps its own layout rule (a new random layout every episode, or its one ``layout_seed``) and
-the interval is Wilson's.
+keeps its own layout rule and the interval is Wilson's: over independent episodes with a new
+random layout each, or (``wilson_one_layout``) over the starts of its one fixed
+``layout_seed``, which says nothing about other layouts.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import numpy as np
 from uavspec.envs.factory import make_vec_env
 from uavspec.envs.stages import apply_to_spec
 from uavspec.errors import CompatibilityError
-from uavspec.study.bootstrap import LAYOUT_METHOD, layout_interval
+from uavspec.study.bootstrap import LAYOUT_METHOD, ONE_LAYOUT_METHOD, layout_interval
 from uavspec.study.evaluate import Episodes, run_episodes, summarise
 from uavspec.study.plan import PlannedScenario
 
@@ -133,7 +134,9 @@ def evaluate_scenario(
     }
     record.pop("returns")
     record["success_interval"] = list(record["success_interval"])
-    record["interval_method"] = "wilson"
+    obstacles = scenario.spec.scenario.obstacles
+    one_layout = obstacles.layout_seed is not None and obstacles.count_range[1] > 0
+    record["interval_method"] = ONE_LAYOUT_METHOD if one_layout else "wilson"
     if per_layout is not None:
         interval = layout_interval(
             [layout["successes"] for layout in per_layout],

@@ -18,4 +18,8 @@ overrides:
   curriculum.stages.trees.eval_every: 3200
   curriculum.stages.trees.eval_episodes: 5
   evaluation.episodes: 20
+  # the study's old single test (its golden numbers); the scenario set of study.yaml is
+  # tested by tests/study/test_evaluation_scenarios.py
+  evaluation.spec: ../../../specs/sujecki2026/test_unseen.yaml
+  evaluation.scenarios: []
   evaluation.repeat_seeds: [1, 2]

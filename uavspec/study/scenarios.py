@@ -83,6 +83,40 @@ def _episodes(
         env.close()
 
 
+def _layout_runs(
+    policy: Policy,
+    scenario: PlannedScenario,
+    *,
+    seed: int,
+    num_envs: int,
+    deterministic: bool,
+    trajectories: int,
+) -> tuple[Episodes, list[dict[str, int]]]:
+    """The pooled episodes of every fixed layout of ``scenario`` and each layout's counts."""
+    assert scenario.layouts is not None
+    per = scenario.episodes // scenario.layouts
+    runs, counts = [], []
+    for index, (layout, env_seed) in enumerate(layout_seeds(seed, scenario.name, scenario.layouts)):
+        run = _episodes(
+            policy, scenario, {LAYOUT_SEED_PATH: layout}, seed=env_seed,
+            num_envs=min(num_envs, per), episodes=per, deterministic=deterministic,
+            trajectories=trajectories if index == 0 else 0,
+        )  # fmt: skip
+        runs.append(run)
+        wins = sum(1 for row in run.rows if row[0] == "success")
+        counts.append(
+            {
+                "layout_seed": layout,
+                "env_seed": env_seed,
+                "episodes": len(run.rows),
+                "successes": wins,
+            }
+        )
+    first = runs[0]
+    rows = [row for run in runs for row in run.rows]
+    return Episodes(rows, first.control_period, first.trajectories, first.obstacles), counts
+
+
 def evaluate_scenario(
     policy: Policy,
     scenario: PlannedScenario,
@@ -96,36 +130,17 @@ def evaluate_scenario(
     all its episodes, ``success_interval`` with its ``interval_method`` and, with layouts,
     each layout's seeds, episodes and successes. The paths of the first ``trajectories``
     episodes (of the first layout) are kept."""
+    per_layout: list[dict[str, int]] | None = None
     if scenario.layouts is None:
         pooled = _episodes(
             policy, scenario, {}, seed=seed, num_envs=num_envs, episodes=scenario.episodes,
             deterministic=deterministic, trajectories=trajectories,
         )  # fmt: skip
-        per_layout = None
     else:
-        per, rows, layouts = scenario.episodes // scenario.layouts, [], []
-        pooled = Episodes([], 0.0)
-        seeds = layout_seeds(seed, scenario.name, scenario.layouts)
-        for index, (layout, env_seed) in enumerate(seeds):
-            run = _episodes(
-                policy, scenario, {LAYOUT_SEED_PATH: layout}, seed=env_seed,
-                num_envs=min(num_envs, per), episodes=per, deterministic=deterministic,
-                trajectories=trajectories if index == 0 else 0,
-            )  # fmt: skip
-            if index == 0:
-                pooled = run
-            rows += run.rows
-            wins = sum(1 for row in run.rows if row[0] == "success")
-            layouts.append(
-                {
-                    "layout_seed": layout,
-                    "env_seed": env_seed,
-                    "episodes": len(run.rows),
-                    "successes": wins,
-                }
-            )
-        pooled = Episodes(rows, pooled.control_period, pooled.trajectories, pooled.obstacles)
-        per_layout = layouts
+        pooled, per_layout = _layout_runs(
+            policy, scenario, seed=seed, num_envs=num_envs, deterministic=deterministic,
+            trajectories=trajectories,
+        )  # fmt: skip
     record: dict[str, Any] = {
         "scenario": scenario.description,
         "set": scenario.set,

@@ -143,7 +143,7 @@ def test_results_hold_every_scenario_with_its_layouts(run: Path) -> None:
     for name, layouts, method in (("calm", 4, "layout_bootstrap"), ("far", 2, "layout_bootstrap")):
         evaluation = algo["scenarios"][name]["evaluation"]
         assert evaluation["interval_method"] == method and evaluation["seed"] == seed
-        kept = evaluation["layouts"]
+        kept = evaluation["per_layout"]
         assert [(x["layout_seed"], x["env_seed"]) for x in kept] == [
             tuple(s) for s in layout_seeds(seed, name, layouts)
         ]
@@ -152,7 +152,7 @@ def test_results_hold_every_scenario_with_its_layouts(run: Path) -> None:
         assert sum(evaluation["outcomes"].values()) == 8
     dev = algo["scenarios"]["dev"]["evaluation"]
     assert dev["set"] == "development" and dev["episodes"] == 6
-    assert dev["interval_method"] == "wilson" and "layouts" not in dev
+    assert dev["interval_method"] == "wilson" and "per_layout" not in dev
     assert len(algo["scenarios"]["calm"]["evaluation"]["trajectories"]) == 2
 
 
@@ -237,3 +237,29 @@ def test_evaluate_applies_set_after_the_stage_overrides(
     assert records[1]["returns"] == expected.returns
     assert records[1]["mean_path_length_m"] == expected.mean_path_length_m
     assert records[0]["returns"] != records[1]["returns"]
+
+
+def test_the_run_summary_lists_every_scenario(
+    run: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from uavspec.study.progress import print_summary
+
+    monkeypatch.setenv("COLUMNS", "200")  # rich cuts tables to 80 columns without a terminal
+    print_summary(read_results(run), str(run))
+    printed = capsys.readouterr().out
+    for name in ("calm", "far", "dev", "development", "2 seeds"):
+        assert name in printed
+
+
+def test_results_of_one_scenario_read_as_scenario_evaluation(run: Path) -> None:
+    from uavspec.report.scenario_tables import scenario_results, scenario_table
+
+    results = read_results(run)
+    algo = results["algorithms"]["ppo"]
+    old = {k: v for k, v in algo.items() if k != "scenarios"}  # results.json before sets
+    [(name, entry)] = scenario_results(old).items()
+    assert name == "evaluation" and entry["evaluation"] == algo["evaluation"]
+    assert scenario_table({"algorithms": {"ppo": old}}) is None
+    table = scenario_table(results)
+    assert table is not None
+    assert [row[1] for row in table.rows] == ["calm", "calm", "far", "far", "dev", "dev"]

@@ -181,9 +181,9 @@ def summarise_seeds(seeds: list[int], evaluations: list[dict[str, Any]]) -> dict
     successes = sum(int(e["successes"]) for e in evaluations)
     episodes = sum(int(e["episodes"]) for e in evaluations)
     summary: dict[str, Any] = {"seeds": seeds, "success_rates": rates, "mean": fmean(rates)}
-    if all(e.get("layouts") for e in evaluations):
+    if all(e.get("per_layout") for e in evaluations):
         per_seed = [
-            ([x["successes"] for x in e["layouts"]], [x["episodes"] for x in e["layouts"]])
+            ([x["successes"] for x in e["per_layout"]], [x["episodes"] for x in e["per_layout"]])
             for e in evaluations
         ]
         interval = seed_layout_interval(per_seed)

@@ -128,8 +128,8 @@ def evaluate_scenario(
 ) -> dict[str, Any]:
     """The evaluation dict (results.json schema) of ``policy`` on ``scenario``: the summary of
     all its episodes, ``success_interval`` with its ``interval_method`` and, with layouts,
-    each layout's seeds, episodes and successes. The paths of the first ``trajectories``
-    episodes (of the first layout) are kept."""
+    each layout's seeds, episodes and successes (``per_layout``). The paths of the first
+    ``trajectories`` episodes (of the first layout) are kept."""
     per_layout: list[dict[str, int]] | None = None
     if scenario.layouts is None:
         pooled = _episodes(
@@ -159,7 +159,7 @@ def evaluate_scenario(
         )
         record["success_interval"] = None if interval is None else list(interval)
         record["interval_method"] = LAYOUT_METHOD
-        record["layouts"] = per_layout
+        record["per_layout"] = per_layout
     if not trajectories:
         record.pop("trajectories")
         record.pop("obstacles")

@@ -24,11 +24,14 @@ import numpy as np
 from uavspec.algos import algorithm_config
 from uavspec.envs.stages import apply_to_spec, spec_for_stage
 from uavspec.spec.models import AlgorithmSpec, Spec
-<<<<<<< HEAD
-from uavspec.spec.study import Evaluation, Select, Stage, stages_of
-=======
-from uavspec.spec.study import EVALUATION_SCENARIO, Evaluation, EvaluationScenario, Stage, stages_of
->>>>>>> eval-suites
+from uavspec.spec.study import (
+    EVALUATION_SCENARIO,
+    Evaluation,
+    EvaluationScenario,
+    Select,
+    Stage,
+    stages_of,
+)
 
 QUICK = {
     "budget_divisor": 10,

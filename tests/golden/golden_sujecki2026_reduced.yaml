@@ -3,7 +3,7 @@ format: 1
 generator: uavspec 0.1.0 (uavspec golden)
 spec:
   name: sujecki2026-reduced
-  hash: c9094bda2487c89c5dbbc59da53f44dec89d0aceb9f8cb31c765a3a075f8cbc4
+  hash: 2ed5167eccb895d7487e0f5c39a9fc5a340b25673607a216beaede48dd7cad54
   seed: 2026
 tolerance:
   rtol: 1.0e-09
@@ -57,14 +57,14 @@ numbers:
         outcomes:
           success: 0
           crash_ground: 0
-          crash_obstacle: 9
+          crash_obstacle: 7
           out_of_bounds: 0
-          timeout: 11
-        mean_return: -15.082404336760803
-        mean_length: 206.55
+          timeout: 13
+        mean_return: -5.745366535030319
+        mean_length: 218.25
         mean_time_to_target_s: null
-        mean_path_length_m: 26.385314589351232
-        mean_action_change: 0.00017995762663404049
+        mean_path_length_m: 27.901764967356748
+        mean_action_change: 0.00014334178640338816
       seed_repeats:
         seeds:
         - 1
@@ -123,11 +123,11 @@ numbers:
           crash_obstacle: 0
           out_of_bounds: 0
           timeout: 20
-        mean_return: -3.093226520807556
+        mean_return: -3.4898112282262788
         mean_length: 250.0
         mean_time_to_target_s: null
-        mean_path_length_m: 9.961302856779355
-        mean_action_change: 1.0926595053713584e-05
+        mean_path_length_m: 8.893566562523322
+        mean_action_change: 9.931809164138627e-06
       seed_repeats:
         seeds:
         - 1

@@ -23,7 +23,8 @@ LOSSES = {
     "ddpg": {"policy_loss", "qf_values", "value_loss"},
     "ppo": {"approx_kl", "clipfrac", "entropy", "explained_variance", "policy_loss", "std",
             "value_loss"},
-    "reinforce": {"mean_return", "policy_loss", "std", "value_loss"},
+    "reinforce": {"grad_norm", "grad_snr", "grad_variance", "mean_return", "policy_loss", "std",
+                  "value_loss"},
     "sac": {"alpha", "alpha_loss", "entropy", "policy_loss", "qf_values", "value_loss"},
 }  # fmt: skip
 """The loss statistics each algorithm logs on every line of metrics.jsonl."""

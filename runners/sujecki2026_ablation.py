@@ -2,11 +2,13 @@
 
 Each variant in ``specs/sujecki2026/ablation/`` (except the shared protocol) is one
 ``uavspec run`` into ``RUNS/<variant>/`` (resumed when it is there already); ``--jobs`` of
-them run side by side, one CPU core each. The table is read from each run's results.json
-and the spec itself, nothing else.
+them run side by side, one CPU core each. Each run's results.json is copied (without
+trajectories) to ``reports/sujecki2026/ablation/<variant>.json``, and the table is read from
+those copies and the specs, nothing else: ``--render-only`` rebuilds it from the committed
+copies without training.
 
 Usage: python runners/sujecki2026_ablation.py [--out reports/sujecki2026/ablation.md]
-       [--runs runs/sujecki2026-ablation] [--jobs 2] [--quick]
+       [--runs runs/sujecki2026-ablation] [--jobs 2] [--quick] [--render-only]
 """
 
 from __future__ import annotations
@@ -61,14 +63,46 @@ def describe(spec: Path) -> dict[str, Any]:
     return {"observations": size, "what": " ".join(comment), "sensors": sensors}
 
 
-def row(spec: Path, out: Path, wall: float, code: int) -> list[str]:
-    info = describe(spec)
+def strip_trajectories(value: Any) -> Any:
+    """``value`` (a results.json tree) without the kept episode paths and their obstacles."""
+    if isinstance(value, dict):
+        return {
+            k: strip_trajectories(v)
+            for k, v in value.items()
+            if k not in ("trajectories", "obstacles")
+        }
+    if isinstance(value, list):
+        return [strip_trajectories(v) for v in value]
+    return value
+
+
+def collect(spec: Path, out: Path, code: int, evidence: Path) -> None:
+    """Copy the variant's results.json (without trajectories) into the committed evidence."""
     results_file = out / "results.json"
+    target = evidence / f"{spec.stem}.json"
     if code != 0 or not results_file.is_file():
-        return [spec.stem, str(info["observations"]), f"failed (exit {code})", "–", "–", "–"]
+        target.unlink(missing_ok=True)
+        return
+    results = strip_trajectories(json.loads(results_file.read_text()))
+    evidence.mkdir(parents=True, exist_ok=True)
+    target.write_text(json.dumps(results, indent=1) + "\n", encoding="utf-8")
+
+
+def _cell(evaluation: dict[str, Any]) -> str:
+    interval = evaluation.get("success_interval")
+    where = f" [{interval[0]:.2f}, {interval[1]:.2f}]" if interval else ""
+    return f"{evaluation['successes']}/{evaluation['episodes']}{where}"
+
+
+def row(spec: Path, evidence: Path) -> list[str]:
+    info = describe(spec)
+    results_file = evidence / f"{spec.stem}.json"
+    if not results_file.is_file():
+        return [spec.stem, str(info["observations"]), "not run (or failed)", "–", "–", "–"]
     results = json.loads(results_file.read_text())
-    ev = results["algorithms"]["ppo"]["evaluation"]
-    lo, hi = ev["success_interval"]
+    algo = results["algorithms"]["ppo"]
+    ev = algo["evaluation"]
+    mirrored = (algo.get("scenarios") or {}).get("mirrored", {}).get("evaluation")
     fails = ", ".join(f"{k} {v}" for k, v in ev["outcomes"].items() if k != "success" and v)
     trained = sum(
         t["timing"]["wall_time_s"] or 0.0
@@ -78,8 +112,8 @@ def row(spec: Path, out: Path, wall: float, code: int) -> list[str]:
     return [
         f"`{spec.stem}`",
         str(info["observations"]),
-        f"{ev['successes']}/{ev['episodes']}",
-        f"[{lo:.2f}, {hi:.2f}]",
+        _cell(ev),
+        _cell(mirrored) if mirrored else "–",
         fails or "none",
         f"{trained / 60:.1f}",
     ]
@@ -91,40 +125,47 @@ def main() -> int:
     parser.add_argument("--runs", default="runs/sujecki2026-ablation")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--quick", action="store_true", help="budgets / 10 (a smoke run)")
+    parser.add_argument(
+        "--evidence", default="reports/sujecki2026/ablation", help="folder of the results copies"
+    )
+    parser.add_argument(
+        "--render-only", action="store_true", help="rebuild the table from the copies only"
+    )
     args = parser.parse_args()
     specs = variants()
-    runs = Path(args.runs)
-    started = time.perf_counter()
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        done = list(pool.map(lambda s: run_variant(s, runs, args.quick), specs))
-    total = time.perf_counter() - started
-    header = ["variant", "observations", "successes (unseen)", "Wilson 95 %", "failures",
+    runs, evidence = Path(args.runs), Path(args.evidence)
+    codes = [0] * len(specs)
+    if not args.render_only:
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            done = list(pool.map(lambda s: run_variant(s, runs, args.quick), specs))
+        for spec, (out, _, code) in zip(specs, done, strict=True):
+            collect(spec, out, code, evidence)
+        codes = [code for _, _, code in done]
+    header = ["variant", "observations", "in_distribution (layout bootstrap 95 %)",
+              "mirrored (development set)", "failures (in_distribution)",
               "training min †"]  # fmt: skip
     lines = [
         "# Observation ablation (quadrotor study)",
         "",
         "PPO through the three stages with the fixed hyperparameters of the study's `ppo` "
-        "entry (one trial per stage, no search), trees stage 1.5M steps; 100 deterministic "
-        "attempts in the unseen scenario, seen through the variant's own sensors. One training "
-        "seed per variant: differences of about 10 points are within the run-to-run spread. "
-        f"Written by `runners/sujecki2026_ablation.py`{' --quick' if args.quick else ''} "
-        f"({len(specs)} variants, {args.jobs} at a time; this invocation took {total / 60:.1f} "
-        "min †, less when it resumed finished runs).",
+        "entry (one trial per stage, no search), trees stage 1.5M steps; deterministic attempts "
+        "in the final suite's `in_distribution` cell (20 fixed layouts x 25 starts) and the "
+        "development set's `mirrored` cell, seen through the variant's own sensors. One "
+        "training seed per variant: differences of about 10 points are within the run-to-run "
+        f"spread. Written by `runners/sujecki2026_ablation.py`{' --quick' if args.quick else ''}"
+        f" from the results copies in `{evidence.as_posix()}/`.",
         "",
         "| " + " | ".join(header) + " |",
         "| --- | ---: | ---: | --- | --- | ---: |",
     ]
-    lines += [
-        "| " + " | ".join(row(spec, *result)) + " |"
-        for spec, result in zip(specs, done, strict=True)
-    ]
+    lines += ["| " + " | ".join(row(spec, evidence)) + " |" for spec in specs]
     lines += ["", "Variants:", ""]
     lines += [f"- `{spec.stem}`: {describe(spec)['what']}" for spec in specs]
     lines += ["", "† wall-clock time, differs between identical runs."]
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text("\n".join(lines) + "\n", encoding="utf-8")
     print(f"wrote {args.out}")
-    return 0 if all(code == 0 for _, _, code in done) else 1
+    return 0 if all(code == 0 for code in codes) else 1
 
 
 if __name__ == "__main__":

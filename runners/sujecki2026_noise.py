@@ -25,13 +25,12 @@ from typing import Any
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import numpy as np
+from uavspec.study.bootstrap import LAYOUT_METHOD, RESAMPLES, layout_interval
 
 UNSEEN = "specs/sujecki2026/test_unseen.yaml"
 LEVELS = (0.0, 0.02, 0.05, 0.08, 0.10)
 FIRST_LAYOUT = 300  # layout seeds 300.. are used nowhere else in the study
 SEED = 4242  # env seed of layout 0 (layout j: SEED + j), not a seed of the study
-BOOTSTRAP = 2000
 
 
 def evaluate_cell(checkpoint: Path, level: float, layout: int, episodes: int) -> dict[str, Any]:
@@ -59,24 +58,19 @@ def evaluate_cell(checkpoint: Path, level: float, layout: int, episodes: int) ->
     }
 
 
-def bootstrap(rates: list[float], rng: np.random.Generator) -> tuple[float, float]:
-    """Percentile 95 % interval of the mean over layouts, resampling layouts."""
-    values = np.asarray(rates)
-    means = values[rng.integers(0, len(values), (BOOTSTRAP, len(values)))].mean(axis=1)
-    return float(np.quantile(means, 0.025)), float(np.quantile(means, 0.975))
-
-
 def run(
     checkpoints: dict[str, Path], levels: list[float], layouts: int, episodes: int
 ) -> dict[str, Any]:
     """Every cell of the table, with per-layout counts."""
-    rng = np.random.default_rng(SEED)
     rows: list[dict[str, Any]] = []
     for label, path in checkpoints.items():
         for level in levels:
             cells = [evaluate_cell(path, level, j, episodes) for j in range(layouts)]
             rates = [c["successes"] / c["episodes"] for c in cells]
-            low, high = bootstrap(rates, rng)
+            interval = layout_interval(
+                [c["successes"] for c in cells], [c["episodes"] for c in cells]
+            )
+            low, high = interval if interval is not None else (float("nan"), float("nan"))
             rows.append(
                 {
                     "checkpoint": label,
@@ -96,7 +90,8 @@ def run(
         "episodes_per_layout": episodes,
         "first_layout_seed": FIRST_LAYOUT,
         "first_env_seed": SEED,
-        "bootstrap_resamples": BOOTSTRAP,
+        "bootstrap_resamples": RESAMPLES,
+        "interval_method": LAYOUT_METHOD,
         "deterministic": True,
         "rows": rows,
     }

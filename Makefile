@@ -41,21 +41,25 @@ bench-env: setup
 bench-train: setup
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/bench_train.py
 
-# The quadrotor study's reference report (about 45 min on 2 cores): the study, the observation
-# ablation, the replay of the paper's settings, the study with the paper's sensing, the
-# robustness checks of the committed policies, then the report.
+# The quadrotor study's reference report (about 100 min on 2 cores): the study, its
+# noise-randomised and equal-budget variants, the observation ablation, the study with the
+# paper's sensing, the replay of the paper's settings; then the report, the noise sweep of the
+# committed policies, and the report again with it.
 sujecki2026: setup
 	$(BIN)/uavspec run specs/sujecki2026/study.yaml --jobs 2 --no-report
+	$(BIN)/uavspec run specs/sujecki2026/noise_dr.yaml --jobs 2 --no-report
+	$(BIN)/uavspec run specs/sujecki2026/equal_budget.yaml --jobs 2 --no-report
 	$(BIN)/python runners/sujecki2026_ablation.py --jobs 2
-	$(BIN)/uavspec run specs/sujecki2026/replay.yaml --jobs 2 --no-report
 	$(BIN)/uavspec run specs/sujecki2026/paper_sensing.yaml --jobs 2 --no-report
-	$(MAKE) sujecki2026-report
-	$(BIN)/python runners/sujecki2026_robustness.py   # on the policies the report copied
+	$(BIN)/uavspec run specs/sujecki2026/replay.yaml --jobs 2 --no-report
 	$(MAKE) sujecki2026-report
 
 sujecki2026-report: setup
-	$(BIN)/python runners/sujecki2026_report.py --run runs/sujecki2026 \
-	  --replay runs/sujecki2026-replay --paper-sensing runs/sujecki2026-paper-sensing
+	$(BIN)/python runners/sujecki2026_report.py
+	$(BIN)/python runners/sujecki2026_noise.py \
+	  --checkpoint ppo=reports/sujecki2026/checkpoints/ppo.pt \
+	  --checkpoint ppo_noise_dr=reports/sujecki2026/checkpoints/ppo_noise_dr.pt
+	$(BIN)/python runners/sujecki2026_report.py --render-only
 
 clean:
 	rm -rf $(VENV) runs

@@ -1,22 +1,28 @@
-"""Assemble ``reports/sujecki2026/`` from finished runs of the quadrotor study.
+"""Assemble ``reports/sujecki2026/`` from finished runs of the quadrotor study, then write its
+README from the committed files alone.
+
+Collect (unless ``--render-only``), from the runs given:
 
 - ``report.md``, ``plots/``, ``tables/``: ``uavspec report`` of the study run (Tables 2-17,
-  Figures 5-7 and the evaluation trajectories);
-- ``results.json``, ``manifest.json``: the run's own files;
-- ``checkpoints/<algorithm>.pt``: each algorithm's selected last-stage policy, loadable by
-  ``uavspec evaluate``;
-- ``replay/``: the report of the run of ``replay.yaml`` (the paper's own settings), if given;
-- with ``--paper-sensing``, the headline of the run of ``paper_sensing.yaml`` (no bearing);
-- ``README.md``: the comparison with the paper, line by line, with the tables of
-  ``ablation.md`` and ``robustness.md`` (written by their runners) when they are there. Its explanations are text; every
-  number of ours in it is read here from the results files, every number of the paper from the
-  spec's ``report.paper`` or from the paper's tables as quoted.
+  Figures 5-7, the evaluation scenarios and trajectories);
+- ``results.json``, ``manifest.json``: the study run's own files;
+- ``checkpoints/<algorithm>.pt``: each algorithm's selected last-stage policy, and
+  ``checkpoints/ppo_noise_dr.pt`` from the noise-randomised run;
+- ``noise_dr/``, ``equal_budget/``, ``paper_sensing/``: each variant's results.json (without
+  trajectories) and manifest.json; ``equal_budget/gradients.json``: the gradient statistics and
+  return curve of REINFORCE's selected trials, read from their metrics.jsonl;
+- ``replay/``: the rendered report and results.json of the run of ``replay.yaml``.
 
-Usage: python runners/sujecki2026_report.py --run runs/sujecki2026
-       [--replay runs/sujecki2026-replay] [--ablation reports/sujecki2026/ablation.md]
-       [--robustness reports/sujecki2026/robustness.md]
-       [--paper-sensing runs/sujecki2026-paper-sensing]
-       [--out reports/sujecki2026] [--command "uavspec run ..."]
+Render: ``README.md``, the comparison with the paper, from those files plus ``noise.json``
+(``runners/sujecki2026_noise.py``) and ``ablation.md`` (``runners/sujecki2026_ablation.py``)
+when they are there. Its explanations are text; every number of ours in it is read from the
+files in ``--out``, every number of the paper from the spec's ``report.paper`` or the paper's
+tables as quoted.
+
+Usage: python runners/sujecki2026_report.py [--run runs/sujecki2026]
+       [--noise-dr runs/sujecki2026-noise-dr] [--equal-budget runs/sujecki2026-equal-budget]
+       [--replay runs/sujecki2026-replay] [--paper-sensing runs/sujecki2026-paper-sensing]
+       [--out reports/sujecki2026] [--render-only]
 """
 
 from __future__ import annotations
@@ -27,17 +33,32 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from statistics import fmean
 from typing import Any
 
 PAPER_HOURS = 5.4  # the paper: about 5.4 GPU-hours of training in Unity (sum of Tables 3-15)
+VARIANTS = ("noise_dr", "equal_budget", "paper_sensing")
+GRADIENT_KEYS = ("losses/grad_norm", "losses/grad_variance", "losses/grad_snr")
+
+# --- collect ---------------------------------------------------------------------------------
 
 
-def _results(run: Path) -> dict[str, Any]:
-    """results.json, with the resolved spec's ``report.paper`` from manifest.json added."""
-    results = dict(json.loads((run / "results.json").read_text(encoding="utf-8")))
-    manifest = json.loads((run / "manifest.json").read_text(encoding="utf-8"))
-    results["paper"] = (manifest["spec"].get("report") or {}).get("paper") or {}
-    return results
+def _load(path: Path) -> dict[str, Any]:
+    return dict(json.loads(path.read_text(encoding="utf-8")))
+
+
+def _write(path: Path, value: Any) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(value, indent=1) + "\n", encoding="utf-8")
+
+
+def _strip(value: Any) -> Any:
+    """A results.json tree without the kept episode paths and their obstacles."""
+    if isinstance(value, dict):
+        return {k: _strip(v) for k, v in value.items() if k not in ("trajectories", "obstacles")}
+    if isinstance(value, list):
+        return [_strip(v) for v in value]
+    return value
 
 
 def _render(run: Path, out: Path) -> None:
@@ -45,33 +66,91 @@ def _render(run: Path, out: Path) -> None:
     subprocess.run(cmd, check=True)
 
 
-def _selected(results: dict[str, Any], label: str) -> dict[str, Any] | None:
-    stage = results["algorithms"][label]["stages"][-1]
+def _manifest(run: Path) -> dict[str, Any]:
+    """manifest.json, with the default SQLite storage shown relative to the run folder."""
+    manifest = _load(run / "manifest.json")
+    if str(manifest.get("storage", "")).endswith("/optuna.db"):
+        manifest["storage"] = "sqlite:///RUN/optuna.db"
+    return manifest
+
+
+def _selected(algo: dict[str, Any], stage_index: int = -1) -> dict[str, Any] | None:
+    stage = algo["stages"][stage_index]
     return next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), None)
 
 
-def _copy_manifest(run: Path, target: Path) -> None:
-    """manifest.json, with the default SQLite storage shown relative to the run folder as
-    ``uavspec run`` writes it now (older runs recorded the absolute path of the machine)."""
-    manifest = json.loads((run / "manifest.json").read_text(encoding="utf-8"))
-    if str(manifest.get("storage", "")).endswith("/optuna.db"):
-        manifest["storage"] = f"sqlite:///{(run / 'optuna.db').as_posix()}"
-    target.write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
+def _copy_checkpoint(run: Path, results: dict[str, Any], label: str, target: Path) -> None:
+    trial = _selected(results["algorithms"][label])
+    if trial is None or not trial.get("checkpoint"):
+        raise SystemExit(f"{run}: no selected {label} checkpoint to copy")
+    target.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(run / trial["checkpoint"], target)
 
 
-def _copy_checkpoints(run: Path, results: dict[str, Any], out: Path) -> dict[str, Path]:
-    folder = out / "checkpoints"
-    folder.mkdir(parents=True, exist_ok=True)
-    copied = {}
-    for label in results["algorithms"]:
-        trial = _selected(results, label)
-        if trial is None or not trial.get("checkpoint"):
+def _gradients(run: Path, results: dict[str, Any], label: str) -> dict[str, Any]:
+    """Per stage, the selected trial's gradient statistics and training return per update."""
+    stages = []
+    for stage in results["algorithms"][label]["stages"]:
+        trial = next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), None)
+        if trial is None:
             continue
-        source = run / trial["checkpoint"]
-        target = folder / f"{label}.pt"
-        shutil.copyfile(source, target)
-        copied[label] = target
-    return copied
+        rows = [json.loads(line) for line in (run / trial["metrics_file"]).read_text().splitlines()]
+        rows = [r for r in rows if any(k in r for k in GRADIENT_KEYS)]
+        stages.append(
+            {
+                "stage": stage["name"],
+                "slot": stage["selected_slot"],
+                "updates": [
+                    {
+                        "step": r.get("step"),
+                        "return": r.get("charts/episodic_return"),
+                        "success": r.get("charts/success_rate"),
+                        **{k.removeprefix("losses/"): r.get(k) for k in GRADIENT_KEYS},
+                    }
+                    for r in rows
+                ],
+            }
+        )
+    return {"algorithm": label, "stages": stages}
+
+
+def collect(args: argparse.Namespace, out: Path) -> None:
+    run = Path(args.run)
+    for name in ("report.md", "plots", "tables", "replay", "checkpoints", *VARIANTS):
+        target = out / name
+        if target.is_dir():
+            shutil.rmtree(target)
+        elif target.exists():
+            target.unlink()
+    out.mkdir(parents=True, exist_ok=True)
+    _render(run, out)
+    results = _load(run / "results.json")
+    shutil.copyfile(run / "results.json", out / "results.json")
+    _write(out / "manifest.json", _manifest(run))
+    for label in results["algorithms"]:
+        _copy_checkpoint(run, results, label, out / "checkpoints" / f"{label}.pt")
+    for name in VARIANTS:
+        source = getattr(args, name)
+        if not source or not (Path(source) / "results.json").is_file():
+            continue
+        variant = _load(Path(source) / "results.json")
+        _write(out / name / "results.json", _strip(variant))
+        _write(out / name / "manifest.json", _manifest(Path(source)))
+        if name == "noise_dr":
+            _copy_checkpoint(Path(source), variant, "ppo", out / "checkpoints" / "ppo_noise_dr.pt")
+        if name == "equal_budget":
+            _write(out / name / "gradients.json", _gradients(Path(source), variant, "reinforce"))
+    if args.replay and (Path(args.replay) / "results.json").is_file():
+        _render(Path(args.replay), out / "replay")
+        shutil.copyfile(Path(args.replay) / "results.json", out / "replay" / "results.json")
+        _write(out / "replay" / "manifest.json", _manifest(Path(args.replay)))
+
+
+# --- render ----------------------------------------------------------------------------------
+
+
+def _optional(path: Path) -> dict[str, Any] | None:
+    return _load(path) if path.is_file() else None
 
 
 def _pct(x: float | None) -> str:
@@ -79,43 +158,146 @@ def _pct(x: float | None) -> str:
 
 
 def _interval(pair: list[float] | None) -> str:
-    return "–" if not pair else f"[{pair[0]:.2f}, {pair[1]:.2f}]"
+    return "" if not pair else f" [{100 * pair[0]:.0f}, {100 * pair[1]:.0f}]"
 
 
-def _evaluation_line(results: dict[str, Any], label: str) -> str:
-    algo = results["algorithms"].get(label, {})
-    ev = algo.get("evaluation")
-    if not ev:
+def _count(x: float | None) -> str:
+    return "–" if x is None else f"{x:.0f}"
+
+
+def _provenance(manifest: dict[str, Any]) -> str:
+    git = manifest.get("git") or {}
+    commit = str(git.get("commit") or "unknown")[:10]
+    return f"`{commit}`" + (" (with uncommitted changes)" if git.get("dirty") else "")
+
+
+def _cell(algo: dict[str, Any] | None, name: str) -> dict[str, Any] | None:
+    if algo is None:
+        return None
+    return (algo.get("scenarios") or {}).get(name)
+
+
+def _single(cell: dict[str, Any] | None) -> str:
+    """The selected policy's result in one cell: successes/episodes [interval]."""
+    if not cell or not cell.get("evaluation"):
         return "–"
-    return f"{ev['successes']}/{ev['episodes']} {_interval(ev['success_interval'])}"
+    ev = cell["evaluation"]
+    return f"{ev['successes']}/{ev['episodes']}{_interval(ev.get('success_interval'))}"
 
 
-def _repeats_line(results: dict[str, Any], label: str) -> str:
-    rep = results["algorithms"].get(label, {}).get("seed_repeats")
+def _seeds(cell: dict[str, Any] | None) -> str:
+    """The repeat seeds in one cell: mean [interval] (each seed's rate)."""
+    rep = (cell or {}).get("seed_repeats")
     if not rep:
         return "–"
     rates = ", ".join(_pct(r) for r in rep["success_rates"])
-    return (
-        f"{rates} (seeds {', '.join(map(str, rep['seeds']))}); mean {_pct(rep['mean'])}, "
-        f"t-interval {_interval(rep['interval'])}; pooled {rep['pooled_successes']}/"
-        f"{rep['pooled_episodes']} {_interval(rep['pooled_interval'])}"
-    )
+    return f"{_pct(rep['mean'])}{_interval(rep.get('interval'))} ({rates})"
 
 
-def _budget_line(results: dict[str, Any], label: str) -> str:
-    parts = []
-    for stage in results["algorithms"][label]["stages"]:
-        hyper = _selected_hyper(stage) or stage["trials"][0]["hyperparameters"]
-        if "num_episodes" in hyper:
-            parts.append(f"{stage['name']} {hyper['num_episodes']} episodes")
-        else:
-            parts.append(f"{stage['name']} {hyper['total_timesteps']:,} steps")
-    return "; ".join(parts)
+def _scenario_names(results: dict[str, Any], wanted: str) -> list[str]:
+    algo = next(iter(results["algorithms"].values()))
+    return [n for n, c in (algo.get("scenarios") or {}).items() if c.get("set") == wanted]
 
 
-def _selected_hyper(stage: dict[str, Any]) -> dict[str, Any]:
-    trial = next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), None)
-    return dict(trial["hyperparameters"]) if trial else {}
+def _what(spec: dict[str, Any], name: str) -> str:
+    for cell in (spec.get("evaluation") or {}).get("scenarios") or []:
+        if cell.get("name") == name:
+            overrides = cell.get("overrides") or {}
+            return "; ".join(f"`{k}`: {json.dumps(v)}" for k, v in overrides.items()) or (
+                f"`{cell.get('spec')}`" if cell.get("spec") else "the trees stage, fresh layouts"
+            )
+    return ""
+
+
+def _budget(algo: dict[str, Any]) -> str:
+    steps = []
+    for stage in algo["stages"]:
+        trial = next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), {})
+        step = (trial.get("final_metrics") or {}).get("global_step")
+        steps.append("–" if step is None else f"{int(step):,}")
+    return " / ".join(steps)
+
+
+def _suite_table(
+    results: dict[str, Any], equal: dict[str, Any] | None, names: list[str], manifest: dict
+) -> list[str]:
+    algos = results["algorithms"]
+    spec = manifest.get("spec") or {}
+    header = "| cell | what differs from training | PPO (selected) | PPO, repeat seeds | "
+    header += "REINFORCE (selected) | REINFORCE, repeat seeds |"
+    rule = "| --- | --- | ---: | --- | ---: | --- |"
+    if equal is not None:
+        header += " REINFORCE at PPO's budget (selected) | at PPO's budget, repeat seeds |"
+        rule += " ---: | --- |"
+    lines = [header, rule]
+    eq = (equal or {}).get("algorithms", {}).get("reinforce")
+    for name in names:
+        row = (
+            f"| `{name}` | {_what(spec, name)} | {_single(_cell(algos.get('ppo'), name))} | "
+            f"{_seeds(_cell(algos.get('ppo'), name))} | "
+            f"{_single(_cell(algos.get('reinforce'), name))} | "
+            f"{_seeds(_cell(algos.get('reinforce'), name))} |"
+        )
+        if equal is not None:
+            row += f" {_single(_cell(eq, name))} | {_seeds(_cell(eq, name))} |"
+        lines.append(row)
+    return lines
+
+
+def _noise_lines(noise: dict[str, Any] | None) -> list[str]:
+    if noise is None:
+        return ["`noise.json` is not there yet: run `runners/sujecki2026_noise.py`.", ""]
+    levels = noise["levels"]
+    labels = list(dict.fromkeys(r["checkpoint"] for r in noise["rows"]))
+    cell = {(r["checkpoint"], r["noise_std"]): r for r in noise["rows"]}
+    lines = [
+        f"Deterministic attempts in `{noise['spec']}` (the development set's mirrored layout "
+        f"family) at each ray noise level (std as a fraction of the 30 m ray range), "
+        f"{noise['layouts']} fixed layouts x {noise['episodes_per_layout']} starts; the "
+        "interval is the layout bootstrap. `ppo` is the study's policy (trained noise-free), "
+        "`ppo_noise_dr` the same protocol with the ray noise std drawn per episode from "
+        "uniform[0, 0.08] in the trees stage (`specs/sujecki2026/noise_dr.yaml`).",
+        "",
+        "| policy | " + " | ".join(f"noise {100 * v:g} %" for v in levels) + " |",
+        "| --- | " + " | ".join("---:" for _ in levels) + " |",
+    ]
+    for label in labels:
+        values = [
+            f"{_pct(cell[(label, v)]['success_rate'])}{_interval(cell[(label, v)]['interval'])}"
+            for v in levels
+        ]
+        lines.append(f"| `{label}` | " + " | ".join(values) + " |")
+    return [*lines, ""]
+
+
+def _gradient_lines(gradients: dict[str, Any] | None) -> list[str]:
+    if gradients is None:
+        return []
+    lines = [
+        "REINFORCE's gradient, per update of its selected trial in each stage (first and last "
+        "tenth of the updates): the signal-to-noise ratio is |mean gradient|² over the variance "
+        "of the per-episode gradient estimates; near or below 1 the update direction is mostly "
+        "noise.",
+        "",
+        "| stage | updates | SNR first → last tenth | gradient variance first → last | "
+        "training return first → last |",
+        "| --- | ---: | --- | --- | --- |",
+    ]
+
+    def span(rows: list[dict[str, Any]], key: str) -> str:
+        values = [r[key] for r in rows if r.get(key) is not None]
+        if not values:
+            return "–"
+        k = max(1, len(values) // 10)
+        return f"{fmean(values[:k]):.3g} → {fmean(values[-k:]):.3g}"
+
+    for stage in gradients["stages"]:
+        rows = stage["updates"]
+        lines.append(
+            f"| {stage['stage']} | {len(rows)} | {span(rows, 'grad_snr')} | "
+            f"{span(rows, 'grad_variance')} | {span(rows, 'return')} |"
+        )
+    return [*lines, ""]
 
 
 def _stage_rows(results: dict[str, Any], paper: dict[str, Any]) -> list[str]:
@@ -126,10 +308,10 @@ def _stage_rows(results: dict[str, Any], paper: dict[str, Any]) -> list[str]:
             ours = trial.get("final_metrics", {})
             theirs = paper.get("stages", {}).get(stage["name"], {}).get(label, {})
             decided = stage.get("decided_by")
-            how = "" if decided in (None, stage["select"]["metric"]) else f" ({decided})"
             rows.append(
                 f"| {label} | {stage['name']} | slot {stage['selected_slot']} of "
-                f"{len(stage['trials'])}{how} | {theirs.get('charts/episodic_return', '–')} | "
+                f"{len(stage['trials'])} ({decided}) | "
+                f"{theirs.get('charts/episodic_return', '–')} | "
                 f"{ours.get('eval/episodic_return', float('nan')):.1f} | "
                 f"{theirs.get('charts/episode_length', '–')} | "
                 f"{ours.get('eval/episode_length', float('nan')):.1f} | "
@@ -138,38 +320,8 @@ def _stage_rows(results: dict[str, Any], paper: dict[str, Any]) -> list[str]:
     return rows
 
 
-def _failures(results: dict[str, Any], label: str) -> str:
-    outcomes = results["algorithms"][label]["evaluation"]["outcomes"]
-    return ", ".join(f"{k} {v}" for k, v in outcomes.items() if k != "success" and v) or "none"
-
-
-def _sensing_verdict(with_bearing: dict[str, Any], without: dict[str, Any]) -> str:
-    """One sentence from the two runs' repeated-seed spreads."""
-    a = with_bearing["algorithms"]["ppo"].get("seed_repeats") or {}
-    b = without["algorithms"]["ppo"].get("seed_repeats") or {}
-    if not a or not b:
-        return "No repeated seeds to compare."
-    spread_a = max(a["success_rates"]) - min(a["success_rates"])
-    spread_b = max(b["success_rates"]) - min(b["success_rates"])
-    return (
-        f"Across the 3 seeds PPO's success rate spans {100 * spread_a:.0f} points with the "
-        f"bearing and {100 * spread_b:.0f} without it (means {_pct(a['mean'])} and "
-        f"{_pct(b['mean'])}); study.yaml keeps the bearing sensor for that reason. The "
-        "ablation below compares both sensings with fixed hyperparameters and one seed."
-    )
-
-
-def _steps_line(results: dict[str, Any], label: str) -> str:
-    steps = []
-    for stage in results["algorithms"][label]["stages"]:
-        trial = next((t for t in stage["trials"] if t["slot"] == stage["selected_slot"]), {})
-        step = trial.get("final_metrics", {}).get("global_step")
-        steps.append("–" if step is None else f"{int(step):,}")
-    return " / ".join(steps)
-
-
-def _wall_minutes(results: dict[str, Any]) -> float:
-    return float(results["timing"]["wall_time_s"]) / 60.0
+def _wall(results: dict[str, Any]) -> str:
+    return f"{float(results['timing']['wall_time_s']) / 60:.1f} min"
 
 
 def _embedded(path: Path) -> list[str]:
@@ -180,179 +332,145 @@ def _embedded(path: Path) -> list[str]:
     return [*body, "", f"([{path.name}]({path.name}))"]
 
 
-def comparison(
-    results: dict[str, Any],
-    replay: dict[str, Any] | None,
-    ablation: str | None,
-    robustness: str | None,
-    command: str,
-    paper_sensing: dict[str, Any] | None = None,
-) -> str:
-    paper = results["paper"]
+def readme(out: Path) -> str:
+    results = _load(out / "results.json")
+    manifest = _load(out / "manifest.json")
+    variants = {name: _optional(out / name / "results.json") for name in VARIANTS}
+    manifests = {name: _optional(out / name / "manifest.json") for name in VARIANTS}
+    replay = _optional(out / "replay" / "results.json")
+    noise = _optional(out / "noise.json")
+    gradients = _optional(out / "equal_budget" / "gradients.json")
+    paper = ((manifest.get("spec") or {}).get("report") or {}).get("paper") or {}
     paper_eval = paper.get("evaluation", {})
-    ppo_paper = int(paper_eval.get("ppo", {}).get("successes", -1))
-    rf_paper = int(paper_eval.get("reinforce", {}).get("successes", -1))
+    algos = results["algorithms"]
+    equal = variants["equal_budget"]
+    final, development = _scenario_names(results, "final"), _scenario_names(results, "development")
+    made = [f"the study {_provenance(manifest)}"]
+    made += [f"{n} {_provenance(m)}" for n, m in manifests.items() if m]
     lines = [
         "# Sujecki & Frąszczak (Sensors 2026) reproduced with uavspec",
         "",
-        f"Produced by `{command}` (then `python runners/sujecki2026_report.py`). "
-        "Every number of ours below is read from `results.json` of that run; the full "
-        "rendered report (Tables 2-17, Figures 5-7, trajectories) is [report.md](report.md).",
+        "Produced by `make sujecki2026` (runs of `specs/sujecki2026/study.yaml` and its "
+        f"variants, then the runners), at commits: {', '.join(made)}. Every number of ours "
+        "below is read by `runners/sujecki2026_report.py` from the JSON files in this folder; "
+        "the full rendered report (Tables 2-17, Figures 5-7, every evaluation cell, "
+        "trajectories) is [report.md](report.md).",
         "",
-        "## Headline",
+        "## Headline: the final held-out suite",
         "",
-        "| | paper (Unity ML-Agents, GPU) | uavspec (this run, 2 CPU cores) |",
-        "| --- | --- | --- |",
-        f"| PPO, unseen scenario, 100 attempts | {ppo_paper}/100 | "
-        f"{_evaluation_line(results, 'ppo')} |",
-        f"| PPO, 3 training seeds | – | {_repeats_line(results, 'ppo')} |",
-        f"| REINFORCE, unseen scenario, 100 attempts | {rf_paper}/100 | "
-        f"{_evaluation_line(results, 'reinforce')} |",
-        f"| REINFORCE, 3 training seeds | – | {_repeats_line(results, 'reinforce')} |",
-        f"| whole study (both algorithms, all stages and trials, tests) | about {PAPER_HOURS} "
-        f"GPU-hours | {_wall_minutes(results):.1f} min wall-clock |",
+        "Run once, at the end of the study; no setting of the study was chosen on it (its "
+        "cost was measured once on the previous study's policy while the suite was written). "
+        "Each cell is 20 fixed tree layouts x 25 start and target draws, met by every policy "
+        "alike. Success rates with 95 % intervals that respect how the episodes were drawn: "
+        "a bootstrap over the 20 layouts for one policy, a two-level bootstrap (training "
+        "seeds, then layouts) for the 3 repeated seeds; never a pooled interval over episodes "
+        "that share a layout. What each cell changes and why is in "
+        "[specs/sujecki2026/final_suite.md](../../specs/sujecki2026/final_suite.md).",
         "",
-        "Intervals: Wilson 95 % on one test's 100 episodes; Student-t 95 % over the seeds' "
-        "success rates; Wilson on the pooled episodes.",
+        *_suite_table(results, equal, final, manifest),
         "",
-        "The committed policies `checkpoints/ppo.pt` and `checkpoints/reinforce.pt` are the "
-        "selected last-stage trials of this run:",
+        f"Budgets of the selected trials (env steps, open field / vertical / trees): PPO "
+        f"{_budget(algos['ppo'])}; REINFORCE {_budget(algos['reinforce'])}"
+        + (
+            f"; REINFORCE at PPO's budget {_budget(equal['algorithms']['reinforce'])}"
+            if equal
+            else ""
+        )
+        + ". The paper's unseen test: PPO "
+        f"{_count(paper_eval.get('ppo', {}).get('successes'))}/100, REINFORCE "
+        f"{_count(paper_eval.get('reinforce', {}).get('successes'))}/100 (one layout, one "
+        f"training run). Whole study: {_wall(results)} wall-clock on 2 CPU cores "
+        f"(`--jobs 2`); the paper: about {PAPER_HOURS} GPU-hours.",
         "",
+        "## Development set",
+        "",
+        "The numbers the study's choices (budgets, search ranges, reward weights) were made "
+        "on; `mirrored` is the old 'unseen' test, which is training turned by 180° for "
+        "egocentric sensors (see final_suite.md), kept here and no longer a generalisation "
+        "claim.",
+        "",
+        *_suite_table(results, equal, development, manifest),
+        "",
+        "## Ray noise",
+        "",
+        *_noise_lines(noise),
         "```sh",
-        "uavspec evaluate reports/sujecki2026/checkpoints/ppo.pt "
-        "specs/sujecki2026/test_unseen.yaml --seed 2027",
+        "uavspec evaluate reports/sujecki2026/checkpoints/ppo_noise_dr.pt "
+        "specs/sujecki2026/test_unseen.yaml --set sensors.0.noise_std=0.05",
+        "uavspec evaluate reports/sujecki2026/checkpoints/ppo.pt specs/sujecki2026/study.yaml "
+        "--scenario in_distribution   # one cell of results.json, exactly",
         "```",
         "",
-        "(2027 is the study's evaluation seed, spec seed + 1; any other seed draws other "
-        "start positions and targets.)",
+        "## REINFORCE vs PPO like for like",
         "",
-        "## Line by line",
+        "study.yaml gives REINFORCE the paper's episode budgets (250 / 260 / 260 episodes) and "
+        "PPO far more steps; `equal_budget.yaml` gives REINFORCE PPO's steps in every stage "
+        "(its columns above). Both REINFORCE runs take the log-probability of the raw Gaussian "
+        "sample (the env gets the clamped action) with a mean baseline and a fixed std; the "
+        "paper's variant (no baseline, learned std) is the replay's.",
         "",
-        "| paper | uavspec | difference, and why |",
-        "| --- | --- | --- |",
-        "| Unity scene with PhysX, ML-Agents | analytic batched quadrotor: X frame, first-order "
-        "rotor lag, linear drag, cascaded PID (attitude → rates → motors); 50 Hz physics, a "
-        "decision every 5 steps | a different simulator: the numbers of returns and times are "
-        "not comparable one to one, the protocol is |",
-        "| bounded area, ground, trees, target, operational radius, mission time limit | "
-        "cylinder of 40 m radius, ground, 25 m ceiling; operational radius 35 m "
-        "(`leave_radius`); 200 (stage 1) / 250 decisions = 20 / 25 s | the paper does not "
-        "give its sizes; ours are chosen to fit its figures |",
-        "| stage 1: forward/backward only | pitch only (throttle, roll, yaw rate locked); target "
-        "12-24 m straight ahead at 5 m | as the paper |",
-        "| stage 2: adds the vertical axis | throttle unlocked; target height 2-10 m | as the "
-        "paper |",
-        "| stage 3: trees in varied layouts, full multi-axis control | 4-12 trees (trunk "
-        "radius 0.3-0.6 m, 8-14 m tall) in a new random layout every episode; target box 14-30 m "
-        "ahead, ±12 m sideways, 2-10 m up; start box ±2 × ±4 m, heading ±20° off the target | "
-        "the paper gives no counts or sizes |",
-        "| unseen test: one fixed tree layout and target location, varied start positions | "
-        "one fixed layout (seed 170, 9 trees) on the other side of the start (x < 0), the "
-        "target drawn in a 10 × 24 × 6 m box, start positions in a 4 × 8 × 4 m box | harder "
-        "than the paper's single target location; targets and starts keep the layouts' 4 m "
-        "clearance from trunks |",
-        "| 146 observations: rays for ground, obstacles and target, plus internal state; no "
-        "privileged simulator state | 147: 27 rays (9 azimuths ±60° × 3 layers 0/−20/−45°) × "
-        "(3 tags + miss + distance), IMU 8 (body velocity, roll and pitch, rates), and the "
-        "target's offset in the heading frame and distance 4; never the UAV's own position | "
-        "the target offset is ours: the paper's agent sees the target only when a ray hits it "
-        "(the ablation's `no_target_bearing` row measures that sensing); the rays are sphere "
-        "casts of 0.5 m radius, ML-Agents' default (thin rays let 1 m trunks slip between two "
-        "rays from 4 m on) |",
-        "| 14 reward terms, weights tuned and not published | the 14 terms with our weights "
-        "(`specs/sujecki2026/base.yaml`), plus `out_of_bounds` | our world has a ceiling; "
-        "without a cost for leaving through it policies learned to escape dense trees "
-        "upwards |",
-        "| REINFORCE 146-64-32-16-4, PPO actor the same, critic 64-32-16-1, ReLU | the same "
-        "sizes (147 inputs) | – |",
-        "| 4, 4, 2 candidates per stage; the best carried over | 4, 4, 2 Optuna trials (seeded "
-        "TPE, random start), selected by the mean success rate of the last 2 evaluations "
-        "(performance and stability), carried over | the paper picks by inspection of curves; "
-        "our rule is written in the spec |",
-        f"| budgets PPO 50,000 / 65,000 / 65,000 steps; REINFORCE 250 / 260 / 260 episodes | "
-        f"PPO: {_budget_line(results, 'ppo')}; REINFORCE: {_budget_line(results, 'reinforce')} | "
-        "PPO needs far more samples for the trees here: 1M steps reached 65-83 % in the unseen "
-        "test, 1.5-2.5M 91-98 % (runs during development, not in this report) |",
-        "| search values of Tables 2, 4, 7, 9, 12, 14 | ranges that cover every published value "
-        "(`specs/sujecki2026/study.yaml`); `replay.yaml` runs the published values themselves | "
-        "– |",
-        "| final test: 100 attempts, one training run | 100 deterministic attempts, and the "
-        "selected chain retrained from scratch with 3 more seeds | the seeds show the spread "
-        "the paper could not |",
-        "",
+        *_gradient_lines(gradients),
         "## Stage by stage (selected trials; Tables 6, 11, 16)",
         "",
         "Returns differ in scale, not only in quality: the paper's reward weights are "
-        "unpublished, ours give +50 (plus a time bonus) for the target. The paper's REINFORCE "
-        "tables call the mean return 'success rate'. Ours are the last evaluation of the "
-        "selected trial (deterministic policy, training scenario of the stage).",
+        "unpublished, ours give +50 (plus a time bonus) for the target. Ours are the last "
+        "evaluation of the selected trial (deterministic policy, training scenario of the "
+        "stage); in brackets what decided the selection (the select metric, or the declared "
+        "tie-breaker when the metric tied).",
         "",
         "| algorithm | stage | selected | paper return | our return | paper length | "
         "our length | our success |",
         "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |",
         *_stage_rows(results, paper),
         "",
+        "Search: stages 1-2 use TPE with 2 random start-up trials and the median pruner from "
+        "the second evaluation, so that both act within 4 trials; the trees stage's 2 trials "
+        "are declared random search (TPE cannot act within 2).",
+        "",
     ]
     if replay is not None:
         lines += [
             "## The paper's own settings (replay.yaml)",
             "",
-            "Each test of Tables 2, 4, 7, 9, 12 and 14 replayed as one trial, with the paper's "
-            f"budgets; {_wall_minutes(replay):.1f} min. Full report: [replay/report.md]"
-            "(replay/report.md).",
+            "Each test of Tables 2, 4, 7, 9, 12 and 14 replayed as one trial with the paper's "
+            "budgets and cadence (one env: PPO updates every 150-200 steps, REINFORCE after "
+            "every episode), the paper's chosen tests carried (`select.slot`), its REINFORCE "
+            "(no baseline, learned std) and its reward forms; "
+            f"{_wall(replay)}. Full report: [replay/report.md](replay/report.md).",
             "",
-            "| | paper | replay in uavspec |",
-            "| --- | --- | --- |",
-            f"| PPO, unseen scenario | {ppo_paper}/100 | {_evaluation_line(replay, 'ppo')} |",
-            f"| PPO, 3 seeds | – | {_repeats_line(replay, 'ppo')} |",
-            f"| REINFORCE, unseen scenario | {rf_paper}/100 | "
-            f"{_evaluation_line(replay, 'reinforce')} |",
-            f"| REINFORCE, 3 seeds | – | {_repeats_line(replay, 'reinforce')} |",
-            "",
-            f"How the replayed PPO policy fails: {_failures(replay, 'ppo')}. The settings are "
-            "the paper's; the budgets (65,000 steps in each of stages 2 and 3) are what the "
-            "study raises.",
+            *_suite_table(replay, None, _scenario_names(replay, "final"), manifest),
             "",
         ]
-    if paper_sensing is not None:
+    sensing = variants["paper_sensing"]
+    if sensing is not None:
         lines += [
             "## The paper's sensing exactly (paper_sensing.yaml)",
             "",
             "The same study without the target bearing sensor: rays and IMU only (143 "
-            "observations), the target seen only when a ray hits it; "
-            f"{_wall_minutes(paper_sensing):.1f} min.",
+            f"observations), the target seen only when a ray hits it; {_wall(sensing)}.",
             "",
-            "| | paper | study.yaml (with bearing) | paper_sensing.yaml |",
-            "| --- | --- | --- | --- |",
-            f"| PPO, unseen scenario | {ppo_paper}/100 | {_evaluation_line(results, 'ppo')} | "
-            f"{_evaluation_line(paper_sensing, 'ppo')} |",
-            f"| PPO, 3 seeds | – | {_repeats_line(results, 'ppo')} | "
-            f"{_repeats_line(paper_sensing, 'ppo')} |",
-            f"| REINFORCE, unseen scenario | {rf_paper}/100 | "
-            f"{_evaluation_line(results, 'reinforce')} | "
-            f"{_evaluation_line(paper_sensing, 'reinforce')} |",
-            "",
-            _sensing_verdict(results, paper_sensing),
+            *_suite_table(sensing, None, _scenario_names(sensing, "final"), manifest),
             "",
         ]
-    for title, path in (
-        ("Observation ablation (the paper's future work)", ablation),
-        ("Beyond the one unseen layout", robustness),
-    ):
-        if path is not None:
-            lines += [f"## {title}", "", *_embedded(Path(path)), ""]
+    if (out / "ablation.md").is_file():
+        lines += ["## Observation ablation", "", *_embedded(out / "ablation.md"), ""]
     lines += [
-        "## What differs and is not explained by the protocol",
+        "## What differs from the paper",
         "",
-        "- REINFORCE: a Monte-Carlo policy gradient with a fixed exploration std and a mean "
-        "baseline in study.yaml (the paper's has no baseline and a 'dynamic' std: replay.yaml "
-        "runs that variant, baseline none and a learned std); it has no critic and learns from "
-        "whole episodes, and with the paper's episode budgets it sees few samples: "
-        f"{_steps_line(results, 'reinforce')} env steps in its selected trials, against "
-        f"{_steps_line(results, 'ppo')} for PPO.",
-        "- Hardware: the paper trains in Unity on a GPU (Tables 3-15 give minutes per test); "
-        "ours is a numba-compiled batched simulator on 2 CPU cores, 16 envs per trial, two "
-        "trials at a time (`--jobs 2`).",
+        "- Simulator: an analytic batched quadrotor (X frame, first-order rotor lag, linear "
+        "drag, cascaded PID attitude → rates → motors; 50 Hz physics, a decision every 5 "
+        "steps) instead of Unity/PhysX; crashes and success are decided on every physics "
+        "step's swept segment. The paper's cascade also has a position loop and its target is "
+        "a ground location; ours is a 1.5 m sphere in the air.",
+        "- Observations: 147 (27 sphere-cast rays x 5, IMU 8, target bearing and distance 4); "
+        "the bearing is ours (the paper's agent sees the target through its rays only: "
+        "`paper_sensing.yaml` and the ablation's `no_target_bearing`).",
+        "- Rewards: the 14 terms with our weights (unpublished in the paper) plus "
+        "`out_of_bounds` (our world has a ceiling); approach and moving-away as progress "
+        "terms, the trigger as a dense zone; the replay uses the paper's forms (per-step "
+        "indicators, a trigger on entry, `stable_flight`).",
+        "- Stage 3 draws 4-12 trees per episode; the replay's stage 2 places 1-2 trees on the "
+        "path as the paper's second configuration does.",
         "",
     ]
     return "\n".join(lines)
@@ -361,36 +479,23 @@ def comparison(
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--run", default="runs/sujecki2026")
-    parser.add_argument("--replay", default=None)
-    parser.add_argument("--ablation", default="reports/sujecki2026/ablation.md")
-    parser.add_argument("--robustness", default="reports/sujecki2026/robustness.md")
-    parser.add_argument("--paper-sensing", default=None, help="run of paper_sensing.yaml")
+    parser.add_argument("--noise-dr", dest="noise_dr", default="runs/sujecki2026-noise-dr")
+    parser.add_argument(
+        "--equal-budget", dest="equal_budget", default="runs/sujecki2026-equal-budget"
+    )
+    parser.add_argument(
+        "--paper-sensing", dest="paper_sensing", default="runs/sujecki2026-paper-sensing"
+    )
+    parser.add_argument("--replay", default="runs/sujecki2026-replay")
     parser.add_argument("--out", default="reports/sujecki2026")
-    parser.add_argument("--command", default="uavspec run specs/sujecki2026/study.yaml --jobs 2")
+    parser.add_argument(
+        "--render-only", action="store_true", help="write README.md from the files in --out"
+    )
     args = parser.parse_args()
-    run, out = Path(args.run), Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    for name in ("report.md", "plots", "tables", "replay", "checkpoints"):
-        target = out / name
-        if target.is_dir():
-            shutil.rmtree(target)
-        elif target.exists():
-            target.unlink()
-    _render(run, out)
-    results = _results(run)
-    shutil.copyfile(run / "results.json", out / "results.json")
-    _copy_manifest(run, out / "manifest.json")
-    _copy_checkpoints(run, results, out)
-    replay = None
-    if args.replay:
-        _render(Path(args.replay), out / "replay")
-        replay = _results(Path(args.replay))
-        shutil.copyfile(Path(args.replay) / "results.json", out / "replay" / "results.json")
-    ablation = args.ablation if Path(args.ablation).is_file() else None
-    robustness = args.robustness if Path(args.robustness).is_file() else None
-    paper_sensing = _results(Path(args.paper_sensing)) if args.paper_sensing else None
-    text = comparison(results, replay, ablation, robustness, args.command, paper_sensing)
-    (out / "README.md").write_text(text + "\n", encoding="utf-8")
+    out = Path(args.out)
+    if not args.render_only:
+        collect(args, out)
+    (out / "README.md").write_text(readme(out) + "\n", encoding="utf-8")
     print(f"wrote {out}/README.md")
     return 0
 

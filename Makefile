@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-train sujecki2026 sujecki2026-report clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-train quickstart-report sujecki2026 sujecki2026-report clean
 
 setup: $(STAMP)
 
@@ -60,6 +60,12 @@ sujecki2026-report: setup
 	  --checkpoint ppo=reports/sujecki2026/checkpoints/ppo.pt \
 	  --checkpoint ppo_noise_dr=reports/sujecki2026/checkpoints/ppo_noise_dr.pt
 	$(BIN)/python runners/sujecki2026_report.py --render-only
+
+# The quickstart reference report: the study, its rendered report and the files it was read from.
+quickstart-report: setup
+	$(BIN)/uavspec run specs/quickstart.yaml --out runs/quickstart --no-report
+	$(BIN)/uavspec report runs/quickstart --out reports/quickstart
+	cp runs/quickstart/results.json runs/quickstart/manifest.json reports/quickstart/
 
 clean:
 	rm -rf $(VENV) runs

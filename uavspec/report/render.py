@@ -6,6 +6,7 @@ typed in. Timing and resource fields, which differ between identical runs, carry
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +46,18 @@ def _figure(path: Path, out: Path, caption: str) -> str:
     return f"![{caption}]({path.relative_to(out).as_posix()})\n"
 
 
-def _header(results: Results, title: str) -> list[str]:
+def _commit(run_dir: Path) -> str | None:
+    """The commit the run was made at, from its manifest (``+dirty`` with local changes)."""
+    manifest = run_dir / "manifest.json"
+    if not manifest.is_file():
+        return None
+    git = json.loads(manifest.read_text(encoding="utf-8")).get("git") or {}
+    if not git.get("commit"):
+        return None
+    return str(git["commit"])[:10] + ("+dirty" if git.get("dirty") else "")
+
+
+def _header(results: Results, title: str, commit: str | None = None) -> list[str]:
     spec: dict[str, Any] = results.get("spec", {})
     timing: dict[str, Any] = results.get("timing", {})
     heading = title or f"Study report: {spec.get('name')}"
@@ -56,6 +68,8 @@ def _header(results: Results, title: str) -> list[str]:
         f"- algorithms: {', '.join(results['algorithms'])}",
         f"- stages: {', '.join(stage_names(results))}",
     ]
+    if commit:
+        lines.append(f"- made at commit `{commit}`")
     if timing:
         lines.append(
             f"- started {timing.get('started')}, finished {timing.get('finished')}, "
@@ -119,7 +133,8 @@ def render_report(run_dir: Path, out: Path | None = None) -> Path:
     results = load_results(run_dir)
     out = Path(out) if out is not None else run_dir / REPORT_DIR
     out.mkdir(parents=True, exist_ok=True)
-    lines = _header(results, str(report_settings(run_dir).get("title") or ""))
+    title = str(report_settings(run_dir).get("title") or "")
+    lines = _header(results, title, _commit(run_dir))
     lines += _stage_sections(run_dir, results, out)
     lines += _evaluation_sections(run_dir, results, out)
     report = out / REPORT_FILE

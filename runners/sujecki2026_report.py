@@ -194,6 +194,14 @@ def _seeds(cell: dict[str, Any] | None) -> str:
     return f"{_pct(rep['mean'])}{_interval(rep.get('interval'))} ({rates})"
 
 
+def _failures(cell: dict[str, Any] | None) -> str:
+    """The outcomes other than success of the selected policy in one cell."""
+    if not cell or not cell.get("evaluation"):
+        return "–"
+    outcomes = cell["evaluation"]["outcomes"]
+    return ", ".join(f"{k} {v}" for k, v in outcomes.items() if k != "success" and v) or "none"
+
+
 def _scenario_names(results: dict[str, Any], wanted: str) -> list[str]:
     algo = next(iter(results["algorithms"].values()))
     return [n for n, c in (algo.get("scenarios") or {}).items() if c.get("set") == wanted]
@@ -223,9 +231,9 @@ def _suite_table(
 ) -> list[str]:
     algos = results["algorithms"]
     spec = manifest.get("spec") or {}
-    header = "| cell | what differs from training | PPO (selected) | PPO, repeat seeds | "
-    header += "REINFORCE (selected) | REINFORCE, repeat seeds |"
-    rule = "| --- | --- | ---: | --- | ---: | --- |"
+    header = "| cell | what differs from training | PPO (selected) | how it fails | "
+    header += "PPO, repeat seeds | REINFORCE (selected) | REINFORCE, repeat seeds |"
+    rule = "| --- | --- | ---: | --- | --- | ---: | --- |"
     if equal is not None:
         header += " REINFORCE at PPO's budget (selected) | at PPO's budget, repeat seeds |"
         rule += " ---: | --- |"
@@ -234,6 +242,7 @@ def _suite_table(
     for name in names:
         row = (
             f"| `{name}` | {_what(spec, name)} | {_single(_cell(algos.get('ppo'), name))} | "
+            f"{_failures(_cell(algos.get('ppo'), name))} | "
             f"{_seeds(_cell(algos.get('ppo'), name))} | "
             f"{_single(_cell(algos.get('reinforce'), name))} | "
             f"{_seeds(_cell(algos.get('reinforce'), name))} |"
@@ -242,6 +251,45 @@ def _suite_table(
             row += f" {_single(_cell(eq, name))} | {_seeds(_cell(eq, name))} |"
         lines.append(row)
     return lines
+
+
+WHY = {
+    "high_targets": "the targets sit above anything the trees stage drew (2-10 m), among "
+    "trunks up to 14 m tall: the policy was never rewarded for climbing past 10 m, and the "
+    "training seeds disagree on whether it does",
+    "ray_noise": "every element of every ray reading carries noise of 5 % of the range, which "
+    "the policy never saw in training; the noise-randomised variant below is the answer",
+    "dense_trees": "more trunks than the trees stage ever drew (14-18 against 4-12): "
+    "gaps narrower than in training",
+}
+"""Why a harder cell may be harder: interpretation, printed only where the cell is below
+:data:`TARGET` (its numbers come from the results)."""
+
+TARGET = 0.9
+
+
+def _harder_lines(results: dict[str, Any], names: list[str]) -> list[str]:
+    """One line per final cell where PPO's repeat-seed mean is below :data:`TARGET`."""
+    lines = []
+    for name in names:
+        cell = _cell(results["algorithms"].get("ppo"), name) or {}
+        rep = cell.get("seed_repeats") or {}
+        if not rep or rep["mean"] >= TARGET:
+            continue
+        seeds = ", ".join(_pct(r) for r in rep["success_rates"])
+        reason = WHY.get(name, "see report.md for its outcomes")
+        lines.append(
+            f"- `{name}`: {100 * rep['mean']:.1f} % over the seeds ({seeds}); the selected policy's "
+            f"failures: {_failures(cell)}. {reason[0].upper() + reason[1:]}."
+        )
+    if not lines:
+        return []
+    return [
+        f"Cells where PPO stays below {_pct(TARGET)} (said plainly rather than left out):",
+        "",
+        *lines,
+        "",
+    ]
 
 
 def _noise_lines(noise: dict[str, Any] | None) -> list[str]:
@@ -369,6 +417,7 @@ def readme(out: Path) -> str:
         "",
         *_suite_table(results, equal, final, manifest),
         "",
+        *_harder_lines(results, final),
         f"Budgets of the selected trials (env steps, open field / vertical / trees): PPO "
         f"{_budget(algos['ppo'])}; REINFORCE {_budget(algos['reinforce'])}"
         + (

@@ -3,8 +3,9 @@
 Defaults follow CleanRL ``ppo_continuous_action.py`` except the batch shape, which is made for
 natively batched envs: 32 envs x 64 steps = 2,048 samples per iteration (CleanRL: 1 x 2,048),
 4 minibatches of 512 (CleanRL: 32 of 64) and 4 epochs (CleanRL: 10), i.e. 16 gradient steps per
-iteration instead of 320. On ``specs/quickstart.yaml`` this reaches 80 % success about as fast
-in samples and several times faster in wall-clock time (``runners/bench_train.py``).
+iteration instead of 320. Against SB3's PPO set up the same way (``runners/bench_train.py``,
+``reports/bench/train.md``) the two are close: a matched configuration learns the quickstart
+task in about the same samples and wall-clock time.
 """
 
 from __future__ import annotations

@@ -229,27 +229,35 @@ def _budget(algo: dict[str, Any]) -> str:
 def _suite_table(
     results: dict[str, Any], equal: dict[str, Any] | None, names: list[str], manifest: dict
 ) -> list[str]:
+    """One row per cell: PPO (selected, how it fails, repeat seeds), REINFORCE (selected,
+    repeat seeds) where the run trained it, and REINFORCE at PPO's budget when given."""
     algos = results["algorithms"]
     spec = manifest.get("spec") or {}
-    header = "| cell | what differs from training | PPO (selected) | how it fails | "
-    header += "PPO, repeat seeds | REINFORCE (selected) | REINFORCE, repeat seeds |"
-    rule = "| --- | --- | ---: | --- | --- | ---: | --- |"
-    if equal is not None:
-        header += " REINFORCE at PPO's budget (selected) | at PPO's budget, repeat seeds |"
-        rule += " ---: | --- |"
-    lines = [header, rule]
+    columns: list[tuple[str, str, Any]] = []  # (header, alignment, cell -> text)
+    if "ppo" in algos:
+        columns += [
+            ("PPO (selected)", "---:", lambda n: _single(_cell(algos["ppo"], n))),
+            ("how it fails", "---", lambda n: _failures(_cell(algos["ppo"], n))),
+            ("PPO, repeat seeds", "---", lambda n: _seeds(_cell(algos["ppo"], n))),
+        ]
+    if "reinforce" in algos:
+        columns += [
+            ("REINFORCE (selected)", "---:", lambda n: _single(_cell(algos["reinforce"], n))),
+            ("REINFORCE, repeat seeds", "---", lambda n: _seeds(_cell(algos["reinforce"], n))),
+        ]
     eq = (equal or {}).get("algorithms", {}).get("reinforce")
+    if eq is not None:
+        columns += [
+            ("REINFORCE at PPO's budget (selected)", "---:", lambda n: _single(_cell(eq, n))),
+            ("at PPO's budget, repeat seeds", "---", lambda n: _seeds(_cell(eq, n))),
+        ]
+    lines = [
+        "| cell | what differs from training | " + " | ".join(c[0] for c in columns) + " |",
+        "| --- | --- | " + " | ".join(c[1] for c in columns) + " |",
+    ]
     for name in names:
-        row = (
-            f"| `{name}` | {_what(spec, name)} | {_single(_cell(algos.get('ppo'), name))} | "
-            f"{_failures(_cell(algos.get('ppo'), name))} | "
-            f"{_seeds(_cell(algos.get('ppo'), name))} | "
-            f"{_single(_cell(algos.get('reinforce'), name))} | "
-            f"{_seeds(_cell(algos.get('reinforce'), name))} |"
-        )
-        if equal is not None:
-            row += f" {_single(_cell(eq, name))} | {_seeds(_cell(eq, name))} |"
-        lines.append(row)
+        cells = " | ".join(c[2](name) for c in columns)
+        lines.append(f"| `{name}` | {_what(spec, name)} | {cells} |")
     return lines
 
 
@@ -443,6 +451,17 @@ def readme(out: Path) -> str:
         "## Ray noise",
         "",
         *_noise_lines(noise),
+        *(
+            [
+                "The noise-randomised PPO on the final suite (its own selection and repeat "
+                f"seeds; {_wall(variants['noise_dr'])}):",
+                "",
+                *_suite_table(variants["noise_dr"], None, final, manifest),
+                "",
+            ]
+            if variants["noise_dr"]
+            else []
+        ),
         "```sh",
         "uavspec evaluate reports/sujecki2026/checkpoints/ppo_noise_dr.pt "
         "specs/sujecki2026/test_unseen.yaml --set sensors.0.noise_std=0.05",

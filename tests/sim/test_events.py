@@ -1,9 +1,11 @@
-"""The events table: one env per situation, compared as whole arrays."""
+"""The events table: one env per situation, compared as whole arrays, under both backends."""
 
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
+from uavspec.sim import _jit
 from uavspec.sim.events import detect_events
 from uavspec.sim.types import BodyState, Events, Frame, ObstacleArrays, SceneInfo
 from uavspec.spec.task import Termination
@@ -44,6 +46,12 @@ POSITIONS = [
 STEPS = [3, 3, 3, 3, 3, 3, 3, 3, 3, 100]
 
 
+@pytest.fixture(autouse=True, params=_jit.BACKENDS)
+def backend(request: pytest.FixtureRequest):
+    with _jit.use_backend(request.param):
+        yield request.param
+
+
 def flags(*on: int) -> np.ndarray:
     out = np.zeros(len(POSITIONS), dtype=bool)
     out[list(on)] = True
@@ -76,3 +84,23 @@ def test_cylinder_world_bounds() -> None:
     pos = [[14.0, 0.0, 5.0], [11.0, 11.0, 5.0], [0.0, -15.5, 5.0]]
     ev = detect_events(frame(pos, [0, 0, 0]), scene("cylinder"), Termination())
     np.testing.assert_array_equal(ev.out_of_bounds, [False, True, True])
+
+
+@pytest.mark.parametrize("shape", ["box", "cylinder"])
+def test_first_event_on_random_paths_agrees_across_backends(shape: str) -> None:
+    """Paths of 5 physics steps wandering through the trunk, the target, the ground and the
+    walls: the compiled first-event search gives the numpy reference's events."""
+    rng = np.random.default_rng(7)
+    n, steps = 400, 5
+    start = rng.uniform([-22, -12, 0.5], [22, 12, 32], (n, 3))
+    path = start + np.cumsum(rng.normal(0.0, 1.5, (steps + 1, n, 3)), axis=0)
+    path[0] = start
+    ends = frame(path[-1], rng.integers(0, 120, n))
+    results = {}
+    for name in _jit.BACKENDS:
+        with _jit.use_backend(name):
+            results[name] = detect_events(ends, scene(shape), Termination(max_steps=100), path)
+    reference, compiled = results["numpy"], results["numba"]
+    for field in ("success", "crash_ground", "crash_obstacle", "out_of_bounds", "timeout"):
+        np.testing.assert_array_equal(getattr(compiled, field), getattr(reference, field))
+    assert reference.outcome_codes().min() == 0 and len(set(reference.outcome_codes())) >= 5

@@ -317,12 +317,13 @@ class BatchedSim:
         )
 
     def _observe(self, reset_mask: np.ndarray | None) -> np.ndarray:
-        frame = self._frame(self.action, self.steps)
-        if reset_mask is not None:
+        """Read the sensors: of the frame just stepped to, or after a reset of ``reset_mask``."""
+        if reset_mask is None:
+            obs = self.pipeline.observe(self.frame)
+        else:
+            frame = self._frame(self.action, self.steps)
             self.frame = frame
             obs = self.pipeline.reset(frame, reset_mask)
-        else:
-            obs = self.pipeline.observe(frame)
         weights = self.rewards.observed_weights()
         if weights is not None:
             obs = np.concatenate([obs, weights.astype(np.float32)], axis=1)

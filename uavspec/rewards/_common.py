@@ -5,13 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 from uavspec.errors import CompatibilityError, did_you_mean
-from uavspec.sim.rotation import quat_to_euler
 from uavspec.sim.types import Frame, SceneInfo
 
 
 def target_distance(frame: Frame) -> np.ndarray:
     """(N,) Euclidean distance ``d = |p - target|`` [m] of each env's body to its target."""
-    return np.linalg.norm(frame.body.position - frame.target, axis=1)
+    return frame.target_distance
 
 
 def height_offset(frame: Frame) -> np.ndarray:
@@ -21,7 +20,7 @@ def height_offset(frame: Frame) -> np.ndarray:
 
 def yaw(frame: Frame) -> np.ndarray:
     """(N,) heading [rad] in (-pi, pi] from the body attitude (ZYX Euler yaw)."""
-    return quat_to_euler(frame.body.attitude)[:, 2]
+    return frame.yaw
 
 
 def wrap_angle(angle: np.ndarray) -> np.ndarray:

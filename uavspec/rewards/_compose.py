@@ -63,6 +63,10 @@ class RewardFunction:
         self.objective_names = self._objectives(term_objectives)
         index = {name: k for k, name in enumerate(self.objective_names)}
         self._objective_index = np.array([index[o] for o in term_objectives], dtype=np.int64)
+        self._plan = [  # what every step reads: term, name, weight, objective column
+            (term, term.name, term.config.weight, int(k))
+            for term, k in zip(self.terms, self._objective_index, strict=True)
+        ]
         self._ranges = self._sample_ranges()
         self._weights = self._initial_weights()
         self.reset(np.ones(num_envs, dtype=bool))
@@ -131,14 +135,14 @@ class RewardFunction:
         n = self.num_envs
         contributions: dict[str, np.ndarray] = {}
         vector = np.zeros((n, len(self.objective_names)))
-        for term, k in zip(self.terms, self._objective_index, strict=True):
+        for term, name, weight, k in self._plan:
             value = np.asarray(term(transition), dtype=np.float64)
             if value.shape != (n,):
                 raise ValueError(
-                    f"reward term {term.name!r} must return shape ({n},), but got {value.shape}"
+                    f"reward term {name!r} must return shape ({n},), but got {value.shape}"
                 )
-            contribution = term.config.weight * value
-            contributions[term.name] = contribution
+            contribution = weight * value
+            contributions[name] = contribution
             vector[:, k] += contribution
         if self._weights is None:
             reward = vector.sum(axis=1)

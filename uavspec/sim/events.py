@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from uavspec.sim import _events_kernel, _jit
 from uavspec.sim.geometry import obstacle_clearance
 from uavspec.sim.sweep import segment_point_distance, swept_obstacle_contact
 from uavspec.sim.types import Events, Frame, SceneInfo
@@ -54,28 +55,58 @@ def detect_events(
         path = p[None]
     if path.shape[0] == 1:
         path = np.concatenate([path, path])
-    a, b = path[:-1], path[1:]  # (R, N, 3): the segments
     cr = scene.collision_radius
-    success = segment_point_distance(a, b, frame.target[None]) <= scene.target_radius
-    # z is linear along a segment: its ends are its extremes (the start was the last end)
-    ground = (b[..., 2] - cr <= scene.ground) & termination.crash_ground
-    obstacle = np.zeros_like(ground)
     if termination.crash_obstacle:
         obstacle = swept_obstacle_contact(path, frame.obstacles, cr, scene.ground)
-    out = outside_world(b, scene) & termination.out_of_bounds
-    happened = success | ground | obstacle | out
-    first = np.argmax(happened, axis=0)  # the first segment with an event (0 if none)
-    rows = np.arange(p.shape[0])
+    else:
+        obstacle = np.zeros((path.shape[0] - 1, path.shape[1]), dtype=bool)
+    if _jit.backend() == "numba":
+        first = _events_kernel.first_events(
+            np.ascontiguousarray(path, dtype=np.float64), obstacle,
+            np.ascontiguousarray(frame.target, dtype=np.float64), scene.target_radius, cr,
+            scene.ground, termination.crash_ground, termination.out_of_bounds,
+            scene.world_shape == "box", _world_bounds(scene),
+        )  # fmt: skip
+        success, ground, obstacle_hit, out = first
+    else:
+        success, ground, obstacle_hit, out = _first_events(path, obstacle, frame, scene, termination)
     clearance = obstacle_clearance(p, frame.obstacles, ground=scene.ground)
     trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
     return Events(
-        success=success[first, rows],
-        crash_ground=ground[first, rows],
-        crash_obstacle=obstacle[first, rows],
-        out_of_bounds=out[first, rows],
+        success=success,
+        crash_ground=ground,
+        crash_obstacle=obstacle_hit,
+        out_of_bounds=out,
         timeout=np.asarray(frame.step) >= termination.max_steps,
         obstacle_trigger=trigger,
     )
+
+
+def _first_events(
+    path: np.ndarray,
+    obstacle: np.ndarray,
+    frame: Frame,
+    scene: SceneInfo,
+    termination: Termination,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The numpy reference of the first-event search: each (N,) bool."""
+    a, b = path[:-1], path[1:]  # (R, N, 3): the segments
+    success = segment_point_distance(a, b, frame.target[None]) <= scene.target_radius
+    # z is linear along a segment: its ends are its extremes (the start was the last end)
+    ground = (b[..., 2] - scene.collision_radius <= scene.ground) & termination.crash_ground
+    out = outside_world(b, scene) & termination.out_of_bounds
+    happened = success | ground | obstacle | out
+    first = np.argmax(happened, axis=0)  # the first segment with an event (0 if none)
+    rows = np.arange(path.shape[1])
+    return success[first, rows], ground[first, rows], obstacle[first, rows], out[first, rows]
+
+
+def _world_bounds(scene: SceneInfo) -> np.ndarray:
+    """The world's extent as the kernel takes it (see :func:`_events_kernel.first_events`)."""
+    top = scene.ground + scene.ceiling
+    if scene.world_shape == "box":
+        return np.array([*scene.world_x, *scene.world_y, top], dtype=np.float64)
+    return np.array([*scene.world_center, scene.world_radius, top], dtype=np.float64)
 
 
 __all__ = ["detect_events", "outside_world"]

@@ -55,8 +55,13 @@ def quat_to_euler(q: np.ndarray) -> np.ndarray:
     w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
     roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1.0, 1.0))
-    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return np.stack([roll, pitch, yaw], axis=1)
+    return np.stack([roll, pitch, quat_yaw(q)], axis=1)
+
+
+def quat_yaw(q: np.ndarray) -> np.ndarray:
+    """(N, 4) -> (N,) yaw [rad] alone, the third angle of :func:`quat_to_euler`."""
+    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
 def quat_from_euler(euler: np.ndarray) -> np.ndarray:

@@ -7,8 +7,11 @@ Quaternions are (w, x, y, z) and rotate body vectors into the world frame.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
+
+from uavspec.sim.rotation import quat_to_euler, quat_yaw
 
 FloatArray = np.ndarray
 """A float64 array (physics) or float32 array (observations); shapes are in the docstrings."""
@@ -72,6 +75,9 @@ class Frame:
 
     ``action`` is the last action applied (in [-1, 1], after axis locks), zeros after reset.
     ``step`` counts decision steps since reset; ``elapsed`` is ``step * control_period``.
+
+    Quantities several readers derive (the Euler angles, the distance to the target) are
+    computed on first use and kept with the frame, whose arrays are never written in place.
     """
 
     body: BodyState
@@ -79,6 +85,21 @@ class Frame:
     obstacles: ObstacleArrays
     action: FloatArray  # (N, A)
     step: np.ndarray  # (N,) int64
+
+    @cached_property
+    def euler(self) -> FloatArray:
+        """(N, 3) roll, pitch, yaw [rad] of the body attitude (ZYX, :func:`quat_to_euler`)."""
+        return quat_to_euler(self.body.attitude)
+
+    @cached_property
+    def yaw(self) -> FloatArray:
+        """(N,) yaw [rad] of the body attitude, ``euler[:, 2]`` without roll and pitch."""
+        return quat_yaw(self.body.attitude)
+
+    @cached_property
+    def target_distance(self) -> FloatArray:
+        """(N,) Euclidean distance ``|p - target|`` [m] of each env's body to its target."""
+        return np.linalg.norm(self.body.position - self.target, axis=1)
 
 
 # Outcome codes, shared by events, info["outcome"] and evaluation tables.

@@ -48,8 +48,10 @@ class EpisodeTracker:
         self.returns += rewards
         self.lengths += 1
         for name, values in infos.get("reward_terms", {}).items():
-            self.term_sums.setdefault(name, np.zeros_like(self.returns))
-            self.term_sums[name] += values
+            sums = self.term_sums.get(name)
+            if sums is None:
+                sums = self.term_sums[name] = np.zeros_like(self.returns)
+            sums += values
         if not dones.any():
             return
         episode = infos.get("episode", {})

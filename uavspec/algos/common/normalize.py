@@ -15,7 +15,13 @@ class RunningMeanStd:
 
     def update(self, batch: np.ndarray) -> None:
         """Merge a batch (B, *shape)."""
-        b_mean, b_var, b_count = batch.mean(axis=0), batch.var(axis=0), batch.shape[0]
+        b_count = batch.shape[0]
+        if batch.ndim > 1:  # batch.mean(axis=0) and .var(axis=0), the sum taken once
+            b_mean = np.add.reduce(batch, axis=0) / b_count
+            centred = batch - b_mean
+            b_var = np.add.reduce(centred * centred, axis=0) / b_count
+        else:  # numpy's scalar means differ in the last bit for float32
+            b_mean, b_var = batch.mean(axis=0), batch.var(axis=0)
         delta = b_mean - self.mean
         total = self.count + b_count
         m2 = self.var * self.count + b_var * b_count + delta**2 * self.count * b_count / total

@@ -69,7 +69,9 @@ def detect_events(
         )  # fmt: skip
         success, ground, obstacle_hit, out = first
     else:
-        success, ground, obstacle_hit, out = _first_events(path, obstacle, frame, scene, termination)
+        success, ground, obstacle_hit, out = _first_events(
+            path, obstacle, frame, scene, termination
+        )
     clearance = obstacle_clearance(p, frame.obstacles, ground=scene.ground)
     trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
     return Events(

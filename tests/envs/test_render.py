@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -10,7 +11,7 @@ from PIL import Image
 
 from uavspec.envs.render import render_scene, save_animation
 from uavspec.sim.rotation import quat_from_yaw
-from uavspec.sim.types import BodyState, Frame, ObstacleArrays, SceneInfo
+from uavspec.sim.types import BodyState, Frame, ObstacleArrays, SceneInfo, oriented_boxes
 
 
 def make_scene(shape: str = "box") -> SceneInfo:
@@ -110,3 +111,25 @@ def test_save_animation_png_and_gif(tmp_path: Path) -> None:
         save_animation(frames, tmp_path / "out.mp4")
     with pytest.raises(ValueError, match="at least one"):
         save_animation([], tmp_path / "out.png")
+
+
+def test_a_turned_box_is_drawn_turned() -> None:
+    """The top view draws a box's footprint at its yaw; the side view its extent along x."""
+    from uavspec.envs.render import _box_side, _box_top
+
+    c, s = np.cos(np.pi / 6), np.sin(np.pi / 6)
+    row = np.array([-20.0, 15.0, 5.0, 2.0, 1.0, 5.0, c, s])  # 30 degrees
+    corners = _box_top(row).get_xy()[:4]
+    expect = [(-20 + c * u - s * v, 15 + s * u + c * v) for u, v in [(-2, -1), (2, -1), (2, 1), (-2, 1)]]  # fmt: skip
+    np.testing.assert_allclose(corners, expect, atol=1e-12)
+    side = _box_side(row)
+    np.testing.assert_allclose(
+        [side.get_x(), side.get_width()], [-20 - (2 * c + s), 2 * (2 * c + s)]
+    )
+    frame = make_frame((0, 0, 5))
+    turned = dataclasses.replace(frame.obstacles, boxes=oriented_boxes(frame.obstacles.boxes))
+    turned.boxes[0, 0, 6:] = (c, s)
+    image = render_scene(
+        make_scene(), dataclasses.replace(frame, obstacles=turned), size=(320, 200)
+    )
+    assert not np.array_equal(image, render_scene(make_scene(), frame, size=(320, 200)))

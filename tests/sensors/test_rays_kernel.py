@@ -18,7 +18,11 @@ def random_obstacles(n: int, rng: np.random.Generator) -> ObstacleArrays:
         [rng.uniform(-15, 15, (n, 10, 2)), rng.uniform(0.3, 2, (n, 10, 1)),
          rng.uniform(2, 12, (n, 10, 1))], axis=2,
     )  # fmt: skip
-    box = np.concatenate([rng.uniform(-15, 15, (n, 2, 3)), rng.uniform(0.3, 3, (n, 2, 3))], 2)
+    yaw = rng.uniform(-np.pi, np.pi, (n, 2, 1)) * (rng.random((n, 2, 1)) < 0.7)  # some at 0
+    box = np.concatenate(
+        [rng.uniform(-15, 15, (n, 2, 3)), rng.uniform(0.3, 3, (n, 2, 3)), np.cos(yaw), np.sin(yaw)],
+        2,
+    )
     sph = np.concatenate([rng.uniform(-15, 15, (n, 2, 3)), rng.uniform(0.3, 3, (n, 2, 1))], 2)
     return ObstacleArrays(
         cyl, rng.random((n, 10)) < 0.8, box, rng.random((n, 2)) < 0.7, sph, rng.random((n, 2)) < 0.7

@@ -15,10 +15,10 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Patch, Rectangle
+from matplotlib.patches import Circle, Patch, Polygon, Rectangle
 
 from uavspec.sim.rotation import quat_to_matrix
-from uavspec.sim.types import Frame, SceneInfo
+from uavspec.sim.types import Frame, SceneInfo, oriented_boxes
 
 DPI = 100
 HEADING_LENGTH = 0.06  # heading arrow length as a fraction of the area's horizontal extent
@@ -140,6 +140,21 @@ def _add(ax: Axes, patches: list[Patch], style: dict[str, object]) -> None:
         ax.add_collection(PatchCollection(patches, match_original=False, **style))
 
 
+def _box_top(box: np.ndarray) -> Patch:
+    """A box row (8,) seen from above: its footprint, turned by its yaw."""
+    cx, cy, _, hx, hy, _, c, s = box
+    corners = np.array([(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)])
+    turned = corners @ np.array([[c, s], [-s, c]])  # rows (x, y) -> (c x - s y, s x + c y)
+    return Polygon(turned + np.array([cx, cy]), closed=True)
+
+
+def _box_side(box: np.ndarray) -> Patch:
+    """A box row (8,) seen from the side (x-z): its extent along x at its yaw."""
+    cx, _, cz, hx, hy, hz, c, s = box
+    half = abs(c) * hx + abs(s) * hy
+    return Rectangle((cx - half, cz - hz), 2 * half, 2 * hz)
+
+
 def _draw_top(
     ax: Axes,
     scene: SceneInfo,
@@ -160,7 +175,7 @@ def _draw_top(
     spheres = obstacles.spheres[i][obstacles.sphere_mask[i]]
     margin = scene.trigger_margin
     solid: list[Patch] = [Circle((x, y), r) for x, y, r, _ in cylinders]
-    solid += [Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy) for cx, cy, _, hx, hy, _ in boxes]
+    solid += [_box_top(box) for box in oriented_boxes(boxes)]
     _add(ax, solid, _OBSTACLE)
     _add(ax, [Circle((x, y), r) for x, y, _, r in spheres], _SPHERE)
     if margin > 0:
@@ -194,7 +209,7 @@ def _draw_side(
     boxes = obstacles.boxes[i][obstacles.box_mask[i]]
     spheres = obstacles.spheres[i][obstacles.sphere_mask[i]]
     solid: list[Patch] = [Rectangle((x - r, ground), 2 * r, h) for x, _, r, h in cylinders]
-    solid += [Rectangle((cx - hx, cz - hz), 2 * hx, 2 * hz) for cx, _, cz, hx, _, hz in boxes]
+    solid += [_box_side(box) for box in oriented_boxes(boxes)]
     _add(ax, solid, _OBSTACLE)
     _add(ax, [Circle((x, z), r) for x, _, z, r in spheres], _SPHERE)
     target = frame.target[i]

@@ -16,7 +16,7 @@ from typing import Any
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Rectangle
+from matplotlib.patches import Circle, Polygon, Rectangle
 
 from uavspec.report.results import Results, stage_of, trial_curves
 
@@ -85,15 +85,19 @@ def plot_learning_curves(run_dir: Path, results: Results, stage_name: str, out: 
 
 
 def _draw_obstacles(top: Axes, side: Axes, obstacles: Mapping[str, Sequence[Any]]) -> None:
-    """Cylinders ``[x, y, r, h]``, boxes ``[cx, cy, cz, hx, hy, hz]`` (half sizes), spheres
-    ``[x, y, z, r]``, all in metres."""
+    """Cylinders ``[x, y, r, h]``, boxes ``[cx, cy, cz, hx, hy, hz, cos yaw, sin yaw]`` (half
+    sizes; the last two may be missing: axis-aligned), spheres ``[x, y, z, r]``, in metres."""
     style: dict[str, Any] = {"facecolor": "tab:olive", "edgecolor": "darkolivegreen", "alpha": 0.45}
     for x, y, r, h in obstacles.get("cylinders", []):
         top.add_patch(Circle((x, y), r, **style))
         side.add_patch(Rectangle((x - r, 0.0), 2 * r, h, **style))
-    for cx, cy, cz, hx, hy, hz in obstacles.get("boxes", []):
-        top.add_patch(Rectangle((cx - hx, cy - hy), 2 * hx, 2 * hy, **style))
-        side.add_patch(Rectangle((cx - hx, cz - hz), 2 * hx, 2 * hz, **style))
+    for cx, cy, cz, hx, hy, hz, *turn in obstacles.get("boxes", []):
+        c, s = turn if turn else (1.0, 0.0)  # cos and sin of the yaw
+        box = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
+        corners = [(cx + c * u - s * v, cy + s * u + c * v) for u, v in box]
+        top.add_patch(Polygon(corners, closed=True, **style))
+        half = abs(c) * hx + abs(s) * hy
+        side.add_patch(Rectangle((cx - half, cz - hz), 2 * half, 2 * hz, **style))
     for x, y, z, r in obstacles.get("spheres", []):
         top.add_patch(Circle((x, y), r, **style))
         side.add_patch(Circle((x, z), r, **style))

@@ -15,6 +15,7 @@ import numpy as np
 
 from uavspec.sim._geometry_kernel import _bool, _cast_env, _f64, cast_scratch, ray_groups
 from uavspec.sim._jit import njit
+from uavspec.sim.types import oriented_boxes
 
 
 @njit(inline=True)
@@ -103,6 +104,7 @@ def read_rays(
     direction (:func:`~uavspec.sim._geometry_kernel.ray_groups` of ``local``; only for the
     heading frame, where the rays turn about z alone); default one group per ray."""
     cyl, cyl_mask, box, box_mask, sph, sph_mask = obstacles
+    box = oriented_boxes(box)
     origins = _f64(origins)
     n, r = origins.shape[0], local.shape[0]
     out = np.empty((n, r * (codes.shape[0] + 2)), dtype=np.float32)

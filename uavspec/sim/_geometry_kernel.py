@@ -3,7 +3,8 @@
 The same tests as the numpy reference in :mod:`uavspec.sim.geometry`, written per ray and per
 obstacle: an obstacle is examined by a ray only when it is live (masked in and within the ray
 length of the origin) and the reference's pre-test passes (the ray's horizontal line within
-the trunk radius for cylinders, the bounding sphere for boxes, a real root for spheres).
+the trunk radius for cylinders, the bounding sphere for boxes, a real root for spheres). Boxes
+are (centre, half extents, cos yaw, sin yaw), tested in their own frame as in the reference.
 Two more culls skip only sure misses: a trunk behind a ray cast from outside it, and the line
 test of a whole group of rays that share one horizontal direction (:func:`ray_groups`).
 Distances and tags agree with the reference to rounding (~1e-12; ``sqrt(x² + y²)`` stands for
@@ -18,6 +19,7 @@ import math
 import numpy as np
 
 from uavspec.sim._jit import njit, prange, use_parallel
+from uavspec.sim.types import oriented_boxes
 
 EPS = 1e-12
 TAG_NONE, TAG_GROUND, TAG_OBSTACLE, TAG_TARGET, TAG_BOUNDARY = 0, 1, 2, 3, 4
@@ -108,21 +110,37 @@ def _cylinder_t(
 def _box_t(
     ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, box: np.ndarray
 ) -> float:
-    """Entry distance into the box (centre, half extents) by the slab method; inf on a miss."""
+    """Entry distance into the box (centre, half extents, cos yaw, sin yaw) by the slab method
+    in its frame (the ray turned by ``-yaw`` about the centre; as it is at yaw 0); inf on a
+    miss."""
     px, py, pz = ox - box[0], oy - box[1], oz - box[2]
     c = px * px + py * py + pz * pz - (box[3] * box[3] + box[4] * box[4] + box[5] * box[5])
     b = dx * px + dy * py + dz * pz
     if not b * b >= c:
         return math.inf
+    rx, ry, rz = box[0] - ox, box[1] - oy, box[2] - oz
+    cs, sn = box[6], box[7]
+    if cs != 1.0 or sn != 0.0:
+        rx, ry = cs * rx + sn * ry, cs * ry - sn * rx
+        dx, dy = cs * dx + sn * dy, cs * dy - sn * dx
     entry, leave = -math.inf, math.inf
     for k in range(3):
         d = _nonzero((dx, dy, dz)[k])
-        rel = box[k] - (ox, oy, oz)[k]
+        rel = (rx, ry, rz)[k]
         lo, hi = (rel - box[k + 3]) / d, (rel + box[k + 3]) / d
         entry = max(entry, min(lo, hi))
         leave = min(leave, max(lo, hi))
     entry = max(entry, 0.0)
     return entry if leave >= entry else math.inf
+
+
+@njit()
+def box_excess(x: float, y: float, z: float, b: np.ndarray) -> tuple[float, float, float]:
+    """Per-axis excess ``|p'| - h`` of the point over the box ``b`` (centre, half extents, cos
+    yaw, sin yaw), ``p'`` the point in the box's frame (exact at yaw 0)."""
+    ex, ey = x - b[0], y - b[1]
+    lx, ly = b[6] * ex + b[7] * ey, b[6] * ey - b[7] * ex
+    return abs(lx) - b[3], abs(ly) - b[4], abs(z - b[2]) - b[5]
 
 
 @njit()
@@ -201,9 +219,8 @@ def _cast_env(
         near[0, live], near[1, live], near[2, live], near[3, live] = ex, ey, c2, ground + c3
         live += 1 if cyl_mask[i, k] and gap <= max_length else 0
     for k in range(box.shape[1]):
-        q0 = max(abs(ox - box[i, k, 0]) - box[i, k, 3], 0.0)
-        q1 = max(abs(oy - box[i, k, 1]) - box[i, k, 4], 0.0)
-        q2 = max(abs(oz - box[i, k, 2]) - box[i, k, 5], 0.0)
+        q0, q1, q2 = box_excess(ox, oy, oz, box[i, k])
+        q0, q1, q2 = max(q0, 0.0), max(q1, 0.0), max(q2, 0.0)
         box_live[k] = box_mask[i, k] and math.sqrt(q0 * q0 + q1 * q1 + q2 * q2) <= max_length
     for k in range(sph.shape[1]):
         px, py, pz = ox - sph[i, k, 0], oy - sph[i, k, 1], oz - sph[i, k, 2]
@@ -342,6 +359,7 @@ def cast_rays(
     ``obstacles`` = (cylinders, cylinder_mask, boxes, box_mask, spheres, sphere_mask);
     ``walls`` = (``WALLS_*`` code, parameters) as :func:`_walls_t` reads them."""
     cyl, cyl_mask, box, box_mask, sph, sph_mask = obstacles
+    box = oriented_boxes(box)
     origins, directions = _f64(origins), _f64(directions)
     n, r = directions.shape[:2]
     dist = np.empty((n, r))
@@ -389,9 +407,8 @@ def _clearance_env(
             best = min(best, math.sqrt(a * a + b * b) + min(max(q0, q1), 0.0))
     for k in range(box.shape[1]):
         if box_mask[i, k]:
-            b = box[i, k]
-            d = _box_sdf(abs(px - b[0]) - b[3], abs(py - b[1]) - b[4], abs(pz - b[2]) - b[5])
-            best = min(best, d)
+            q0, q1, q2 = box_excess(px, py, pz, box[i, k])
+            best = min(best, _box_sdf(q0, q1, q2))
     for k in range(sph.shape[1]):
         if sph_mask[i, k]:
             s = sph[i, k]
@@ -414,6 +431,7 @@ def obstacle_clearance(
     """(N,) signed distance to the nearest obstacle, as :func:`uavspec.sim.geometry.
     obstacle_clearance` returns it (serial: one short loop per env)."""
     cyl, cyl_mask, box, box_mask, sph, sph_mask = obstacles
+    box = oriented_boxes(box)
     points = _f64(points)
     out = np.empty(points.shape[0])
     _clearance_serial(

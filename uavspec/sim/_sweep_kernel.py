@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from uavspec.sim._geometry_kernel import box_excess
 from uavspec.sim._jit import njit, prange, use_parallel
 
 _INV_PHI = 0.6180339887498949
@@ -25,9 +26,7 @@ def _cylinder_sdf(x: float, y: float, z: float, c: np.ndarray, ground: float) ->
 
 @njit()
 def _box_sdf(x: float, y: float, z: float, b: np.ndarray) -> float:
-    q0 = abs(x - b[0]) - b[3]
-    q1 = abs(y - b[1]) - b[4]
-    q2 = abs(z - b[2]) - b[5]
+    q0, q1, q2 = box_excess(x, y, z, b)
     outside = math.sqrt(max(q0, 0.0) ** 2 + max(q1, 0.0) ** 2 + max(q2, 0.0) ** 2)
     return outside + min(max(q0, max(q1, q2)), 0.0)
 
@@ -112,8 +111,9 @@ def _env_contact(i, path, cyl, cyl_mask, box, box_mask, sph, sph_mask, r, ground
     for j in range(box.shape[1]):
         if not box_mask[i, j]:
             continue
-        o = box[i, j]
-        e0, e1, e2 = o[3] + r, o[4] + r, o[5] + r
+        o = box[i, j]  # cull: its world bounding box, grown by r
+        cs, sn = abs(o[6]), abs(o[7])
+        e0, e1, e2 = cs * o[3] + sn * o[4] + r, sn * o[3] + cs * o[4] + r, o[5] + r
         for k in range(n_seg):
             if out[k, i]:
                 continue

@@ -6,7 +6,9 @@ Cylinders stand on the ground plane ``z = ground`` and reach ``ground + height``
 A ray ``p(t) = o + t d`` with unit ``d`` hits a solid at the smallest ``t >= 0`` inside it; a ray
 that starts inside a solid hits it at ``t = 0``. Finite cylinders and boxes use the slab method:
 the ray is inside the solid on the intersection of per-axis intervals (a disc and a height band
-for cylinders, three slabs for boxes), and it hits at the start of that intersection.
+for cylinders, three slabs for boxes), and it hits at the start of that intersection. A box
+may be turned about the vertical (its yaw): its tests run in its own frame, the point or ray
+turned by ``-yaw`` about its centre (a box at yaw 0 is tested exactly as an axis-aligned one).
 
 Backends (:mod:`uavspec.sim._jit`): :func:`cast_rays` and :func:`obstacle_clearance` run the
 compiled kernels of :mod:`uavspec.sim._geometry_kernel` by default (per env and per ray, the
@@ -21,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavspec.sim import _geometry_kernel, _jit
-from uavspec.sim.types import ObstacleArrays, SceneInfo
+from uavspec.sim.types import ObstacleArrays, SceneInfo, box_frame, oriented_boxes
 
 TAG_NONE = 0
 TAG_GROUND = 1
@@ -73,7 +75,8 @@ class Walls:
 
 def _arrays(obstacles: ObstacleArrays) -> tuple[np.ndarray, ...]:
     o = obstacles
-    return (o.cylinders, o.cylinder_mask, o.boxes, o.box_mask, o.spheres, o.sphere_mask)
+    boxes = oriented_boxes(o.boxes)
+    return (o.cylinders, o.cylinder_mask, boxes, o.box_mask, o.spheres, o.sphere_mask)
 
 
 def _nonzero(d: np.ndarray) -> np.ndarray:
@@ -188,20 +191,33 @@ def _cast_spheres(rays: _Rays, sph: np.ndarray, live: np.ndarray) -> None:
 
 
 def _cast_boxes(rays: _Rays, box: np.ndarray, live: np.ndarray) -> None:
-    """Axis-aligned boxes (N, B, 6) = (centre, half extents), slab method: inside the box for
-    ``t`` in the intersection of the three slabs ``|o_i + t d_i - c_i| <= h_i``. Only rays that
-    meet the box's bounding sphere are examined further."""
+    """Boxes (N, B, 8) = (centre, half extents, cos yaw, sin yaw), slab method in the box's
+    frame (origin and direction turned by ``-yaw`` about its centre; left as they are at yaw 0):
+    inside the box for ``t`` in the intersection of the three slabs ``|o_i + t d_i - c_i| <=
+    h_i``. Only rays that meet the box's bounding sphere are examined further."""
     oc = rays.o[:, :, None] - np.moveaxis(box[..., 0:3], 2, 1)  # (N, 3, B)
     bound = np.einsum("nbk,nbk->nb", box[..., 3:6], box[..., 3:6])  # bounding radius^2
     c = np.where(live, np.einsum("nks,nks->ns", oc, oc) - bound, np.inf)
     b = np.matmul(rays.d, oc)  # (N, R, B)
     env, ray, k, flat = _candidates(b * b >= c[:, None, :])
-    d = _nonzero(rays.d[env, ray])
-    rel = box[env, k, 0:3] - rays.o[env]
-    lo, hi = (rel - box[env, k, 3:6]) / d, (rel + box[env, k, 3:6]) / d
+    bk, d = box[env, k], rays.d[env, ray]
+    rel = bk[:, 0:3] - rays.o[env]
+    turned = ((bk[:, 6] != 1.0) | (bk[:, 7] != 0.0))[:, None]
+    rel = np.where(turned, np.stack([*box_frame(rel[:, 0], rel[:, 1], bk), rel[:, 2]], 1), rel)
+    d = np.where(turned, np.stack([*box_frame(d[:, 0], d[:, 1], bk), d[:, 2]], 1), d)
+    d = _nonzero(d)
+    lo, hi = (rel - bk[:, 3:6]) / d, (rel + bk[:, 3:6]) / d
     entry = np.maximum(np.minimum(lo, hi).max(axis=1), 0.0)
     leave = np.maximum(lo, hi).min(axis=1)
     rays.record(flat, entry, leave >= entry)
+
+
+def _box_excess(p: np.ndarray, box: np.ndarray) -> np.ndarray:
+    """(..., 3) per-axis excess ``|p' | - h`` of points (..., 3) over boxes (..., 8), ``p'``
+    the point in the box's frame (see :func:`~uavspec.sim.types.box_frame`)."""
+    e = p - box[..., 0:3]
+    x, y = box_frame(e[..., 0], e[..., 1], box)
+    return np.abs(np.stack([x, y, e[..., 2]], axis=-1)) - box[..., 3:6]
 
 
 def _obstacles_t(
@@ -222,8 +238,8 @@ def _obstacles_t(
         gap = np.hypot(np.maximum(rho, 0.0), np.maximum(above, 0.0))
         _cast_cylinders(rays, cyl, obstacles.cylinder_mask & (gap <= max_length), ground)
     if obstacles.boxes.shape[1]:
-        box = obstacles.boxes
-        q = np.maximum(np.abs(o - box[..., 0:3]) - box[..., 3:6], 0.0)
+        box = oriented_boxes(obstacles.boxes)
+        q = np.maximum(_box_excess(o, box), 0.0)
         gap = np.sqrt(np.einsum("nbk,nbk->nb", q, q))
         _cast_boxes(rays, box, obstacles.box_mask & (gap <= max_length))
     if obstacles.spheres.shape[1]:
@@ -305,7 +321,7 @@ def obstacle_clearance(
 
     Negative inside a solid, ``+inf`` when the env has no real obstacle. Exact signed distance
     functions: sphere ``|p - c| - r``; box ``|max(q, 0)| + min(max_i q_i, 0)`` with
-    ``q = |p - c| - h``; capped cylinder on ``[ground, ground + height]`` the same with
+    ``q = |R(-yaw) (p - c)| - h``; capped cylinder on ``[ground, ground + height]`` the same with
     ``q = (|p_xy - axis| - r, |z - z_mid| - height / 2)``. ``ground`` [m] is the ground height
     the cylinders stand on.
     """
@@ -324,9 +340,9 @@ def obstacle_clearance(
             axis=-1,
         )
         best = np.minimum(best, _masked_min(_box_sdf(q), obstacles.cylinder_mask))
-    box = obstacles.boxes
+    box = oriented_boxes(obstacles.boxes)
     if box.shape[1]:
-        q = np.abs(p - box[..., 0:3]) - box[..., 3:6]
+        q = _box_excess(p, box)
         best = np.minimum(best, _masked_min(_box_sdf(q), obstacles.box_mask))
     sph = obstacles.spheres
     if sph.shape[1]:

@@ -6,8 +6,9 @@ the positions at the start and after every physics step, joined by straight segm
 physics step's chord; the curvature within one step of 0.02 s is far below a centimetre). A
 segment touches a solid when its smallest signed distance to it is at most ``r``.
 
-The signed distance to a convex solid (sphere, axis-aligned box, capped vertical cylinder) is a
-convex function of the point, so along a segment ``p(t) = a + t (b - a)`` it is convex in ``t``:
+The signed distance to a convex solid (sphere, box turned about the vertical, capped vertical
+cylinder) is a convex function of the point, so along a segment ``p(t) = a + t (b - a)`` it is
+convex in ``t``:
 spheres and the target have the closed form of the closest point, boxes and cylinders are
 minimised by :data:`GOLDEN_ITERATIONS` golden-section steps (the bracket shrinks to 1e-10 of the
 segment) after a cull that only skips sure misses. The numba kernel
@@ -21,7 +22,7 @@ from collections.abc import Callable
 import numpy as np
 
 from uavspec.sim import _jit, _sweep_kernel
-from uavspec.sim.types import ObstacleArrays
+from uavspec.sim.types import ObstacleArrays, box_footprint, box_frame, oriented_boxes
 
 GOLDEN_ITERATIONS = 48
 """Golden-section steps per candidate segment and solid (bracket 0.618^48 ≈ 1e-10)."""
@@ -48,8 +49,11 @@ def _cylinder_sdf(p: np.ndarray, cyl: np.ndarray, ground: float) -> np.ndarray:
 
 
 def _box_sdf(p: np.ndarray, box: np.ndarray) -> np.ndarray:
-    """Signed distance of points (..., 3) to axis-aligned boxes (..., 6) = (centre, half)."""
-    q = np.abs(p - box[..., 0:3]) - box[..., 3:6]
+    """Signed distance of points (..., 3) to boxes (..., 8) = (centre, half, cos yaw, sin yaw),
+    in the box's frame (:func:`~uavspec.sim.types.box_frame`)."""
+    e = p - box[..., 0:3]
+    x, y = box_frame(e[..., 0], e[..., 1], box)
+    q = np.abs(np.stack([x, y, e[..., 2]], axis=-1)) - box[..., 3:6]
     outside = np.sqrt(np.sum(np.maximum(q, 0.0) ** 2, axis=-1))
     return outside + np.minimum(q.max(axis=-1), 0.0)
 
@@ -89,12 +93,13 @@ def swept_obstacle_contact(
     """(R, N) whether segment ``k`` of each env's path (R + 1, N, 3) came within ``radius``
     [m] of one of the env's real obstacles (signed distance <= radius)."""
     path = np.ascontiguousarray(path, dtype=np.float64)
+    box = oriented_boxes(obstacles.boxes)
     if _jit.backend() == "numba":
         return _sweep_kernel.swept_contact(
             path,
             obstacles.cylinders,
             obstacles.cylinder_mask,
-            obstacles.boxes,
+            box,
             obstacles.box_mask,
             obstacles.spheres,
             obstacles.sphere_mask,
@@ -120,11 +125,11 @@ def swept_obstacle_contact(
             ci = cyl[i, j]
             value = _segment_min(a[k, i], b[k, i], lambda p: _cylinder_sdf(p, ci, ground))
             contact[k[value <= radius], i[value <= radius]] = True
-    box = obstacles.boxes
-    if box.shape[1]:
+    if box.shape[1]:  # cull: the box's world bounding box grown by the radius
         lo = np.minimum(a, b)[:, :, None]
         hi = np.maximum(a, b)[:, :, None]
-        bc, bh = box[None, ..., 0:3], box[None, ..., 3:6] + radius
+        bc, bh = box[None, ..., 0:3], np.stack([*box_footprint(box), box[..., 5]], -1)[None]
+        bh = bh + radius
         near = np.all((hi >= bc - bh) & (lo <= bc + bh), axis=-1) & obstacles.box_mask[None]
         k, i, j = np.nonzero(near)
         if k.size:

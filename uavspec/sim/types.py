@@ -27,12 +27,47 @@ class BodyState:
     angular_velocity: FloatArray  # (N, 3) rad/s, body frame
 
 
+BOX_WIDTH = 8
+"""Columns of a box row: centre (3), half extents (3), cos and sin of the yaw."""
+
+
+def oriented_boxes(boxes: np.ndarray) -> np.ndarray:
+    """``boxes`` (..., 8) as they are, or axis-aligned ``(..., 6)`` rows with ``cos yaw = 1``
+    and ``sin yaw = 0`` appended (the geometry's entry points accept both)."""
+    boxes = np.asarray(boxes, dtype=np.float64)
+    if boxes.shape[-1] == BOX_WIDTH:
+        return boxes
+    if boxes.shape[-1] != 6:
+        raise ValueError(f"boxes must have 6 or 8 columns, but got shape {boxes.shape}")
+    turn = np.zeros((*boxes.shape[:-1], 2))
+    turn[..., 0] = 1.0
+    return np.concatenate([boxes, turn], axis=-1)
+
+
+def box_frame(x: np.ndarray, y: np.ndarray, boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World offsets ``(x, y)`` from box centres turned into the boxes' own frames (rotated by
+    ``-yaw``): ``(c x + s y, -s x + c y)`` with ``c, s = boxes[..., 6], boxes[..., 7]``
+    (broadcast). At ``yaw = 0`` the offsets come back bit for bit (up to the sign of a zero)."""
+    c, s = boxes[..., 6], boxes[..., 7]
+    return c * x + s * y, c * y - s * x
+
+
+def box_footprint(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Half extents along world x and y of the boxes' horizontal bounding rectangles:
+    ``(|c| hx + |s| hy, |s| hx + |c| hy)``; the half extents themselves at ``yaw = 0``."""
+    c, s = np.abs(boxes[..., 6]), np.abs(boxes[..., 7])
+    hx, hy = boxes[..., 3], boxes[..., 4]
+    return c * hx + s * hy, s * hx + c * hy
+
+
 @dataclass(frozen=True)
 class ObstacleArrays:
     """Every env's obstacles, padded to a common count; ``*_mask`` marks the real ones.
 
     cylinders: (N, C, 4) = (x, y, radius, height), standing on the ground plane.
-    boxes:     (N, B, 6) = (cx, cy, cz, half_x, half_y, half_z), axis-aligned.
+    boxes:     (N, B, 8) = (cx, cy, cz, half_x, half_y, half_z, cos yaw, sin yaw): the box's
+               own x axis points at ``yaw`` from the world's x, about the vertical (``yaw = 0``:
+               axis-aligned). :func:`oriented_boxes` accepts the axis-aligned (N, B, 6) form.
     spheres:   (N, S, 4) = (cx, cy, cz, radius).
     """
 
@@ -48,7 +83,7 @@ class ObstacleArrays:
         return ObstacleArrays(
             cylinders=np.zeros((n, 0, 4)),
             cylinder_mask=np.zeros((n, 0), dtype=bool),
-            boxes=np.zeros((n, 0, 6)),
+            boxes=np.zeros((n, 0, BOX_WIDTH)),
             box_mask=np.zeros((n, 0), dtype=bool),
             spheres=np.zeros((n, 0, 4)),
             sphere_mask=np.zeros((n, 0), dtype=bool),

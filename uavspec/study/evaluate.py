@@ -57,7 +57,7 @@ class Evaluation:
 
 def obstacle_lists(obstacles: ObstacleArrays, env_index: int) -> dict[str, list[list[float]]]:
     """The real (unpadded) obstacles of one env: cylinders (x, y, r, h), boxes (cx, cy, cz,
-    half sizes), spheres (cx, cy, cz, r), in metres."""
+    half sizes, cos yaw, sin yaw), spheres (cx, cy, cz, r), in metres."""
     return {
         "cylinders": obstacles.cylinders[env_index][obstacles.cylinder_mask[env_index]].tolist(),
         "boxes": obstacles.boxes[env_index][obstacles.box_mask[env_index]].tolist(),

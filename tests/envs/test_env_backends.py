@@ -34,9 +34,11 @@ class Rollout:
     outcomes: np.ndarray  # (T, N)
 
 
-def rollout(path: Path, backend: str, num_envs: int, steps: int, seed: int) -> Rollout:
+def rollout(
+    path: Path, backend: str, num_envs: int, steps: int, seed: int, overrides: dict | None = None
+) -> Rollout:
     """Steps ``BatchedSim`` with seeded random actions, resetting finished envs each step."""
-    spec = load_spec(path)
+    spec = load_spec(path, overrides)
     with _jit.use_backend(backend):
         sim = BatchedSim(spec, num_envs, seed)
         rng = np.random.default_rng(seed)
@@ -80,3 +82,23 @@ def test_numba_and_numpy_backends_give_the_same_rollout(
     # the rollout is worth comparing: many episodes, ended in more than one way
     ended = fast.outcomes[fast.outcomes > 0]
     assert ended.size >= num_envs and len(set(ended.tolist())) >= 2, [OUTCOMES[k] for k in ended]
+
+
+TURNED_BOXES = {  # the trees study with three walls turned about the vertical, one at random
+    "scenario.obstacles.fixed": [
+        {"kind": "box", "name": "a", "center": [4, 2, 3], "size": [8, 1, 6], "yaw_deg": 35},
+        {"kind": "box", "name": "b", "center": [-3, -4, 2], "size": [6, 2, 4], "yaw_deg": -60},
+        {"kind": "box", "name": "c", "center": [0, 6, 2], "size": [5, 1, 4],
+         "yaw_deg": {"dist": "uniform", "low": -90, "high": 90}},
+    ],
+}  # fmt: skip
+
+
+def test_backends_agree_among_turned_boxes() -> None:
+    path = SPECS / "sujecki2026/trees.yaml"
+    fast = rollout(path, "numba", 8, 200, seed=5, overrides=TURNED_BOXES)
+    ref = rollout(path, "numpy", 8, 200, seed=5, overrides=TURNED_BOXES)
+    np.testing.assert_allclose(fast.observations, ref.observations, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(fast.rewards, ref.rewards, rtol=1e-9, atol=1e-9)
+    np.testing.assert_array_equal(fast.outcomes, ref.outcomes)
+    assert (fast.outcomes == OUTCOMES.index("crash_obstacle")).any()  # obstacles are hit

@@ -233,3 +233,34 @@ def test_fixed_obstacle_sizes_are_drawn_per_env() -> None:
     after = sim.obstacles.cylinders[:, 0, 2]
     np.testing.assert_array_equal(after[~mask], cyl[~mask, 2])
     assert np.all(after[mask] != cyl[mask, 2])
+
+
+def test_box_yaw_is_drawn_per_env_and_trees_keep_clear_of_it() -> None:
+    """A box's ``yaw_deg`` as a distribution: each env's box turns by its own draw (its cos and
+    sin columns), and random trees keep ``min_spacing`` from the box at that yaw (they are laid
+    out around the square that holds the box at every yaw)."""
+    yaw = {"dist": "uniform", "low": -90.0, "high": 90.0}
+    fixed = [
+        {"kind": "box", "name": "wall", "center": [0, 0, 2], "size": [12, 1, 4], "yaw_deg": yaw}
+    ]
+    spec = _spec({"scenario.obstacles.fixed": fixed, "scenario.obstacles.count": 12,
+                  "scenario.obstacles.min_spacing": 1.0})  # fmt: skip
+    sim = BatchedSim(spec, N, 3)
+    sim.reset()
+    drawn = np.deg2rad(sim.randomised()["scenario.obstacles.fixed.0.yaw_deg"])
+    assert len(set(drawn.tolist())) == N and np.all(np.abs(drawn) <= np.pi / 2)
+    box = sim.obstacles.boxes[:, 0]
+    np.testing.assert_array_equal(box[:, 6:8], np.stack([np.cos(drawn), np.sin(drawn)], 1))
+    np.testing.assert_array_equal(box[:, :6], np.tile([0.0, 0.0, 2.0, 6.0, 0.5, 2.0], (N, 1)))
+    trees, mask = sim.obstacles.cylinders, sim.obstacles.cylinder_mask
+    assert mask.sum() >= N  # trees were placed
+    ex, ey = trees[..., 0], trees[..., 1]
+    c, s = box[:, 6:7], box[:, 7:8]
+    qx = np.maximum(np.abs(c * ex + s * ey) - 6.0, 0.0)
+    qy = np.maximum(np.abs(c * ey - s * ex) - 0.5, 0.0)
+    assert np.all((np.hypot(qx, qy) - trees[..., 2])[mask] >= 1.0)
+    first = box[:, 6:8].copy()
+    reset = np.arange(N) < 2
+    sim.reset(reset)
+    np.testing.assert_array_equal(sim.obstacles.boxes[~reset, 0, 6:8], first[~reset])
+    assert np.all(sim.obstacles.boxes[reset, 0, 6] != first[reset, 0])

@@ -42,7 +42,7 @@ def test_constraints_hold_over_many_envs() -> None:
     )
     assert np.all((d - trees[..., 2:3])[mask] >= 3.0)
     np.testing.assert_array_equal(trees[~mask], 0.0)
-    assert obs.boxes.shape == (n, 0, 6) and obs.spheres.shape == (n, 0, 4)
+    assert obs.boxes.shape == (n, 0, 8) and obs.spheres.shape == (n, 0, 4)
 
 
 def test_same_seed_same_layout_and_envs_differ() -> None:
@@ -82,7 +82,9 @@ def test_fixed_obstacles_first_and_spaced_from_trees() -> None:
     n = 50
     obs = sample_obstacles(cfg, WORLD, n, np.random.default_rng(5), np.zeros((n, 0, 3)))
     np.testing.assert_array_equal(obs.cylinders[:, 0], np.tile([0.0, 0.0, 2.0, 10.0], (n, 1)))
-    np.testing.assert_array_equal(obs.boxes, np.tile([10.0, 5.0, 1.0, 2.0, 1.0, 1.0], (n, 1, 1)))
+    np.testing.assert_array_equal(
+        obs.boxes, np.tile([10.0, 5.0, 1.0, 2.0, 1.0, 1.0, 1.0, 0.0], (n, 1, 1))
+    )
     np.testing.assert_array_equal(obs.spheres, np.tile([-10.0, -5.0, 6.0, 1.5], (n, 1, 1)))
     assert obs.cylinder_mask.all() and obs.box_mask.all() and obs.sphere_mask.all()
     assert np.all(pairwise_gap(obs.cylinders, obs.cylinder_mask) >= 1.5)

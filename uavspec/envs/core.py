@@ -191,7 +191,8 @@ class BatchedSim:
 
     def _size_fixed_obstacles(self, layout: ObstacleArrays, mask: np.ndarray) -> None:
         """Give the fixed obstacles of ``layout`` (the envs of ``mask``, laid out at their
-        largest sizes) each env's drawn sizes, in place; nothing when no size is random."""
+        largest sizes) each env's drawn sizes and boxes' yaw, in place; nothing when none of
+        them is random."""
         values = self.randomiser.values
         if not any(p.startswith("scenario.obstacles.fixed.") for p in self.randomiser.random):
             return
@@ -204,10 +205,13 @@ class BatchedSim:
                 drawn = values[f"scenario.obstacles.fixed.{i}.{name}"][mask]
                 if obstacle.kind == "cylinder":  # (x, y, radius, height)
                     arrays["cylinder"][:, j, col - 1] = drawn
-                elif obstacle.kind == "box":  # (cx, cy, cz, half sizes)
+                elif obstacle.kind == "box":  # (cx, cy, cz, half sizes, cos yaw, sin yaw)
                     arrays["box"][:, j, col] = 0.5 * drawn
                 else:  # (cx, cy, cz, radius)
                     arrays["sphere"][:, j, col] = drawn
+            if obstacle.kind == "box":
+                yaw = np.deg2rad(values[f"scenario.obstacles.fixed.{i}.yaw_deg"][mask])
+                arrays["box"][:, j, 6], arrays["box"][:, j, 7] = np.cos(yaw), np.sin(yaw)
 
     def _check_plant_factors(self) -> None:
         """Airframe factors other than 1 need dynamics that carry them in their state."""

@@ -3,7 +3,7 @@
 :func:`randomised` lists every distribution in a spec by its dotted path (what ``uavspec
 validate`` shows). :class:`DomainRandomiser` holds the current value of each parameter the
 simulator reads per env (sensor noise and dropout, wind, airframe factors, fixed obstacles'
-sizes) and redraws the randomised ones for
+sizes, boxes' yaw) and redraws the randomised ones for
 the envs that reset. Each randomised parameter has its own generator, derived from the env seed
 and its path, so adding or removing one randomisation moves no other draw (nor the scenario,
 wind, noise or reward streams).
@@ -47,8 +47,8 @@ def describe_randomised(spec: Spec) -> list[str]:
 def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
     """The per-env parameters the simulator reads for agent ``agent_index``, path -> number or
     distribution: each sensor's ``noise_std`` and ``dropout``, the wind's speed, direction and
-    gust std, the agent's airframe factors (``mass_scale``, ``thrust_scale``) and the fixed
-    obstacles' sizes."""
+    gust std, the agent's airframe factors (``mass_scale``, ``thrust_scale``), the fixed
+    obstacles' sizes and the boxes' yaw."""
     agent = spec.scenario.agents[agent_index]
     prefix = "sensors" if agent.sensors is None else f"scenario.agents.{agent_index}.sensors"
     params: dict[str, Any] = {}
@@ -63,12 +63,15 @@ def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
     for i, obstacle in enumerate(spec.scenario.obstacles.fixed):
         for name, value in fixed_sizes(obstacle):
             params[f"scenario.obstacles.fixed.{i}.{name}"] = value
+        if obstacle.kind == "box":
+            params[f"scenario.obstacles.fixed.{i}.yaw_deg"] = obstacle.yaw_deg
     return params
 
 
 def fixed_sizes(obstacle: Any) -> list[tuple[str, Any]]:
     """A fixed obstacle's size fields, ``(name, number or distribution)``: a cylinder's radius
-    and height, a sphere's radius, a box's three edge lengths (``size.0`` .. ``size.2``)."""
+    and height, a sphere's radius, a box's three edge lengths (``size.0`` .. ``size.2``; its
+    ``yaw_deg``, also per env, is not a size)."""
     if obstacle.kind == "box":
         return [(f"size.{k}", v) for k, v in enumerate(obstacle.size)]
     if obstacle.kind == "cylinder":

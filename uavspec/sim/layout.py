@@ -19,8 +19,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from uavspec.sim import _jit, _layout_kernel
-from uavspec.sim.types import ObstacleArrays
-from uavspec.spec.distributions import largest
+from uavspec.sim.types import BOX_WIDTH, ObstacleArrays, box_frame
+from uavspec.spec.distributions import is_random, largest
 from uavspec.spec.scenario import (
     BoxObstacle,
     CylinderObstacle,
@@ -35,35 +35,43 @@ CANDIDATES = 64
 _FAR = 1e9  # m, where empty tree slots sit while the layout is drawn
 
 
+def _box_row(o: BoxObstacle) -> tuple[float, ...]:
+    """(centre, half extents, cos yaw, sin yaw); with a random yaw, the axis-aligned square
+    that holds the box at every yaw (half side: the half diagonal of its footprint)."""
+    hx, hy, hz = (0.5 * largest(s) for s in o.size)
+    if is_random(o.yaw_deg):
+        reach = float(np.hypot(hx, hy))
+        return (*o.center, reach, reach, hz, 1.0, 0.0)
+    yaw = np.deg2rad(float(o.yaw_deg))  # type: ignore[arg-type]
+    return (*o.center, hx, hy, hz, float(np.cos(yaw)), float(np.sin(yaw)))
+
+
 def _fixed(cfg: Obstacles, n: int) -> ObstacleArrays:
     """The fixed obstacles, the same in each of ``n`` envs; a size given as a distribution at
-    its largest value (trees keep their spacing from that; the simulator then sets each env's
-    drawn size)."""
+    its largest value, a box with a random yaw as the square that holds it at every yaw (trees
+    keep their spacing from that; the simulator then sets each env's drawn size and yaw)."""
     fixed = cfg.fixed
     cyl = [
         (*o.position, largest(o.radius), largest(o.height))
         for o in fixed
         if isinstance(o, CylinderObstacle)
     ]
-    box = [
-        (*o.center, *(0.5 * largest(s) for s in o.size))
-        for o in fixed
-        if isinstance(o, BoxObstacle)
-    ]
+    box = [_box_row(o) for o in fixed if isinstance(o, BoxObstacle)]
     sph = [(*o.center, largest(o.radius)) for o in fixed if isinstance(o, SphereObstacle)]  # fmt: skip
 
     def tile(rows: Sequence[tuple[float, ...]], width: int) -> tuple[np.ndarray, np.ndarray]:
         arr = np.asarray(rows, dtype=np.float64).reshape(1, len(rows), width)
         return np.repeat(arr, n, axis=0), np.ones((n, len(rows)), dtype=bool)
 
-    return ObstacleArrays(*tile(cyl, 4), *tile(box, 6), *tile(sph, 4))
+    return ObstacleArrays(*tile(cyl, 4), *tile(box, BOX_WIDTH), *tile(sph, 4))
 
 
 def _footprint_gap(
     x: np.ndarray, y: np.ndarray, r: np.ndarray, fixed: ObstacleArrays
 ) -> np.ndarray:
     """(N, M) smallest horizontal gap [m] between candidate trunks (N, M) and the fixed
-    obstacles' footprints (cylinder discs, box rectangles, sphere discs); inf if none."""
+    obstacles' footprints (cylinder discs, box rectangles at their yaw, sphere discs); inf if
+    none."""
     gap = np.full(x.shape, np.inf)
     c = fixed.cylinders[:1]  # the same in every env
     if c.shape[1]:
@@ -71,8 +79,9 @@ def _footprint_gap(
         gap = np.minimum(gap, d.min(axis=-1) - r)
     b = fixed.boxes[:1]
     if b.shape[1]:
-        qx = np.maximum(np.abs(x[..., None] - b[..., 0]) - b[..., 3], 0.0)
-        qy = np.maximum(np.abs(y[..., None] - b[..., 1]) - b[..., 4], 0.0)
+        lx, ly = box_frame(x[..., None] - b[..., 0], y[..., None] - b[..., 1], b)
+        qx = np.maximum(np.abs(lx) - b[..., 3], 0.0)
+        qy = np.maximum(np.abs(ly) - b[..., 4], 0.0)
         gap = np.minimum(gap, np.hypot(qx, qy).min(axis=-1) - r)
     s = fixed.spheres[:1]
     if s.shape[1]:

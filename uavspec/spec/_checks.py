@@ -35,11 +35,20 @@ def _label_path(data: Any, path: KeyPath) -> KeyPath:
 
 
 def _unique(
-    items: Sequence[Any], path: KeyPath, data: Any, sources: SourceMap, what: str
+    items: Sequence[Any],
+    path: KeyPath,
+    data: Any,
+    sources: SourceMap,
+    what: str,
+    *,
+    named_only: bool = False,
 ) -> list[Problem]:
+    """Duplicate labels (name, else kind) of ``items``; with ``named_only``, of names alone."""
     problems: list[Problem] = []
     first: dict[str, KeyPath] = {}
     for i, item in enumerate(items):
+        if named_only and item.name is None:
+            continue
         label = _label(item)
         entry = data[i] if isinstance(data, list) and i < len(data) else None
         if label in first:
@@ -71,7 +80,8 @@ def _get(data: Any, *path: str | int) -> Any:
 
 
 def unique_names(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
-    """Sensor names per agent, reward term names per reward set, algorithm labels."""
+    """Sensor names per agent, reward term names per reward set, algorithm labels, the fixed
+    obstacles' names (where given)."""
     problems = _unique(spec.sensors, ("sensors",), data.get("sensors"), sources, "sensor")
     problems += _unique(
         spec.rewards.terms,
@@ -91,6 +101,9 @@ def unique_names(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[P
             problems += _unique(agent.rewards.terms, path, written, sources, "reward term")
     algorithms = data.get("algorithms")
     problems += _unique(spec.algorithms, ("algorithms",), algorithms, sources, "algorithm")
+    fixed: KeyPath = ("scenario", "obstacles", "fixed")
+    obstacles = spec.scenario.obstacles.fixed
+    problems += _unique(obstacles, fixed, _get(data, *fixed), sources, "obstacle", named_only=True)
     return problems
 
 

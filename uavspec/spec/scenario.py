@@ -100,23 +100,42 @@ SpawnDistribution = Annotated[
 
 # --- obstacles ---------------------------------------------------------------------------
 
+ObstacleName = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_-]*$")]
+"""A fixed obstacle's name: a letter or ``_`` first, then letters, digits, ``_`` or ``-``."""
+
+_NAME = (
+    "Unique name among the fixed obstacles (letters, digits, '_', '-'; not starting with a "
+    "digit), so that overrides can address it: `scenario.obstacles.fixed.<name>.<field>`; "
+    "default: none (address it by index)."
+)
+
 
 class CylinderObstacle(StrictModel):
     """A vertical cylinder standing on the ground (a tree trunk or a mast)."""
 
     kind: Literal["cylinder"] = "cylinder"
+    name: ObstacleName | None = Field(None, description=_NAME)
     position: Vec2 = Field(description="Axis (x, y) [m].")
     radius: SizeOrDist = Field(description="Radius [m]; a distribution: drawn per env and reset.")
     height: SizeOrDist = Field(description="Height above the ground [m]; or a distribution.")
 
 
 class BoxObstacle(StrictModel):
-    """An axis-aligned box."""
+    """A box, turned about the vertical through its centre by ``yaw_deg`` (0: axis-aligned)."""
 
     kind: Literal["box"] = "box"
+    name: ObstacleName | None = Field(None, description=_NAME)
     center: Vec3 = Field(description="Centre [m].")
     size: tuple[SizeOrDist, SizeOrDist, SizeOrDist] = Field(
-        description="Edge lengths [m]; each a number or a distribution (drawn per env and reset)."
+        description="Edge lengths [m] along the box's own x, y and z axes (before the yaw); "
+        "each a number or a distribution (drawn per env and reset)."
+    )
+    yaw_deg: FloatOrDist = Field(
+        0.0,
+        description="Rotation about the vertical axis through the centre [deg], counter-"
+        "clockwise seen from above: the box's own x axis points at yaw_deg from +x (0 = "
+        "axis-aligned, 90 = size.0 along y); a number or a distribution (drawn per env and "
+        "reset).",
     )
 
 
@@ -124,6 +143,7 @@ class SphereObstacle(StrictModel):
     """A sphere (a balloon, a hovering obstacle)."""
 
     kind: Literal["sphere"] = "sphere"
+    name: ObstacleName | None = Field(None, description=_NAME)
     center: Vec3 = Field(description="Centre [m].")
     radius: SizeOrDist = Field(description="Radius [m]; a distribution: drawn per env and reset.")
 
@@ -141,7 +161,9 @@ class Obstacles(StrictModel):
     """
 
     fixed: list[FixedObstacle] = Field(
-        default_factory=list, description="Obstacles always present."
+        default_factory=list,
+        description="Obstacles always present; each may have a unique `name`, which overrides "
+        "use in place of its index.",
     )
     count: Count | tuple[Count, Count] = Field(
         0, description="Number of random trees, or [min, max]."

@@ -12,6 +12,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from uavspec.algos import ALGORITHM_CONFIGS
+from uavspec.algos.registry import unknown_hyperparameter
 from uavspec.errors import Problem, did_you_mean
 from uavspec.sim.dynamics import DYNAMICS
 from uavspec.spec._problems import problems_from, show
@@ -308,6 +309,10 @@ def algorithm_configs(spec: Spec, data: dict[str, Any], sources: SourceMap) -> l
         for key in ("kind", "name"):
             if key not in config.model_fields:
                 entry.pop(key, None)
+        for key in [k for k in entry if k not in config.model_fields]:
+            message = unknown_hyperparameter(str(key), algorithm.kind)
+            problems.append(sources.problem(("algorithms", i, key), message))
+            del entry[key]  # the other keys are still checked
         try:
             config.model_validate(entry)
         except ValidationError as error:

@@ -15,6 +15,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from uavspec.algos import ALGORITHM_CONFIGS
+from uavspec.algos.registry import hyperparameter_names, unknown_hyperparameter
 from uavspec.errors import Problem, SpecError, did_you_mean
 from uavspec.spec._overrides import apply_overrides_with_sources
 from uavspec.spec._problems import problems_from, show
@@ -94,6 +95,14 @@ def _entry(data: dict[str, Any], index: int, config: Any) -> dict[str, Any]:
     return entry
 
 
+def _validates(config: Any, entry: dict[str, Any]) -> bool:
+    try:
+        config.model_validate(entry)
+    except ValidationError:
+        return False
+    return True
+
+
 def _candidates(param: Any) -> list[tuple[str, Any]]:
     kind = param.kind
     if kind in ("uniform", "log_uniform", "int"):
@@ -119,15 +128,13 @@ def _search(
         if algorithm.kind not in ALGORITHM_CONFIGS:
             continue
         config = ALGORITHM_CONFIGS.get(algorithm.kind)
-        names = [n for n in config.model_fields if n not in ("kind", "name")]
+        names = hyperparameter_names(config)
+        entry = _entry(data, index, config)
+        valid_entry = _validates(config, entry)  # if not, that is reported at the entry
         for name, param in space.items():
             here = (*path, "search", label, name)
             if name not in names:
-                message = (
-                    f"{name!r} is not a hyperparameter of {algorithm.kind}"
-                    f"{did_you_mean(name, names)}"
-                )
-                problems.append(sources.problem(here, message))
+                problems.append(sources.problem(here, unknown_hyperparameter(name, algorithm.kind)))
                 continue
             if param.kind == "per_trial" and len(param.values) != stage.trials:
                 message = (
@@ -135,9 +142,9 @@ def _search(
                     f"trials={stage.trials}"
                 )
                 problems.append(sources.problem((*here, "values"), message))
-            for key, value in _candidates(param):
+            for key, value in _candidates(param) if valid_entry else []:
                 try:
-                    config.model_validate({**_entry(data, index, config), name: value})
+                    config.model_validate({**entry, name: value})
                 except ValidationError as error:
                     found = problems_from(error, config, {name: value}, SourceMap())
                     why = "; ".join(f"{p.key}: {p.message}" for p in found)

@@ -67,7 +67,9 @@ class SourceInfo:
 
 
 def _sorted(problems: list[Problem]) -> list[Problem]:
-    return sorted(problems, key=lambda p: (p.file, p.line, p.column, p.key))
+    """``problems`` sorted by place, each once (a stage's checks meet the base's problems)."""
+    unique = dict.fromkeys(problems)
+    return sorted(unique, key=lambda p: (p.file, p.line, p.column, p.key))
 
 
 def load_spec_data(

@@ -3,9 +3,19 @@ study sections (curriculum, evaluation, report; their models are in :mod:`uavspe
 
 from __future__ import annotations
 
-from typing import Any
+import functools
+from typing import Annotated, Any, Union
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    GetJsonSchemaHandler,
+    TypeAdapter,
+    create_model,
+)
+from pydantic.json_schema import JsonSchemaValue
+from pydantic_core import CoreSchema
 
 from uavspec.spec.base import StrictModel
 from uavspec.spec.plugins import SensorSpec
@@ -42,6 +52,49 @@ class AlgorithmSpec(BaseModel):
     @property
     def hyperparameters(self) -> dict[str, Any]:
         return dict(self.model_extra or {})
+
+    @classmethod
+    def __get_pydantic_json_schema__(
+        cls, core_schema: CoreSchema, handler: GetJsonSchemaHandler
+    ) -> JsonSchemaValue:
+        """In the JSON Schema an entry is one of the registered algorithm configs (with
+        ``enabled``), chosen by ``kind``: editors complete and document every hyperparameter.
+        At load time the entry is checked against the same config models."""
+        entries = algorithm_entries()
+        if not entries:
+            return handler(core_schema)
+        union: Any = Annotated[Union[tuple(entries)], Field(discriminator="kind")]  # noqa: UP007
+        schema = handler(TypeAdapter(union).core_schema)
+        return {"description": _ENTRY_DOC, **schema}
+
+
+_ENTRY_DOC = (
+    "One algorithm to train: `kind` picks the implementation (and its hyperparameters), "
+    "`name` labels it in the study, `enabled` switches it off."
+)
+
+
+@functools.cache
+def algorithm_entries() -> tuple[type[BaseModel], ...]:
+    """Per registered algorithm kind, its config model plus ``enabled``: the schema of an
+    ``algorithms`` entry of that kind (named like the config, e.g. ``PPOConfig``)."""
+    from uavspec.algos import ALGORITHM_CONFIGS
+
+    enabled = AlgorithmSpec.model_fields["enabled"]
+    entries = []
+    for kind, config in ALGORITHM_CONFIGS.items():
+        summary = (config.__doc__ or "").strip().split("\n")[0]
+        tag: Any = config.model_fields["kind"].annotation  # Literal["<kind>"]
+        entry = create_model(
+            config.__name__,
+            __base__=config,
+            __doc__=config.__doc__,
+            __module__=config.__module__,
+            kind=(tag, Field(description=f"{kind}: {summary}")),  # required, as at load time
+            enabled=(bool, Field(True, description=enabled.description)),
+        )
+        entries.append(entry)
+    return tuple(entries)
 
 
 class Spec(StrictModel):

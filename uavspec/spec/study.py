@@ -207,6 +207,18 @@ class ScheduleSegment(StrictModel):
         return self
 
 
+def _hyperparameter_names(schema: dict[str, Any]) -> None:
+    """JSON Schema: a search block's keys are hyperparameter names of some algorithm (the
+    loader checks them against the labelled algorithm's own)."""
+    from uavspec.algos import ALGORITHM_CONFIGS
+    from uavspec.algos.registry import hyperparameter_names
+
+    names = {n for _, config in ALGORITHM_CONFIGS.items() for n in hyperparameter_names(config)}
+    inner = schema.get("additionalProperties")
+    if names and isinstance(inner, dict):
+        inner["propertyNames"] = {"enum": sorted(names)}
+
+
 class Stage(StrictModel):
     """One curriculum stage: the base spec changed by ``overrides``, searched over ``trials``
     candidates per algorithm, the best selected and carried into the next stage."""
@@ -225,6 +237,7 @@ class Stage(StrictModel):
     search: dict[str, dict[str, SearchParam]] = Field(
         default_factory=dict,
         description="Per algorithm label: hyperparameter name -> search space.",
+        json_schema_extra=_hyperparameter_names,
     )
     sampler: Sampler = Field(default_factory=Sampler, description="Optuna sampler.")
     pruner: Pruner = Field(default_factory=Pruner, description="Optuna pruner.")

@@ -88,7 +88,9 @@ class OffPolicyConfig(AlgorithmConfig):
 
     buffer_size: int = Field(1_000_000, ge=1, description="Replay capacity [transitions].")
     batch_size: int = Field(256, ge=1, description="Transitions per gradient step.")
-    tau: float = Field(0.005, gt=0, le=1, description="Polyak factor of the target networks.")
+    tau: float = Field(
+        0.005, gt=0, le=1, description="Polyak factor of the targets per update (1: copy)."
+    )
     learning_starts: int = Field(
         5_000, ge=0, description="Env steps of uniform random actions before learning starts."
     )

@@ -29,7 +29,7 @@ class PPOConfig(AlgorithmConfig):
     kind: Literal["ppo"] = "ppo"
     num_envs: int = Field(32, ge=1, description="Parallel envs in the vector env (CleanRL: 1).")
     learning_rate: float = Field(3e-4, gt=0, description="Adam learning rate (actor and critic).")
-    num_steps: int = Field(64, ge=1, description="Steps per env per rollout (CleanRL: 2048).")
+    num_steps: int = Field(64, ge=1, description="Env steps per env per rollout (CleanRL: 2048).")
     anneal_lr: bool = Field(True, description="Decay the learning rate linearly to 0.")
     gae_lambda: float = Field(0.95, ge=0, le=1, description="GAE λ.")
     num_minibatches: int = Field(4, ge=1, description="Minibatches per epoch (CleanRL: 32).")
@@ -43,9 +43,9 @@ class PPOConfig(AlgorithmConfig):
         "is at most -τ·A; null: off.",
     )
     clip_vloss: bool = Field(True, description="Clip value updates to ±clip_coef (CleanRL).")
-    ent_coef: float = Field(0.0, ge=0, description="Entropy bonus weight.")
-    vf_coef: float = Field(0.5, ge=0, description="Value loss weight.")
-    max_grad_norm: float = Field(0.5, gt=0, description="Global gradient norm clip.")
+    ent_coef: float = Field(0.0, ge=0, description="Entropy bonus weight in the loss [per nat].")
+    vf_coef: float = Field(0.5, ge=0, description="Value loss weight in the loss.")
+    max_grad_norm: float = Field(0.5, gt=0, description="Clip the global L2 gradient norm to this.")
     target_kl: float | None = Field(
         None, gt=0, description="Stop the epochs once approx. KL exceeds this; null: never."
     )
@@ -53,8 +53,8 @@ class PPOConfig(AlgorithmConfig):
     normalize_reward: bool = Field(
         True, description="Scale rewards by the running std of the discounted return."
     )
-    obs_clip: float = Field(10.0, gt=0, description="Clip normalised observations to ±this.")
-    reward_clip: float = Field(10.0, gt=0, description="Clip normalised rewards to ±this.")
+    obs_clip: float = Field(10.0, gt=0, description="Clip normalised observations to ±this [std].")
+    reward_clip: float = Field(10.0, gt=0, description="Clip normalised rewards to ±this [std].")
     log_std_init: float = Field(0.0, description="Initial log std of the policy [ln(action)].")
 
     @property

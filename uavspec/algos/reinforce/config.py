@@ -29,7 +29,7 @@ class ReinforceConfig(AlgorithmConfig):
     learning_rate: float = Field(1e-3, gt=0, description="Adam learning rate.")
     num_envs: int = Field(16, ge=1, description="Parallel envs = episodes per update.")
     max_steps: int = Field(
-        1000, ge=1, description="Steps per episode at most; longer episodes are cut there."
+        1000, ge=1, description="Env steps per episode at most; longer episodes are cut there."
     )
     num_episodes: int | None = Field(
         None, ge=1, description="Budget in training episodes; null: total_timesteps only."
@@ -45,7 +45,10 @@ class ReinforceConfig(AlgorithmConfig):
         "in stage 3, which a decaying schedule cannot give and a learned std can.",
     )
     std_final: float = Field(
-        0.1, gt=0, description="Std at the end of training (linear and exponential)."
+        0.1,
+        gt=0,
+        description="Std at the end of training (linear and exponential) [normalised action "
+        "units].",
     )
     baseline: Literal["none", "mean", "value"] = Field(
         "value",
@@ -54,11 +57,11 @@ class ReinforceConfig(AlgorithmConfig):
     )
     value_lr: float = Field(1e-3, gt=0, description="Adam learning rate of the value baseline.")
     norm_adv: bool = Field(False, description="Normalise the advantages of each batch.")
-    max_grad_norm: float = Field(1.0, gt=0, description="Global gradient norm clip.")
+    max_grad_norm: float = Field(1.0, gt=0, description="Clip the global L2 gradient norm to this.")
     log_grad_variance: bool = Field(
         True,
         description="Log losses/grad_variance and losses/grad_snr per update (one extra "
         "backward pass per episode; needs num_envs >= 2).",
     )
     normalize_obs: bool = Field(False, description="Running mean/std observation normalisation.")
-    obs_clip: float = Field(10.0, gt=0, description="Clip normalised observations to ±this.")
+    obs_clip: float = Field(10.0, gt=0, description="Clip normalised observations to ±this [std].")

@@ -112,9 +112,9 @@ def evaluation_record(evaluation: Any, scenario: str) -> dict[str, Any]:
 
 def print_evaluation(record: dict[str, Any], title: str) -> None:
     """The effectiveness table (one column) with rich."""
-    from rich.console import Console
     from rich.table import Table
 
+    from uavspec._console import console
     from uavspec.report.table import format_cell
     from uavspec.report.tables import EVALUATION_ROWS, evaluation_values
 
@@ -124,7 +124,7 @@ def print_evaluation(record: dict[str, Any], title: str) -> None:
     table.add_column("value", justify="right")
     for key, label in EVALUATION_ROWS:
         table.add_row(label, format_cell(values[key]))
-    Console().print(table)
+    console().print(table)
 
 
 def _scenario_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[str, Any]:

@@ -20,6 +20,10 @@ for _name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
 
 _EPILOG = """\
+Output: progress bars and the summary tables on a terminal; redirected, the summary tables are
+plain text at their full width. --no-progress keeps the summary, --quiet prints nothing on
+success (warnings and errors go to stderr).
+
 --quick: budgets (timesteps, episodes) and eval_every / 10, at most 2 trials per stage,
 at most 10 episodes per training evaluation, 20 final evaluation episodes, 2 repeat seeds;
 default --out runs/NAME-quick.
@@ -36,7 +40,14 @@ def add_study_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick", action="store_true", help="reduced smoke-run budget (see below)")
     p.add_argument("--device", default="cpu", help="torch device: cpu, cuda or auto")
     add_set_argument(p)
-    p.add_argument("--no-progress", action="store_true", help="no progress bars or summary")
+    p.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress bars (the final summary and the run folder are still printed)",
+    )
+    p.add_argument(
+        "-q", "--quiet", action="store_true", help="print nothing but warnings and errors"
+    )
     p.add_argument("--poll", type=float, default=2.0, metavar="S", help="wait between polls")
     p.add_argument(
         "--max-idle",
@@ -99,7 +110,8 @@ def run(args: argparse.Namespace) -> int:
             quick=args.quick,
             overrides=parse_overrides(args.overrides),
             device=args.device,
-            progress=not args.no_progress,
+            progress=not (args.no_progress or args.quiet),
+            summary=not args.quiet,
             render=not args.no_report,
             argv=["uavspec", *sys.argv[1:]],
             poll_s=args.poll,

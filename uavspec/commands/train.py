@@ -80,14 +80,17 @@ def run(args: argparse.Namespace) -> int:
 
 
 def print_summary(label: str, metrics: dict[str, float], checkpoint: Path, out: Path) -> None:
-    from rich.console import Console
     from rich.table import Table
+
+    from uavspec._console import console
 
     table = Table(title=f"uavspec train: {label}", show_header=True)
     table.add_column("metric")
     table.add_column("value", justify="right")
     for name, value in sorted(metrics.items()):
         table.add_row(name, f"{value:,.4g}")
-    console = Console()
-    console.print(table)
-    console.print(f"checkpoint: {checkpoint}\nlogs:       {out} (tensorboard --logdir {out})")
+    printer = console()
+    printer.print(table)
+    printer.print(
+        f"checkpoint: {checkpoint}\nlogs:       {out} (tensorboard --logdir {out})", markup=False
+    )

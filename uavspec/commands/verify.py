@@ -38,8 +38,9 @@ def _shown(value: Any) -> str:
 
 def print_differences(differences: Sequence[Difference], title: str) -> None:
     """A rich table: key path, golden value, run value, why they differ."""
-    from rich.console import Console
     from rich.table import Table
+
+    from uavspec._console import console as plain_or_terminal
 
     table = Table(title=title, show_header=True, header_style="bold")
     table.add_column("key", no_wrap=True)
@@ -48,7 +49,9 @@ def print_differences(differences: Sequence[Difference], title: str) -> None:
     for diff in differences[:MAX_ROWS]:
         table.add_row(diff.path, _shown(diff.golden), _shown(diff.actual), diff.reason)
     longest = max((len(d.path) for d in differences), default=0)
-    console = Console(width=max(Console().width, longest + 90))
+    console = plain_or_terminal()
+    if console.is_terminal:
+        console.width = max(console.width, longest + 90)
     console.print(table)
     if len(differences) > MAX_ROWS:
         console.print(f"... and {len(differences) - MAX_ROWS} more")

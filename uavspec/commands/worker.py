@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
         quick=args.quick,
         overrides=parse_overrides(args.overrides),
         device=args.device,
-        progress=not args.no_progress,
+        progress=not (args.no_progress or args.quiet),
         poll_s=args.poll,
         max_idle_s=args.max_idle,
     )

@@ -7,14 +7,17 @@ import contextlib
 from collections.abc import Iterator
 from typing import Any
 
+from uavspec._console import console
 from uavspec.study.plan import Plan, Unit
 from uavspec.study.trial import Hooks
 
 
 @contextlib.contextmanager
 def progress_hooks(plan: Plan, enabled: bool, done_units: int, done_trials: int) -> Iterator[Hooks]:
-    """:class:`Hooks` that drive three bars; plain no-op hooks when not ``enabled``."""
-    if not enabled:
+    """:class:`Hooks` that drive three bars; plain no-op hooks when not ``enabled`` or
+    without a terminal (a redirected log gets the summary only, not a snapshot of bars)."""
+    out = console()
+    if not enabled or not out.is_terminal:
         yield Hooks()
         return
     from rich.progress import (
@@ -35,7 +38,7 @@ def progress_hooks(plan: Plan, enabled: bool, done_units: int, done_trials: int)
         TimeRemainingColumn(),
     )
     total_trials = sum(u.trials for u in plan.units)
-    with Progress(*columns, transient=False) as bar:
+    with Progress(*columns, transient=False, console=out) as bar:
         stages = bar.add_task("stages (algorithm x stage)", total=len(plan.units))
         trials = bar.add_task("trials", total=total_trials)
         seeds = plan.evaluation.repeat_seeds
@@ -93,8 +96,9 @@ def _interval(interval: list[float] | None) -> str:
 
 def print_summary(results: dict[str, Any], run_dir: str) -> None:
     """Per algorithm and stage: trial states, selected slot and objective; then the final
-    evaluation of every scenario (success rate with its interval)."""
-    from rich.console import Console
+    evaluation of every scenario (success rate with its interval) and the run folder.
+
+    Without a terminal the tables are plain and as wide as their cells (nothing is cut)."""
     from rich.table import Table
 
     table = Table(title=f"uavspec run: {results['spec']['name']}")
@@ -113,8 +117,8 @@ def print_summary(results: dict[str, Any], run_dir: str) -> None:
                 _fmt(chosen["objective"] if chosen else None),
                 stage["select"]["metric"],
             )
-    console = Console()
-    console.print(table)
+    out = console()
+    out.print(table)
     final = Table(title="final evaluation")
     for column in ("algorithm", "scenario", "set", "successes", "success rate", "95 % interval"):
         final.add_column(column, no_wrap=column != "scenario")
@@ -145,5 +149,5 @@ def print_summary(results: dict[str, Any], run_dir: str) -> None:
                     f"{repeats['mean']:.0%}",
                     _interval(repeats["interval"]),
                 )
-    console.print(final)
-    console.print(f"run folder: {run_dir}  (tensorboard --logdir {run_dir}/tb)")
+    out.print(final)
+    out.print(f"run folder: {run_dir}  (tensorboard --logdir {run_dir}/tb)", markup=False)

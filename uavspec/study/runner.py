@@ -267,6 +267,7 @@ def run_study(
     overrides: Mapping[str, Any] | None = None,
     device: str = "cpu",
     progress: bool = True,
+    summary: bool | None = None,
     render: bool = True,
     argv: list[str] | None = None,
     poll_s: float = 2.0,
@@ -279,7 +280,9 @@ def run_study(
     ``jobs - 1`` local helpers) is the only one; with an RDB URL it works as one more worker
     and waits for the others. The numbers do not depend on ``jobs``. Then it evaluates
     each algorithm's selected policy, writes ``results.json`` and ``manifest.json`` and
-    renders the report (if :mod:`uavspec.report` is installed). Raises
+    renders the report (if :mod:`uavspec.report` is installed). ``progress`` shows the bars,
+    ``summary`` prints the summary tables and the run folder at the end (default: with the
+    bars). Raises
     :class:`~uavspec.study.trial.StudyFailed` after writing the results when a stage of some
     algorithm had no usable trial.
     """
@@ -313,7 +316,8 @@ def run_study(
     write_manifest(run_dir, plan, spec_file=str(spec_file), storage_url=url, session=session)
     if render:
         _render(run_dir)
-    if progress:
+    show_summary = progress if summary is None else summary
+    if show_summary:
         print_summary(results, str(run_dir))
     if failed:
         raise StudyFailed("; ".join(failed.values()))

@@ -121,3 +121,15 @@ def test_an_invalid_entry_does_not_repeat_in_its_search_ranges(tmp_path: Path) -
     [problem] = caught.value.problems
     assert problem.key == "algorithms.0"
     assert "num_minibatches must be <= num_envs * num_steps" in problem.message
+
+
+def test_a_misspelt_kind_does_not_repeat_in_the_stages_labels(tmp_path: Path) -> None:
+    text = TYPO.read_text().replace("kind: ppo\n    lr: 0.001", "kind: ppoo\n    num_envs: 4")
+    text = text.replace("bases/tiny.yaml", str(HERE / "broken" / "bases" / "tiny.yaml"))
+    spec = tmp_path / "s.yaml"
+    spec.write_text(text)
+    with pytest.raises(SpecError) as caught:
+        load_spec(spec)
+    [problem] = caught.value.problems
+    assert problem.key == "algorithms.0.kind"
+    assert "unknown algorithm kind 'ppoo'; did you mean 'ppo'?" in problem.message

@@ -85,6 +85,13 @@ def _labels(
     return problems
 
 
+def _unknown_label(spec: Spec) -> bool:
+    """Whether an algorithm without a name has an unknown kind (reported at the kind): its
+    label is then the misspelt kind, and the stages' labels are not checked against it."""
+    known = ALGORITHM_CONFIGS.names()
+    return bool(known) and any(a.name is None and a.kind not in known for a in spec.algorithms)
+
+
 def _entry(data: dict[str, Any], index: int, config: Any) -> dict[str, Any]:
     entries = data.get("algorithms") or []
     entry = dict(entries[index]) if index < len(entries) else {}
@@ -360,10 +367,12 @@ def _stage(
     labels = [a.label for a in spec.algorithms]
     problems = _roots(stage.overrides, (*path, "overrides"), sources)
     overrides = {k: v for k, v in stage.overrides.items() if k.split(".")[0] in STAGE_ROOTS}
-    problems += _labels(list(stage.budgets), labels, (*path, "budgets"), sources)
-    problems += _labels(list(stage.search), labels, (*path, "search"), sources)
-    if isinstance(stage.select.slot, dict):
-        problems += _labels(list(stage.select.slot), labels, (*path, "select", "slot"), sources)
+    if not _unknown_label(spec):  # else a missing label may be the unknown kind's own
+        problems += _labels(list(stage.budgets), labels, (*path, "budgets"), sources)
+        problems += _labels(list(stage.search), labels, (*path, "search"), sources)
+        if isinstance(stage.select.slot, dict):
+            slots = list(stage.select.slot)
+            problems += _labels(slots, labels, (*path, "select", "slot"), sources)
     problems += _search(spec, data, stage, path, sources)
     problems += _budgets(spec, stage, path, sources)
     problems += _select(stage, path, sources)

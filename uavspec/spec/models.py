@@ -74,15 +74,19 @@ _ENTRY_DOC = (
 )
 
 
-@functools.cache
 def algorithm_entries() -> tuple[type[BaseModel], ...]:
     """Per registered algorithm kind, its config model plus ``enabled``: the schema of an
     ``algorithms`` entry of that kind (named like the config, e.g. ``PPOConfig``)."""
     from uavspec.algos import ALGORITHM_CONFIGS
 
+    return _entries(tuple(ALGORITHM_CONFIGS.items()))
+
+
+@functools.cache
+def _entries(configs: tuple[tuple[str, type[BaseModel]], ...]) -> tuple[type[BaseModel], ...]:
     enabled = AlgorithmSpec.model_fields["enabled"]
     entries = []
-    for kind, config in ALGORITHM_CONFIGS.items():
+    for kind, config in configs:
         summary = (config.__doc__ or "").strip().split("\n")[0]
         tag: Any = config.model_fields["kind"].annotation  # Literal["<kind>"]
         entry = create_model(

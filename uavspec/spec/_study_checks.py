@@ -15,6 +15,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from uavspec.algos import ALGORITHM_CONFIGS
+from uavspec.algos.registry import hyperparameter_names, unknown_hyperparameter
 from uavspec.errors import Problem, SpecError, did_you_mean
 from uavspec.spec._overrides import apply_overrides_with_sources
 from uavspec.spec._problems import problems_from, show
@@ -84,6 +85,13 @@ def _labels(
     return problems
 
 
+def _unknown_label(spec: Spec) -> bool:
+    """Whether an algorithm without a name has an unknown kind (reported at the kind): its
+    label is then the misspelt kind, and the stages' labels are not checked against it."""
+    known = ALGORITHM_CONFIGS.names()
+    return bool(known) and any(a.name is None and a.kind not in known for a in spec.algorithms)
+
+
 def _entry(data: dict[str, Any], index: int, config: Any) -> dict[str, Any]:
     entries = data.get("algorithms") or []
     entry = dict(entries[index]) if index < len(entries) else {}
@@ -92,6 +100,14 @@ def _entry(data: dict[str, Any], index: int, config: Any) -> dict[str, Any]:
         if key not in config.model_fields:
             entry.pop(key, None)
     return entry
+
+
+def _validates(config: Any, entry: dict[str, Any]) -> bool:
+    try:
+        config.model_validate(entry)
+    except ValidationError:
+        return False
+    return True
 
 
 def _candidates(param: Any) -> list[tuple[str, Any]]:
@@ -119,15 +135,13 @@ def _search(
         if algorithm.kind not in ALGORITHM_CONFIGS:
             continue
         config = ALGORITHM_CONFIGS.get(algorithm.kind)
-        names = [n for n in config.model_fields if n not in ("kind", "name")]
+        names = hyperparameter_names(config)
+        entry = _entry(data, index, config)
+        valid_entry = _validates(config, entry)  # if not, that is reported at the entry
         for name, param in space.items():
             here = (*path, "search", label, name)
             if name not in names:
-                message = (
-                    f"{name!r} is not a hyperparameter of {algorithm.kind}"
-                    f"{did_you_mean(name, names)}"
-                )
-                problems.append(sources.problem(here, message))
+                problems.append(sources.problem(here, unknown_hyperparameter(name, algorithm.kind)))
                 continue
             if param.kind == "per_trial" and len(param.values) != stage.trials:
                 message = (
@@ -135,9 +149,9 @@ def _search(
                     f"trials={stage.trials}"
                 )
                 problems.append(sources.problem((*here, "values"), message))
-            for key, value in _candidates(param):
+            for key, value in _candidates(param) if valid_entry else []:
                 try:
-                    config.model_validate({**_entry(data, index, config), name: value})
+                    config.model_validate({**entry, name: value})
                 except ValidationError as error:
                     found = problems_from(error, config, {name: value}, SourceMap())
                     why = "; ".join(f"{p.key}: {p.message}" for p in found)
@@ -353,10 +367,12 @@ def _stage(
     labels = [a.label for a in spec.algorithms]
     problems = _roots(stage.overrides, (*path, "overrides"), sources)
     overrides = {k: v for k, v in stage.overrides.items() if k.split(".")[0] in STAGE_ROOTS}
-    problems += _labels(list(stage.budgets), labels, (*path, "budgets"), sources)
-    problems += _labels(list(stage.search), labels, (*path, "search"), sources)
-    if isinstance(stage.select.slot, dict):
-        problems += _labels(list(stage.select.slot), labels, (*path, "select", "slot"), sources)
+    if not _unknown_label(spec):  # else a missing label may be the unknown kind's own
+        problems += _labels(list(stage.budgets), labels, (*path, "budgets"), sources)
+        problems += _labels(list(stage.search), labels, (*path, "search"), sources)
+        if isinstance(stage.select.slot, dict):
+            slots = list(stage.select.slot)
+            problems += _labels(slots, labels, (*path, "select", "slot"), sources)
     problems += _search(spec, data, stage, path, sources)
     problems += _budgets(spec, stage, path, sources)
     problems += _select(stage, path, sources)

@@ -1,7 +1,8 @@
 """Draw one env of a frame as an RGB image: a top-down (x-y) and a side (x-z) view.
 
 Uses matplotlib's Agg canvas on a private :class:`~matplotlib.figure.Figure` (no pyplot, no
-GUI); one figure per image size is kept and redrawn, so rendering an episode is cheap.
+GUI); one figure per image size is kept, its static scene drawn once per env layout and the
+agent blitted over it each frame, so rendering an episode is cheap.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Rectangle
 
 from uavspec.sim.rotation import quat_to_matrix
@@ -32,7 +34,12 @@ _AGENT = "#1f77b4"
 
 
 class SceneRenderer:
-    """A reusable two-panel figure of ``size`` = (width, height) pixels."""
+    """A reusable two-panel figure of ``size`` = (width, height) pixels.
+
+    The static scene (world, obstacles, target, axes) of an env is drawn once and kept as a
+    background; each frame restores it and draws only the agent, its heading, its trail and
+    the step in the title (matplotlib blitting), so an episode costs one full draw.
+    """
 
     def __init__(self, size: tuple[int, int] = (640, 320)) -> None:
         width, height = size
@@ -42,6 +49,10 @@ class SceneRenderer:
         self.figure = Figure(figsize=(width / DPI, height / DPI), dpi=DPI)
         self.canvas = FigureCanvasAgg(self.figure)
         self.top, self.side = self.figure.subplots(1, 2)
+        self.figure.subplots_adjust(left=0.06, right=0.99, bottom=0.08, top=0.92, wspace=0.18)
+        self._key: tuple[object, ...] | None = None
+        self._background: object = None
+        self._dynamic: dict[str, list[Line2D]] = {}
 
     def render(
         self, scene: SceneInfo, frame: Frame, env_index: int = 0, trail: np.ndarray | None = None
@@ -52,20 +63,39 @@ class SceneRenderer:
             raise IndexError(f"env_index must be in [0, {n}), but got env_index={env_index}")
         if trail is not None and (trail.ndim != 2 or trail.shape[1] != 3):
             raise ValueError(f"trail must have shape (T, 3), but got {trail.shape}")
+        key = _static_key(scene, frame, env_index)
+        if key != self._key:
+            self._draw_static(scene, frame, env_index)
+            self._key = key
+        self.canvas.restore_region(self._background)
+        step = int(frame.step[env_index])
+        self.top.title.set_text(f"top view (x-y) [m], step {step}")
+        self.top.draw_artist(self.top.title)
+        for ax, axes in ((self.top, (0, 1)), (self.side, (0, 2))):
+            lines = self._dynamic[ax.get_label()]
+            _update_agent(lines, frame, env_index, trail, scene.horizontal_extent, axes)
+            for line in lines:
+                ax.draw_artist(line)
+        image = np.asarray(self.canvas.buffer_rgba())[..., :3]
+        return np.ascontiguousarray(image, dtype=np.uint8)
+
+    def _draw_static(self, scene: SceneInfo, frame: Frame, i: int) -> None:
+        """Draw everything but the agent and the step, and keep it as the background."""
         for ax in (self.top, self.side):
             ax.clear()
             ax.tick_params(labelsize=6, length=2, pad=1)
         x_lim, y_lim = _horizontal_limits(scene)
         z_lim = _vertical_limits(scene)
-        _draw_top(self.top, scene, frame, env_index, trail, x_lim, y_lim)
-        _draw_side(self.side, scene, frame, env_index, trail, x_lim, z_lim)
-        step = int(frame.step[env_index])
-        self.top.set_title(f"top view (x-y) [m], step {step}", fontsize=7, pad=2)
+        _draw_top(self.top, scene, frame, i, x_lim, y_lim)
+        _draw_side(self.side, scene, frame, i, x_lim, z_lim)
+        self.top.set_title("top view (x-y) [m], step 0", fontsize=7, pad=2)
+        self.top.title.set_animated(True)
         self.side.set_title("side view (x-z) [m]", fontsize=7, pad=2)
-        self.figure.subplots_adjust(left=0.06, right=0.99, bottom=0.08, top=0.92, wspace=0.18)
+        self.top.set_label("top")
+        self.side.set_label("side")
+        self._dynamic = {ax.get_label(): _agent_lines(ax) for ax in (self.top, self.side)}
         self.canvas.draw()
-        image = np.asarray(self.canvas.buffer_rgba())[..., :3]
-        return np.ascontiguousarray(image, dtype=np.uint8)
+        self._background = self.canvas.copy_from_bbox(self.figure.bbox)
 
 
 @lru_cache(maxsize=4)
@@ -107,8 +137,13 @@ def save_animation(frames: Sequence[np.ndarray], path: str | Path, *, fps: float
     if suffix == ".png":
         images[-1].save(path)
     else:
+        # One 256-colour palette for the episode (from its last frame, which holds the static
+        # scene and the whole trail), each frame mapped onto it without dithering: ~10x
+        # faster than a palette per frame, and unchanged pixels stay unchanged between frames.
+        palette = images[-1].quantize(colors=256, method=Image.Quantize.MEDIANCUT)
+        indexed = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
         duration = max(1, round(1000.0 / fps))  # ms per frame
-        images[0].save(path, save_all=True, append_images=images[1:], duration=duration, loop=0)
+        indexed[0].save(path, save_all=True, append_images=indexed[1:], duration=duration, loop=0)
     return path
 
 
@@ -135,6 +170,18 @@ def _heading(frame: Frame, i: int) -> np.ndarray:
     return quat_to_matrix(frame.body.attitude[i : i + 1])[0][:, 0]
 
 
+def _static_key(scene: SceneInfo, frame: Frame, i: int) -> tuple[object, ...]:
+    """What the background of env ``i`` depends on: the scene, its obstacles and target."""
+    o = frame.obstacles
+    parts = (
+        o.cylinders[i][o.cylinder_mask[i]],
+        o.boxes[i][o.box_mask[i]],
+        o.spheres[i][o.sphere_mask[i]],
+        frame.target[i],
+    )
+    return (scene, *(np.asarray(p, dtype=np.float64).tobytes() for p in parts))
+
+
 def _add(ax: Axes, patches: list[Patch], style: dict[str, object]) -> None:
     if patches:
         ax.add_collection(PatchCollection(patches, match_original=False, **style))
@@ -145,7 +192,6 @@ def _draw_top(
     scene: SceneInfo,
     frame: Frame,
     i: int,
-    trail: np.ndarray | None,
     x_lim: tuple[float, float],
     y_lim: tuple[float, float],
 ) -> None:
@@ -170,7 +216,6 @@ def _draw_top(
     target = frame.target[i]
     ax.add_patch(Circle((target[0], target[1]), scene.target_radius, color=_TARGET, alpha=0.25))
     ax.plot(target[0], target[1], marker="*", color=_TARGET, markersize=8)
-    _draw_agent(ax, frame, i, trail, scene.horizontal_extent, axes=(0, 1))
     ax.set_xlim(*x_lim)
     ax.set_ylim(*y_lim)
     ax.set_aspect("equal", adjustable="box")
@@ -181,7 +226,6 @@ def _draw_side(
     scene: SceneInfo,
     frame: Frame,
     i: int,
-    trail: np.ndarray | None,
     x_lim: tuple[float, float],
     z_lim: tuple[float, float],
 ) -> None:
@@ -200,24 +244,39 @@ def _draw_side(
     target = frame.target[i]
     ax.add_patch(Circle((target[0], target[2]), scene.target_radius, color=_TARGET, alpha=0.25))
     ax.plot(target[0], target[2], marker="*", color=_TARGET, markersize=8)
-    _draw_agent(ax, frame, i, trail, scene.horizontal_extent, axes=(0, 2))
     ax.set_xlim(*x_lim)
     ax.set_ylim(*z_lim)
 
 
-def _draw_agent(
-    ax: Axes,
+def _agent_lines(ax: Axes) -> list[Line2D]:
+    """The animated artists of one panel: trail, heading, agent (drawn in that order)."""
+    lines = [
+        Line2D([], [], color=_AGENT, alpha=0.5, linewidth=1.0),
+        Line2D([], [], color="black", linewidth=1.2),
+        Line2D([], [], marker="o", color=_AGENT, markersize=5),
+    ]
+    for line in lines:
+        line.set_animated(True)
+        ax.add_line(line)
+    return lines
+
+
+def _update_agent(
+    lines: list[Line2D],
     frame: Frame,
     i: int,
     trail: np.ndarray | None,
     extent: float,
     axes: tuple[int, int],
 ) -> None:
-    """The trail, the agent's position and its heading, projected on world ``axes``."""
+    """Move the trail, the agent's position and its heading, projected on world ``axes``."""
     a, b = axes
+    path, heading, agent = lines
     if trail is not None and len(trail) > 1:
-        ax.plot(trail[:, a], trail[:, b], color=_AGENT, alpha=0.5, linewidth=1.0)
+        path.set_data(trail[:, a], trail[:, b])
+    else:
+        path.set_data([], [])
     p = frame.body.position[i]
     tip = p + HEADING_LENGTH * extent * _heading(frame, i)
-    ax.plot([p[a], tip[a]], [p[b], tip[b]], color="black", linewidth=1.2)
-    ax.plot(p[a], p[b], marker="o", color=_AGENT, markersize=5)
+    heading.set_data([p[a], tip[a]], [p[b], tip[b]])
+    agent.set_data([p[a]], [p[b]])

@@ -132,34 +132,21 @@ def _scenario_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dic
     from dataclasses import replace
 
     from uavspec.algos import load_policy
-    from uavspec.envs.stages import apply_to_spec
-    from uavspec.errors import did_you_mean
+    from uavspec.commands._scenario import evaluation_scenario, evaluation_seed
     from uavspec.study.final import scenario_envs
-    from uavspec.study.plan import EVALUATION_SEED_OFFSET
-    from uavspec.study.runner import load_plan
     from uavspec.study.scenarios import evaluate_scenario
 
     if args.stage is not None:
         raise UavspecError("give --stage or --scenario, not both (a scenario names its spec)")
-    plan = load_plan(args.spec, quick=args.quick)
-    names = [s.name for s in plan.scenarios]
-    if args.scenario not in names:
-        raise UavspecError(
-            f"no evaluation scenario {args.scenario!r}{did_you_mean(args.scenario, names)} "
-            f"(scenarios of {args.spec}: {', '.join(names)})"
-        )
-    scenario = plan.scenario(args.scenario)
-    spec = apply_to_spec(scenario.spec, overrides, "--set")
+    plan, scenario = evaluation_scenario(args.spec, args.scenario, overrides, quick=args.quick)
     episodes = scenario.episodes if args.episodes is None else args.episodes
     if scenario.layouts is not None and episodes % scenario.layouts:
         raise UavspecError(
             f"--episodes must be a multiple of the scenario's {scenario.layouts} layouts, but "
             f"got --episodes={episodes}"
         )
-    scenario = replace(scenario, spec=spec, episodes=episodes)
-    seed = plan.evaluation.seed
-    seed = plan.spec.seed + EVALUATION_SEED_OFFSET if seed is None else seed
-    seed = seed if args.seed is None else args.seed
+    scenario = replace(scenario, episodes=episodes)
+    seed = evaluation_seed(plan) if args.seed is None else args.seed
     deterministic = plan.evaluation.deterministic and not args.stochastic
     policy = load_policy(Path(args.checkpoint), seed=seed)
     record = evaluate_scenario(
@@ -177,16 +164,13 @@ def _scenario_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dic
 def _spec_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[str, Any]:
     """The evaluation of the spec (or its ``--stage``), ``--set`` applied last."""
     from uavspec.algos import load_policy
+    from uavspec.commands._scenario import stage_spec
     from uavspec.envs.factory import make_vec_env
-    from uavspec.envs.stages import apply_to_spec, spec_for_stage
-    from uavspec.spec.loader import load_spec
     from uavspec.study.evaluate import evaluate
 
     episodes = 100 if args.episodes is None else args.episodes
     num_envs = args.num_envs if args.num_envs is not None else min(episodes, 100)
-    spec = load_spec(args.spec, overrides)  # --set problems shown with their marks
-    if args.stage is not None:  # the stage's overrides, then --set again over them
-        spec = apply_to_spec(spec_for_stage(spec, args.stage), overrides, "--set")
+    spec = stage_spec(args.spec, args.stage, overrides)
     seed = spec.seed if args.seed is None else args.seed
     policy = load_policy(Path(args.checkpoint), seed=seed)
     env = make_vec_env(spec, num_envs, seed=seed)

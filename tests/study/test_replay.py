@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from uavspec.envs.factory import make_vec_env
+from uavspec.sim.types import Frame
 from uavspec.spec.loader import load_spec
 from uavspec.spec.models import Spec
 from uavspec.study.evaluate import run_episodes
@@ -49,7 +50,7 @@ def spec(tmp_path_factory: pytest.TempPathFactory) -> Spec:
     return load_spec(path)
 
 
-def _no_draw(frame, index, trail):  # noqa: ANN001, ANN202
+def _no_draw(frame: Frame, index: int, trail: np.ndarray) -> np.ndarray:
     return np.zeros((1, 1, 3), np.uint8)
 
 
@@ -65,7 +66,7 @@ def test_every_episode_replays_as_the_evaluation_recorded_it(spec: Spec) -> None
 def test_the_drawn_frames_are_those_of_the_episode(spec: Spec) -> None:
     seen: list[tuple[np.ndarray, np.ndarray]] = []
 
-    def draw(frame, index, trail):  # noqa: ANN001, ANN202
+    def draw(frame: Frame, index: int, trail: np.ndarray) -> np.ndarray:
         seen.append((frame.target[index].copy(), trail.copy()))
         return np.zeros((1, 1, 3), np.uint8)
 

@@ -153,3 +153,30 @@ def test_render_of_a_scenario_episode_is_evaluates(
     with Image.open(gif) as image:
         assert image.n_frames >= 2
     assert main(["render", spec, "--scenario", "dense", "--episode", "8", "--out", str(gif)]) == 2
+
+
+def test_validate_describes_the_world_stages_and_scenarios(
+    study: tuple[Path, Path], capsys: pytest.CaptureFixture
+) -> None:
+    spec_file, _ = study
+    assert main(["validate", str(spec_file)]) == 0
+    text = capsys.readouterr().out
+    for line in (
+        "world: box x -12 to 12 m, y -12 to 12 m (24 x 24 m), ground at 0 m, ceiling 10 m",
+        "random trees: 1-3, radius 0.3-0.5 m, height 3-6 m, in the whole world; at least 1 m "
+        "apart, none within 1.5 m of the start or target; a new random layout every episode",
+        "start of 'uav': uniform in the box (-2, -2, 2) to (0, 2, 3) m, heading 0 deg",
+        "target: uniform in the box (3, -4, 2) to (6, 4, 3) m; reached within 1 m",
+        "wind: none",
+        "stage 'easy', against the spec:\n    obstacles.count: 1-3 -> 1\n",
+        "stage 'hard', against the spec:\n    obstacles.count: 1-3 -> 4\n"
+        "    obstacles.radius: 0.3-0.5 -> 0.8-0.9\n",
+        "scenario 'dense' (8 episodes, 2 fixed layouts of 4 episodes, final set, seed 4), "
+        "against the last stage:\n    obstacles.count: 4 -> 6\n",
+    ):
+        assert line in text
+    assert main(["validate", str(spec_file), *SET]) == 0
+    text = capsys.readouterr().out
+    assert "random trees: 9," in text
+    assert "stage 'easy': as the spec" in text  # --set applies last: the stage's 1 is gone
+    assert "target.radius" not in text and "obstacles.count" not in text

@@ -69,10 +69,9 @@ def evaluation_scenario(
 
 def evaluation_seed(plan: Plan) -> int:
     """The env seed of the run's final evaluation: ``evaluation.seed``, else spec seed + 1."""
-    from uavspec.study.plan import EVALUATION_SEED_OFFSET
+    from uavspec.study.scenario_cells import evaluation_seed as seed_of
 
-    seed = plan.evaluation.seed
-    return plan.spec.seed + EVALUATION_SEED_OFFSET if seed is None else seed
+    return seed_of(plan)
 
 
 __all__ = ["add_scenario_arguments", "evaluation_scenario", "evaluation_seed", "stage_spec"]

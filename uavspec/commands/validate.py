@@ -1,6 +1,8 @@
 """``uavspec validate SPEC [--set PATH=VALUE ...]``: check a spec without running anything.
 
-A valid spec prints a one-screen summary and exits 0. An invalid one prints every problem,
+A valid spec prints a summary and exits 0: the world in words (extent, obstacles, start and
+target regions, wind, sensor noise), what the policy sees, does and is paid for, and what each
+curriculum stage and each evaluation scenario changes (``obstacles.count: 1-3 -> 9``). An invalid one prints every problem,
 one per line (``file:line:column: key.path: message``), to stderr and exits 2. Warnings (a
 stage whose sampler or pruner cannot act within its trials) go to stderr in the same form
 and leave the exit code 0.
@@ -48,6 +50,13 @@ def run(args: argparse.Namespace) -> int:
     from uavspec.envs.summary import describe_spec
 
     print(describe_spec(spec, layout=args.layout))
+    from uavspec.study.plan import build_plan
+    from uavspec.study.scenario_cells import describe_cells, evaluation_bases, study_cells
+
+    base, bases = evaluation_bases(spec, source)
+    cells = study_cells(build_plan(spec, evaluation_base=base, scenario_bases=bases), overrides)
+    print("stages and evaluation scenarios (--set applied last, as evaluate and render do):")
+    print("\n".join(f"  {line}" for line in describe_cells(cells)))
     if len(source.files) > 1:
         print(f"extends: {' <- '.join(reversed(source.files))}")
     from uavspec.spec._study_warnings import study_warnings

@@ -37,24 +37,18 @@ def _randomised_lines(spec: Spec) -> list[str]:
 
 
 def describe_spec(spec: Spec, *, layout: bool = False) -> str:
-    """Observation size and layout, action space and reward terms of every agent of ``spec``;
+    """The world in words (:func:`~uavspec.envs.scenario_text.describe_world`), then the
+    observation size and layout, action space and reward terms of every agent of ``spec``;
     with ``layout`` also every observation component and its index range."""
     from uavspec.envs.core import BatchedSim
 
     lines = [f"spec {spec.name!r} (seed {spec.seed})"]
     if spec.description:
         lines.append(f"  {spec.description.strip().splitlines()[0]}")
-    world = spec.scenario.world
-    area = (
-        f"box x{list(world.x)} y{list(world.y)}"
-        if world.shape == "box"
-        else f"cylinder r={world.radius} m about {list(world.center)}"
-    )
-    obstacles = spec.scenario.obstacles
-    lines.append(
-        f"world: {area}, ceiling {world.ceiling} m; obstacles: {len(obstacles.fixed)} fixed + "
-        f"{obstacles.count_range[0]}-{obstacles.count_range[1]} random trees"
-    )
+    from uavspec.envs.scenario_text import describe_world
+
+    world = describe_world(spec)
+    lines += world[:1] + [f"  {line}" for line in world[1:]]
     physics = spec.scenario.physics
     lines.append(
         f"time: dt {physics.dt} s x {physics.action_repeat} = {physics.control_period:g} s per "

@@ -20,6 +20,7 @@ from uavspec.report.results import (
     stage_names,
 )
 from uavspec.report.scenario_tables import scenario_table
+from uavspec.report.scenarios import scenario_section
 from uavspec.report.table import TIMING_MARK, Table, to_csv, to_latex, to_markdown
 from uavspec.report.tables import (
     effectiveness_table,
@@ -125,8 +126,9 @@ def _evaluation_sections(run_dir: Path, results: Results, out: Path) -> list[str
 def render_report(run_dir: Path, out: Path | None = None) -> Path:
     """Render the report of ``run_dir`` into ``out`` (default ``run_dir/report``).
 
-    Writes ``report.md``, ``tables/<key>.tex`` and ``tables/<key>.csv`` for every table and
-    ``plots/*.png``; returns the path of ``report.md``. Raises
+    Writes ``report.md`` (its "Scenarios" section from the run's manifest, see
+    :mod:`uavspec.report.scenarios`), ``tables/<key>.tex`` and ``tables/<key>.csv`` for every
+    table and ``plots/*.png``; returns the path of ``report.md``. Raises
     :class:`~uavspec.errors.UavspecError` if ``results.json`` is missing or malformed.
     """
     run_dir = Path(run_dir)
@@ -135,6 +137,7 @@ def render_report(run_dir: Path, out: Path | None = None) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     title = str(report_settings(run_dir).get("title") or "")
     lines = _header(results, title, _commit(run_dir))
+    lines += scenario_section(run_dir, out)
     lines += _stage_sections(run_dir, results, out)
     lines += _evaluation_sections(run_dir, results, out)
     report = out / REPORT_FILE

@@ -38,8 +38,7 @@ import optuna
 from optuna.trial import TrialState
 
 from uavspec.errors import UavspecError
-from uavspec.spec.loader import load_spec, load_spec_with_source
-from uavspec.spec.models import Spec
+from uavspec.spec.loader import load_spec_with_source
 from uavspec.study import repeats as chains
 from uavspec.study import storage as store
 from uavspec.study.final import final_evaluation
@@ -47,6 +46,7 @@ from uavspec.study.objective import select
 from uavspec.study.plan import Plan, Unit, build_plan
 from uavspec.study.progress import print_summary, progress_hooks
 from uavspec.study.results import RESULTS_FILE, build_results, now, write_json, write_manifest
+from uavspec.study.scenario_cells import evaluation_bases
 from uavspec.study.search import sampled_names
 from uavspec.study.slots import (
     FAIL_REASON,
@@ -66,15 +66,7 @@ def load_plan(
     """Load ``spec_file`` and plan its study; ``evaluation.spec`` is read relative to the
     file that names it."""
     spec, info = load_spec_with_source(spec_file, overrides, overrides_origin="--set")
-    base = None
-    scenario_bases: dict[str, Spec] = {}
-    if spec.evaluation is not None and spec.evaluation.spec is not None:
-        where = info.sources.problem(("evaluation", "spec"), "")
-        base = load_spec(Path(where.file).parent / spec.evaluation.spec)
-    for index, cell in enumerate(spec.evaluation.scenarios if spec.evaluation else []):
-        if cell.spec is not None:
-            where = info.sources.problem(("evaluation", "scenarios", index, "spec"), "")
-            scenario_bases[cell.name] = load_spec(Path(where.file).parent / cell.spec)
+    base, scenario_bases = evaluation_bases(spec, info)
     if spec.curriculum is not None:
         for stage in spec.curriculum.stages:
             if stage.parameter_schedule:

@@ -19,15 +19,15 @@ if TYPE_CHECKING:  # the CLI imports every command module: keep torch out of its
     from uavspec.study.plan import Plan, PlannedScenario
 
 
-def add_scenario_arguments(parser: argparse.ArgumentParser, *, what: str) -> None:
-    """``--stage``, ``--scenario NAME`` and ``--quick`` (``what``: the command's verb)."""
+def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--stage``, ``--scenario NAME`` and ``--quick``."""
     parser.add_argument("--stage", default=None, help="curriculum stage name or index")
     parser.add_argument(
         "--scenario",
         default=None,
         metavar="NAME",
-        help="a scenario of the spec's evaluation set (`evaluation` without a set): "
-        f"{what} as the run's final evaluation does",
+        help="a scenario of the spec's evaluation set (`evaluation` without a set), with its "
+        "layouts and the seed and envs of the run's final evaluation",
     )
     parser.add_argument(
         "--quick", action="store_true", help="with --scenario: the scenario of a --quick run"

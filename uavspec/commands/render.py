@@ -40,7 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("spec", help="spec YAML file")
     p.add_argument("--out", required=True, help="output .png (last frame) or .gif (animation)")
-    add_scenario_arguments(p, what="its layouts and seed")
+    add_scenario_arguments(p)
     add_set_argument(p)
     p.add_argument(
         "--seed",
@@ -48,7 +48,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="env seed (default: the spec's seed; with --scenario the run's evaluation seed)",
     )
-    p.add_argument("--policy", default=None, help="checkpoint to act with (default: random)")
+    p.add_argument(
+        "--policy",
+        default=None,
+        help="checkpoint to act with (default: uniform random actions, seeded by --seed or 0)",
+    )
     p.add_argument(
         "--episode", type=int, default=0, help="which episode of the evaluation (default 0)"
     )
@@ -121,7 +125,7 @@ def run(args: argparse.Namespace) -> int:
         def act(obs: np.ndarray) -> np.ndarray:
             return policy.act(obs, deterministic=deterministic)
     else:
-        rng = np.random.default_rng(episode.seed)
+        rng = np.random.default_rng(0 if args.seed is None else args.seed)  # as before
 
         def act(obs: np.ndarray) -> np.ndarray:
             return rng.uniform(-1, 1, (len(obs), sim.action_size)).astype(np.float32)

@@ -92,8 +92,10 @@ class FakeUavInfos(VectorWrapper):
         return obs, rewards, terminated, truncated, infos
 
 
-def test_reward_terms_success_and_layout_are_logged(tmp_path: Path) -> None:
-    result = _run("ppo", tmp_path, make_env=lambda n, s: FakeUavInfos(make_pendulum(n, s)))
+def test_reward_terms_success_outcomes_and_layout_are_logged(tmp_path: Path) -> None:
+    algo = AlgorithmSpec.model_validate(fast_config("ppo", eval_episodes=2))
+    make_env = lambda n, s: FakeUavInfos(make_pendulum(n, s))  # noqa: E731
+    result = train(algo, make_env, seed=0, logdir=tmp_path, eval_every=256)
     lines = [json.loads(line) for line in result.metrics.read_text().splitlines()]
     ended = [line for line in lines if "charts/episodic_return" in line]
     assert ended
@@ -102,7 +104,17 @@ def test_reward_terms_success_and_layout_are_logged(tmp_path: Path) -> None:
         assert total == pytest.approx(line["charts/episodic_return"], rel=1e-9)
         assert line["reward_terms/b"] == pytest.approx(3 * line["reward_terms/a"], rel=1e-9)
         assert 0.0 <= line["charts/success_rate"] <= 1.0
-        assert line["charts/success_rate"] == pytest.approx(line.get("outcomes/success", 0.0))
+        assert line["charts/success_rate"] == pytest.approx(line["charts/outcomes/success"])
+        outcomes = [v for k, v in line.items() if k.startswith("charts/outcomes/")]
+        assert sum(outcomes) == pytest.approx(1.0)
+        assert line["charts/outcomes/crash_obstacle"] == 0.0  # every outcome, zeros included
+        assert not any(k.startswith("outcomes/") for k in line)
+    evaluated = [line for line in lines if "eval/success_rate" in line]
+    assert evaluated
+    for line in evaluated:
+        outcomes = [v for k, v in line.items() if k.startswith("eval/outcomes/")]
+        assert sum(outcomes) == pytest.approx(1.0)
+        assert line["eval/success_rate"] == pytest.approx(line["eval/outcomes/success"])
     from uavspec.algos import load_policy
 
     assert load_policy(result.checkpoint).metadata["observation_layout"] == ["cos", "sin", "omega"]

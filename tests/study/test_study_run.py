@@ -3,6 +3,7 @@ TensorBoard files, carry-over, matched seeds, determinism, divergence, exit code
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -102,6 +103,58 @@ def test_results_follow_the_plan(twice: tuple[Path, Path]) -> None:
         ppo = [t["seed"] for t in _stages(results, "ppo")[index]["trials"]]
         reinforce = [t["seed"] for t in _stages(results, "reinforce")[index]["trials"]]
         assert ppo == reinforce and len(set(ppo)) == 2
+
+
+def _outcome_sets(metrics: dict[str, Any]) -> dict[str, float]:
+    """Sum of each outcome set of one metrics mapping (charts/outcomes/*, eval/outcomes/*)."""
+    sums: dict[str, float] = {}
+    for key, value in metrics.items():
+        prefix, _, name = key.partition("outcomes/")
+        if name and prefix in ("charts/", "eval/"):
+            sums[prefix] = sums.get(prefix, 0.0) + value
+    assert not any(k.startswith("outcomes/") for k in metrics)
+    return sums
+
+
+def test_training_and_evaluation_outcomes_are_two_sets_summing_to_one(
+    twice: tuple[Path, Path],
+) -> None:
+    results = read_results(twice[0])
+    for label in ("ppo", "reinforce"):
+        for stage in _stages(results, label):
+            for trial in stage["trials"]:
+                for evaluation in trial["evaluations"]:
+                    sums = _outcome_sets(evaluation["metrics"])
+                    assert sums == {"charts/": pytest.approx(1.0), "eval/": pytest.approx(1.0)}
+                    rate = evaluation["metrics"]["eval/outcomes/success"]
+                    assert rate == evaluation["success_rate"]
+                sums = _outcome_sets(trial["final_metrics"])
+                assert sums == {"charts/": pytest.approx(1.0), "eval/": pytest.approx(1.0)}
+
+
+def test_a_carried_policy_is_evaluated_at_step_0_outside_the_objective(
+    twice: tuple[Path, Path],
+) -> None:
+    """Stage 2's trials evaluate the carried checkpoint before training (step 0, logged in
+    metrics.jsonl); stage 1 has nothing carried; the objective ignores the step-0 point."""
+    results = read_results(twice[0])
+    for label in ("ppo", "reinforce"):
+        near, full = _stages(results, label)
+        assert all(t["carried_evaluation"] is None for t in near["trials"])
+        for trial in full["trials"]:
+            carried = trial["carried_evaluation"]
+            assert carried["step"] == 0 and carried["source"] == "eval"
+            assert 0.0 <= carried["success_rate"] <= 1.0
+            assert _outcome_sets(carried["metrics"]) == {"eval/": pytest.approx(1.0)}
+            assert all(e["step"] > 0 for e in trial["evaluations"])
+            last = trial["evaluations"][-1]["metrics"][full["select"]["metric"]]
+            assert trial["objective"] == last  # last_k = 1: the step-0 point is not in it
+            lines = (twice[0] / trial["metrics_file"]).read_text().splitlines()
+            first = json.loads(lines[0])
+            assert first["step"] == 0 and first["eval/success_rate"] == carried["success_rate"]
+        for trial in near["trials"]:
+            lines = (twice[0] / trial["metrics_file"]).read_text().splitlines()
+            assert json.loads(lines[0])["step"] > 0
 
 
 def test_two_runs_give_identical_results(twice: tuple[Path, Path]) -> None:

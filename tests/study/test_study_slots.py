@@ -158,6 +158,26 @@ def test_eval_callback_prunes_below_the_median_and_records_every_evaluation() ->
     assert unpruned(100, {"eval/success_rate": 0.1}) is True
 
 
+def test_the_step_0_evaluation_of_a_carried_policy_is_kept_apart() -> None:
+    """A poor carried policy (step 0) neither prunes the trial nor enters its objective."""
+    study = optuna.create_study(
+        direction="maximize", pruner=make_pruner(Pruner(n_startup_trials=1))
+    )
+    good = study.ask()
+    for step, value in ((0, 0.9), (100, 0.8), (200, 0.9)):
+        good.report(value, step)
+    study.tell(good, 0.9)
+    trial = study.ask()
+    callback = EvalCallback(trial, Select(last_k=3), prune=True)
+    assert callback(0, {"eval/success_rate": 0.0}) is True
+    assert callback.carried == {"step": 0, "eval/success_rate": 0.0}
+    assert callback.evaluations == [] and callback.pruned_at is None
+    assert trial.storage.get_trial(trial._trial_id).intermediate_values == {}
+    callback(100, {"eval/success_rate": 0.85})
+    callback(200, {"eval/success_rate": 0.95})
+    assert objective(callback.evaluations, Select(last_k=3)) == pytest.approx(0.9)
+
+
 class _Episodes(VectorEnv):  # type: ignore[misc]
     """Ends one episode per step with the given successes."""
 

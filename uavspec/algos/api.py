@@ -72,6 +72,7 @@ def train(
     eval_every: int | None = None,
     on_eval: OnEval | None = None,
     progress: bool = False,
+    eval_at_start: bool = False,
 ) -> TrainResult:
     """Train ``algo`` on envs from ``make_env`` and write TensorBoard events, ``metrics.jsonl``
     (learning metrics, identical for identical seeds), ``perf.jsonl`` (timing/resources) and
@@ -81,7 +82,9 @@ def train(
     weights and observation normaliser (:class:`~uavspec.errors.CompatibilityError` if the
     algorithm or the observation/action sizes differ). Every ``eval_every`` env steps
     ``on_eval(step, metrics)`` is called (once at the end when training ends before the first
-    of them); False stops training (``stopped_early``). NaN or
+    of them); False stops training (``stopped_early``). ``eval_at_start`` also evaluates the
+    initial policy (``init_from``'s, untrained) at step 0 and calls ``on_eval(0, metrics)``
+    (its answer ignored; a periodic evaluation is never at step 0). NaN or
     infinite losses raise :class:`~uavspec.errors.DivergenceError`.
     """
     config = algorithm_config(algo)
@@ -97,6 +100,7 @@ def train(
         eval_every=eval_every,
         on_eval=on_eval,
         progress=progress,
+        eval_at_start=eval_at_start,
     )
     try:
         if init_from is not None:

@@ -25,7 +25,7 @@ from uavspec.spec.study import Stage
 STAGE_ROOTS = ("scenario", "sensors", "actions", "rewards", "termination")
 """Top-level sections a stage (or the evaluation) may override."""
 
-METRIC_PREFIXES = ("eval/", "charts/", "outcomes/", "reward_terms/", "losses/")
+METRIC_PREFIXES = ("eval/", "charts/", "reward_terms/", "losses/")
 _STUDY_KEYS = ("curriculum", "evaluation")
 
 
@@ -171,6 +171,11 @@ def _budgets(spec: Spec, stage: Stage, path: KeyPath, sources: SourceMap) -> lis
 def _metric(metric: str, stage: Stage, here: KeyPath, sources: SourceMap) -> list[Problem]:
     if not metric.startswith(METRIC_PREFIXES):
         message = f"metric must start with one of {', '.join(METRIC_PREFIXES)}, got {metric!r}"
+        if metric.startswith("outcomes/"):
+            message += (
+                f"; outcomes are eval/{metric} (evaluation episodes) or charts/{metric} "
+                "(training episodes)"
+            )
         return [sources.problem(here, message, at_value=True)]
     if metric.startswith("eval/") and stage.eval_episodes == 0:
         message = f"{metric} needs eval_episodes > 0 (or select a charts/* training metric)"

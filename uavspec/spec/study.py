@@ -127,7 +127,7 @@ class Pruner(StrictModel):
     )
 
 
-_METRIC_PATTERN = r"^[A-Za-z0-9_]+/[A-Za-z0-9_.]+$"
+_METRIC_PATTERN = r"^[A-Za-z0-9_]+(/[A-Za-z0-9_.]+)+$"
 NonNegativeInt = Annotated[int, Field(ge=0)]
 
 
@@ -152,7 +152,9 @@ class Select(StrictModel):
         "eval/success_rate",
         pattern=_METRIC_PATTERN,
         description="Evaluation metric: eval/* (deterministic evaluation episodes) or charts/* "
-        "(the last 100 training episodes), e.g. eval/success_rate, eval/episodic_return.",
+        "(the last 100 training episodes), e.g. eval/success_rate, eval/episodic_return, "
+        "eval/outcomes/crash_obstacle (fraction of evaluation episodes; charts/outcomes/* for "
+        "training episodes).",
     )
     mode: Literal["max", "min"] = Field("max", description="Larger or smaller is better.")
     last_k: int = Field(1, ge=1, description="Evaluations averaged (the stability criterion).")

@@ -137,11 +137,21 @@ class EpisodeWindow(VectorWrapper):
         return fmean([e[rule.metric] for e in self.window]) >= rule.threshold
 
 
+CARRIED_STEP = 0
+"""The step of the evaluation of a carried-over policy before its stage trains."""
+
+
 @dataclass
 class EvalCallback:
     """``on_eval`` of one trial: records each evaluation, reports the select metric to Optuna
     (pruning when it says so) and stops once the advance criterion holds on the training
-    env's :class:`EpisodeWindow` (``windows[0]``, filled when the trainer makes its env)."""
+    env's :class:`EpisodeWindow` (``windows[0]``, filled when the trainer makes its env).
+
+    The evaluation at step 0 (:data:`CARRIED_STEP`: the carried policy before any training,
+    see ``train(eval_at_start=True)``) is kept apart as ``carried``: it is not among
+    ``evaluations``, so the objective's ``last_k`` window and the tie-breakers never average
+    it in, it is not reported to Optuna (its value says nothing of the trial's
+    hyperparameters, so the pruner must not compare it) and it cannot advance the stage."""
 
     trial: optuna.Trial | None
     rule: Select
@@ -150,11 +160,15 @@ class EvalCallback:
     windows: list[EpisodeWindow] = field(default_factory=list)
     on_step: Callable[[int], None] | None = None
     evaluations: list[dict[str, Any]] = field(default_factory=list)
+    carried: dict[str, Any] | None = None
     pruned_at: int | None = None
     advanced_at: int | None = None
 
     def __call__(self, step: int, metrics: dict[str, float]) -> bool:
         record = {"step": int(step), **{k: float(v) for k, v in sorted(metrics.items())}}
+        if step == CARRIED_STEP:
+            self.carried = record
+            return True
         self.evaluations.append(record)
         if self.on_step is not None:
             self.on_step(step)

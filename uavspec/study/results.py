@@ -66,7 +66,14 @@ def _evaluation_entry(record: dict[str, Any]) -> dict[str, Any]:
 
 
 def trial_entry(trial: FrozenTrial) -> dict[str, Any]:
+    """One trial of a stage. ``evaluations`` are the periodic ones (the objective is the mean
+    of the select metric over their last ``last_k``); ``carried_evaluation`` is the carried
+    policy evaluated at step 0 before the stage trained (None in the first stage and where
+    nothing was carried). In each evaluation's ``metrics``, ``eval/*`` are its deterministic
+    evaluation episodes (``eval/outcomes/<name>``: fractions of them, summing to 1) and
+    ``charts/*`` the last 100 training episodes (``charts/outcomes/<name>``, likewise)."""
     a = trial.user_attrs
+    carried = a.get("carried_evaluation")
     return {
         "slot": a["slot"],
         "number": trial.number,
@@ -78,6 +85,7 @@ def trial_entry(trial: FrozenTrial) -> dict[str, Any]:
         "init_from": a.get("init_from"),
         "objective": a.get("objective"),
         "evaluations": [_evaluation_entry(e) for e in a.get("evaluations", [])],
+        "carried_evaluation": _evaluation_entry(carried) if carried else None,
         "final_metrics": a.get("final_metrics", {}),
         "checkpoint": a.get("checkpoint"),
         "tb": a.get("tb"),

@@ -280,6 +280,7 @@ def _run(
             device=ctx.device,
             eval_every=unit.eval_every,
             on_eval=callback,
+            eval_at_start=init_from is not None,
         )
     except DivergenceError as error:
         reason = f"diverged: {error}"
@@ -302,6 +303,7 @@ def _finish(
     rel = slot_dir(unit, slot)
     attrs: dict[str, Any] = {
         "evaluations": callback.evaluations,
+        "carried_evaluation": callback.carried,
         "tb": rel.as_posix(),
         "metrics_file": (rel / "metrics.jsonl").as_posix(),
         "timing": _timing(attempt / "perf.jsonl", wall),

@@ -8,6 +8,13 @@ from typing import Any
 
 import numpy as np
 
+from uavspec.sim.types import OUTCOMES
+
+OUTCOME_NAMES: tuple[str, ...] = OUTCOMES[1:]
+"""The outcomes an ended episode of a uavspec env has (every one is logged, zeros included)."""
+OTHER_OUTCOME = "other"
+"""The outcome of an ended episode whose env did not name one (where others did)."""
+
 
 def final_observations(obs: np.ndarray, infos: dict[str, Any]) -> np.ndarray:
     """The true next observations (N, D): ``obs`` with ``infos["final_obs"]`` where the
@@ -85,10 +92,29 @@ class EpisodeTracker:
         return summarise(list(self.recent))
 
 
+def outcome_fractions(records: list[dict[str, Any]], prefix: str) -> dict[str, float]:
+    """``<prefix>outcomes/<name>``: the fraction of ``records`` that ended with each outcome.
+
+    Every name of :data:`OUTCOME_NAMES` is present (zeros included) and the fractions sum to 1
+    over all the records (those without an outcome count as :data:`OTHER_OUTCOME`); {} when
+    no record has an outcome (an env that does not name them)."""
+    named = [str(r["outcome"]) for r in records if "outcome" in r]
+    if not named:
+        return {}
+    names = list(OUTCOME_NAMES) + sorted(set(named) - set(OUTCOME_NAMES))
+    if len(named) < len(records):
+        names.append(OTHER_OUTCOME)
+    counts = {name: named.count(name) for name in names}
+    counts[OTHER_OUTCOME] = counts.get(OTHER_OUTCOME, 0) + len(records) - len(named)
+    return {f"{prefix}outcomes/{n}": counts[n] / len(records) for n in names}
+
+
 def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
     """``charts/episodic_return``, ``charts/episode_length``, ``charts/success_rate``,
-    ``outcomes/<name>`` (fractions), ``reward_terms/<name>`` (mean summed contribution) and
-    ``randomised/<path>`` (mean drawn value of each per-episode randomised parameter)."""
+    ``charts/outcomes/<name>`` (fractions summing to 1, see :func:`outcome_fractions`),
+    ``reward_terms/<name>`` (mean summed contribution) and ``randomised/<path>`` (mean drawn
+    value of each per-episode randomised parameter). Evaluation renames ``charts/`` to
+    ``eval/``, so evaluation outcomes are ``eval/outcomes/<name>``."""
     if not records:
         return {}
     metrics = {
@@ -98,9 +124,7 @@ def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
     successes = [r["success"] for r in records if "success" in r]
     if successes:
         metrics["charts/success_rate"] = fmean(successes)
-    outcomes = [r["outcome"] for r in records if "outcome" in r]
-    for name in sorted(set(outcomes)):
-        metrics[f"outcomes/{name}"] = outcomes.count(name) / len(outcomes)
+    metrics.update(outcome_fractions(records, "charts/"))
     for name in sorted(records[-1]["terms"]):
         values = [r["terms"][name] for r in records if name in r["terms"]]
         metrics[f"reward_terms/{name}"] = fmean(values)

@@ -19,7 +19,8 @@ def evaluate_episodes(
     max_steps: int = 1_000_000,
 ) -> dict[str, float]:
     """Run the first episode of each of the env's N sub-envs (reset with ``seed``) under
-    ``act(obs (N, D)) -> env actions (N, A)``; ``eval/*`` means over the N episodes."""
+    ``act(obs (N, D)) -> env actions (N, A)``; ``eval/*`` means over the N episodes, and
+    ``eval/outcomes/<name>`` the fraction of them that ended with each outcome (summing to 1)."""
     obs, _ = env.reset(seed=seed)
     n = obs.shape[0]
     returns = np.zeros(n)

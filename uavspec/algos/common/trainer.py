@@ -91,6 +91,7 @@ class BaseTrainer(ABC):
         eval_every: int | None,
         on_eval: OnEval | None,
         progress: bool,
+        eval_at_start: bool = False,
     ) -> None:
         self.config, self.seed, self.logdir = config, seed, logdir
         self.make_env, self.eval_every, self.on_eval, self.progress = (
@@ -100,6 +101,7 @@ class BaseTrainer(ABC):
             progress,
         )
         self.total_timesteps = total_timesteps or config.total_timesteps
+        self.eval_at_start = eval_at_start
         self.device = resolve_device(device)
         set_determinism(config.torch_threads)
         self.gens = make_generators(seed, self.device)
@@ -177,6 +179,8 @@ class BaseTrainer(ABC):
     # --- the loop -----------------------------------------------------------------------
 
     def train(self) -> TrainResult:
+        if self.eval_at_start:
+            self.run_start_eval()
         obs, _ = self.env.reset(seed=self.seed)
         self.obs = self.observe(obs)
         start = time.perf_counter()
@@ -224,6 +228,22 @@ class BaseTrainer(ABC):
             self.logger.log(self.global_step, {k: v for k, v in metrics.items() if "eval/" in k})
         self.last_eval = {k: v for k, v in metrics.items() if k.startswith("eval/")}
         return self.on_eval is None or self.on_eval(self.global_step, metrics) is not False
+
+    def run_start_eval(self) -> None:
+        """Evaluate the initial policy (the carried one with ``init_from``) at step 0, before
+        any training step and before the training env's first observations enter the
+        normaliser; logged and passed to ``on_eval(0, metrics)`` like the periodic ones
+        (their return value is ignored, and ``final_metrics`` never take it). Needs
+        ``eval_episodes > 0``; nothing happens otherwise."""
+        if self.config.eval_episodes == 0:
+            return
+        eval_seed = self.seed + EVAL_SEED_OFFSET
+        if self.eval_env is None:
+            self.eval_env = self.make_env(self.config.eval_episodes, eval_seed)
+        metrics = evaluate_episodes(self.eval_env, self.env_action, seed=eval_seed)
+        self.logger.log(0, metrics)
+        if self.on_eval is not None:
+            self.on_eval(0, metrics)
 
     def check_finite(self, metrics: dict[str, float]) -> None:
         for name, value in metrics.items():

@@ -46,6 +46,20 @@ def _trial(run: Path, rng: np.random.Generator, kind: str, label: str, s: int, s
     hyper = {"kind": kind, "name": None, "learning_rate": lr, "gamma": 0.99, "num_envs": 4}
     hyper["actor"] = {"hidden": [16, 16], "activation": "tanh"}
     failed = slot == 2 and s == 1
+    evaluations = [
+        {
+            "step": r["step"],
+            "success_rate": r["charts/success_rate"],
+            "mean_return": r["charts/episodic_return"],
+            "mean_length": r["charts/episode_length"],
+            "source": "eval",
+        }
+        for r in rows
+    ]
+    carried = None
+    if s > 0:  # the carried policy, evaluated before the stage trained
+        carried = {"step": 0, "success_rate": 0.25 + 0.1 * slot, "mean_return": 0.5}
+        carried.update(mean_length=150.0, source="eval")
     return {
         "slot": slot,
         "number": slot,
@@ -53,10 +67,13 @@ def _trial(run: Path, rng: np.random.Generator, kind: str, label: str, s: int, s
         "fail_reason": "diverged: losses/policy_loss is nan" if failed else None,
         "params": {"learning_rate": lr},
         "hyperparameters": hyper,
+        # the names the spec set; the reinforce trials lack them, as results written before
+        "set_by_spec": ["actor.hidden", "num_envs"] if kind == "ppo" else None,
         "seed": 1000 * s + slot,
         "init_from": None if s == 0 else f"tb/{STAGES[0]}/{label}/slot-1/checkpoint.pt",
         "objective": None if failed else float(rng.uniform(0, 1)),
-        "evaluations": [{"step": 4000, "success_rate": 0.5, "mean_return": 1.0, "mean_length": 9}],
+        "evaluations": evaluations,
+        "carried_evaluation": carried,
         "final_metrics": {"charts/episodic_return": rows[-1]["charts/episodic_return"]},
         "checkpoint": None,
         "tb": str(Path(metrics_file).parent),

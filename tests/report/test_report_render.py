@@ -11,7 +11,12 @@ from PIL import Image
 from report_fixture_run import fake_run  # noqa: F401  (fixture)
 
 from uavspec.cli import main
-from uavspec.report.plots import plot_learning_curves, plot_outcomes, plot_trajectories
+from uavspec.report.plots import (
+    learning_curves_figure,
+    plot_learning_curves,
+    plot_outcomes,
+    plot_trajectories,
+)
 from uavspec.report.render import render_report
 from uavspec.report.results import load_results
 
@@ -32,6 +37,31 @@ def test_plots_are_non_empty_pngs(fake_run: Path, tmp_path: Path) -> None:  # no
     _non_blank_png(plot_trajectories({}, "empty", tmp_path / "e.png"))
 
 
+def test_learning_curves_show_the_success_rate_window_and_carried_point(
+    fake_run: Path,  # noqa: F811
+) -> None:
+    """A success-rate axis per algorithm: every evaluation marked, the last select.last_k
+    (2) filled and shaded for the selected trial, the carried step-0 point in stage 2 only."""
+    results = load_results(fake_run)
+    for stage, carried in (("open_field", False), ("trees", True)):
+        figure = learning_curves_figure(fake_run, results, stage)
+        success = [ax for ax in figure.axes if ax.get_ylabel() == "success rate"]
+        assert len(success) == 2  # ppo, reinforce
+        ax = success[0]
+        assert "window: last 2" in ax.get_title()
+        trials = results["algorithms"]["ppo"]["stages"][0]["trials"]
+        joined = [line for line in ax.lines if line.get_marker() == "o" and line.get_ls() == "-"]
+        assert len(joined) == len(trials)
+        steps = [e["step"] for e in trials[0]["evaluations"]]
+        assert list(joined[0].get_xdata()) == steps
+        labels = [line.get_label() for line in ax.lines]
+        assert "last 2 (selection window)" in labels
+        assert ("carried (step 0)" in labels) is carried
+        assert len(ax.patches) == 1  # the selected trial's window, shaded
+        low, high = ax.patches[0].get_x(), ax.patches[0].get_x() + ax.patches[0].get_width()
+        assert low < steps[-2] < steps[-1] < high and steps[-3] < low
+
+
 def test_plots_leave_no_pyplot_figures(fake_run: Path, tmp_path: Path) -> None:  # noqa: F811
     import matplotlib.pyplot as plt
 
@@ -45,7 +75,11 @@ def test_render_writes_every_table_and_plot(fake_run: Path) -> None:  # noqa: F8
     assert report == fake_run / "report" / "report.md"
     tables = sorted(p.stem for p in (report.parent / "tables").glob("*.csv"))
     assert tables == sorted(p.stem for p in (report.parent / "tables").glob("*.tex"))
-    assert len(tables) == 12  # 2 stages x (2 algos x 2 + comparison) + evaluation + seeds
+    # 2 stages x (2 algos x 2 + comparison) + stage 2's transfer + evaluation + seeds, then
+    # the appendix: every resolved hyperparameter, 2 stages x 2 algos
+    assert len(tables) == 17
+    assert "s2_trees_transfer" in tables and "s1_open-field_transfer" not in tables
+    assert "s1_open-field_ppo_hyperparameters_all" in tables
     text = report.read_text()
     for stem in tables:
         assert f"(tables/{stem}.csv)" in text

@@ -23,6 +23,7 @@ from uavspec.report.tables import (
     seed_repeats_table,
     training_tables,
 )
+from uavspec.report.transfer import transfer_table
 
 
 def _column_means(run: Path, trials: list[dict], metric: str) -> list[float]:
@@ -46,11 +47,34 @@ def test_hyperparameter_table_puts_each_trial_in_its_column(fake_run: Path) -> N
     assert table.cell("actor.hidden", "Slot 0") == "[16, 16]"
     assert [r[0] for r in table.rows[3:]] == [
         "num_envs",  # budget keys first
+        "actor.hidden",
+    ]  # set_by_spec: gamma and actor.activation were left at their defaults
+    assert table.key == "s2_trees_ppo_hyperparameters"
+    assert any("s2_trees_ppo_hyperparameters_all" in n for n in table.notes)
+
+
+def test_full_hyperparameter_table_lists_every_resolved_value(fake_run: Path) -> None:  # noqa: F811
+    stage = load_results(fake_run)["algorithms"]["ppo"]["stages"][1]
+    table = hyperparameter_table("ppo", stage, full=True)
+    assert table.key == "s2_trees_ppo_hyperparameters_all"
+    assert [r[0] for r in table.rows[3:]] == [
+        "num_envs",
         "actor.activation",
         "actor.hidden",
         "gamma",
     ]
-    assert table.key == "s2_trees_ppo_hyperparameters"
+
+
+def test_results_without_set_by_spec_show_the_values_that_differ_from_defaults(
+    fake_run: Path,  # noqa: F811
+) -> None:
+    """Results written before ``set_by_spec``: reinforce's defaults are gamma 0.99, tanh,
+    16 envs and [64, 64]; the fixture's 4 envs and [16, 16] differ."""
+    stage = load_results(fake_run)["algorithms"]["reinforce"]["stages"][0]
+    table = hyperparameter_table("reinforce", stage)
+    names = [r[0] for r in table.rows]
+    assert names == ["seed", "init_from", "learning_rate *", "num_envs", "actor.hidden"]
+    assert "gamma" not in names and "actor.activation" not in names
 
 
 def test_mean_results_are_curve_means_and_timing_is_marked(fake_run: Path) -> None:  # noqa: F811
@@ -136,6 +160,38 @@ def test_training_tables_order(fake_run: Path) -> None:  # noqa: F811
         "s2_trees_reinforce_results",
         "s2_trees_comparison",
     ]
+
+
+def test_one_algorithm_has_no_comparison_table(fake_run: Path) -> None:  # noqa: F811
+    results = load_results(fake_run)
+    del results["algorithms"]["reinforce"]
+    keys = [t.key for t in training_tables(fake_run, results)]
+    assert keys == [
+        "s1_open-field_ppo_hyperparameters",
+        "s1_open-field_ppo_results",
+        "s2_trees_ppo_hyperparameters",
+        "s2_trees_ppo_results",
+    ]
+
+
+def test_transfer_table_puts_the_carried_policy_beside_the_trained_one(
+    fake_run: Path,  # noqa: F811
+) -> None:
+    results = load_results(fake_run)
+    assert transfer_table(results, "open_field") is None  # nothing carried into stage 1
+    table = transfer_table(results, "trees")
+    assert table is not None and table.key == "s2_trees_transfer"
+    assert table.header == ("Metric", "ppo", "reinforce")
+    trial = results["algorithms"]["ppo"]["stages"][1]["trials"][1]  # the selected slot
+    before, after = trial["carried_evaluation"], trial["evaluations"][-1]
+    assert table.cell("Carried from", "ppo") == "open_field (selected trial)"
+    assert table.cell("Success rate, carried (step 0)", "ppo") == before["success_rate"]
+    assert table.cell("Success rate, after training", "ppo") == after["success_rate"]
+    change = table.cell("Success rate, change", "ppo")
+    assert change == pytest.approx(after["success_rate"] - before["success_rate"])
+    for trial in results["algorithms"]["ppo"]["stages"][1]["trials"]:
+        trial["carried_evaluation"] = None  # results written before the step-0 evaluation
+    assert transfer_table(results, "trees").header == ("Metric", "reinforce")
 
 
 def test_paper_numbers_beside_the_run(fake_run: Path) -> None:  # noqa: F811

@@ -1,7 +1,8 @@
 """The report's figures as PNG files, drawn on Agg canvases (no pyplot, no global state).
 
 - :func:`plot_learning_curves`: per stage, reward and episode length vs env step, one line per
-  trial and the selected trial highlighted (the quadrotor paper's Figures 5-7);
+  trial and the selected trial highlighted (the quadrotor paper's Figures 5-7), and the
+  success rate at each evaluation with the selection window and the carried step-0 point;
 - :func:`plot_trajectories`: evaluation episodes from above (x-y) and from the side (x-z) with
   the obstacles and the targets;
 - :func:`plot_outcomes`: episodes by outcome, one bar per algorithm.
@@ -45,15 +46,87 @@ def _empty(ax: Axes, text: str) -> None:
     ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="gray")
 
 
-def plot_learning_curves(run_dir: Path, results: Results, stage_name: str, out: Path) -> Path:
-    """One row per algorithm, columns :data:`CURVES`; the selected trial is drawn bold."""
+SUCCESS_TITLE = "success rate at evaluations"
+
+
+def evaluation_points(trial: Mapping[str, Any]) -> list[tuple[int, float]]:
+    """(step, success rate) of a trial's periodic evaluations (``evaluations`` in
+    results.json: the deterministic evaluation episodes, or the recent training episodes where
+    the stage has none), in order; evaluations without a success rate are left out."""
+    points = []
+    for evaluation in trial.get("evaluations") or []:
+        rate = evaluation.get("success_rate")
+        if isinstance(rate, int | float) and not isinstance(rate, bool):
+            points.append((int(evaluation["step"]), float(rate)))
+    return points
+
+
+def carried_point(trial: Mapping[str, Any]) -> tuple[int, float] | None:
+    """(0, success rate) of the carried policy before the stage trained, if recorded."""
+    carried = trial.get("carried_evaluation") or {}
+    rate = carried.get("success_rate")
+    return None if rate is None else (int(carried.get("step", 0)), float(rate))
+
+
+def _success_axis(ax: Axes, trial: Mapping[str, Any], last_k: int, chosen: bool) -> None:
+    """One trial's success rate at its evaluations (points joined), its last ``last_k``
+    points (the selection window) filled, the carried step-0 point hollow; the selected
+    trial's window is shaded."""
+    points = evaluation_points(trial)
+    if not points:
+        return
+    steps, rates = zip(*points, strict=True)
+    (line,) = ax.plot(
+        steps,
+        rates,
+        marker="o",
+        mfc="none",
+        lw=2.4 if chosen else 1.0,
+        alpha=1.0 if chosen else 0.55,
+        zorder=3 if chosen else 2,
+        label=f"slot {trial['slot']}{' (selected)' if chosen else ''}",
+    )
+    window = points[-last_k:]
+    name = f"last {last_k} (selection window)" if chosen else None
+    ax.plot(*zip(*window, strict=True), "o", color=line.get_color(), zorder=4, label=name)
+    carried = carried_point(trial)
+    if carried is not None:
+        ax.plot([carried[0], steps[0]], [carried[1], rates[0]], ":", color=line.get_color())
+        name = "carried (step 0)" if chosen else None
+        ax.plot(*carried, "s", mfc="none", color=line.get_color(), ms=8, zorder=4, label=name)
+    if chosen:
+        low, high = window[0][0], window[-1][0]
+        pad = 0.02 * max(steps[-1], 1)
+        ax.axvspan(low - pad, high + pad, color="gold", alpha=0.25, zorder=1)
+
+
+def _success_title(stage: Mapping[str, Any]) -> str:
+    rule = stage.get("select") or {}
+    return f"{SUCCESS_TITLE} (window: last {int(rule.get('last_k', 1))})"
+
+
+def _select_note(ax: Axes, stage: Mapping[str, Any]) -> None:
+    """Name the select metric on the axis when it is not a success rate."""
+    metric = str((stage.get("select") or {}).get("metric", ""))
+    if metric and not metric.endswith("/success_rate"):
+        style: dict[str, Any] = {"fontsize": "small", "color": "dimgray"}
+        ax.text(0.99, 0.02, f"selected on {metric}", ha="right", transform=ax.transAxes, **style)
+
+
+def learning_curves_figure(run_dir: Path, results: Results, stage_name: str) -> Figure:
+    """One row per algorithm: the :data:`CURVES` of every trial (the selected one bold),
+    then its success rate at each evaluation with the selection window (the last
+    ``select.last_k`` evaluations: filled points, shaded for the selected trial) and the
+    carried policy's step-0 evaluation (a hollow square) where there is one."""
     labels = [a for a, r in results["algorithms"].items() if stage_of(r, stage_name)]
-    figure = Figure(figsize=(11, 3.2 * max(len(labels), 1)), layout="constrained")
-    axes = figure.subplots(max(len(labels), 1), len(CURVES), squeeze=False)
+    columns = len(CURVES) + 1
+    figure = Figure(figsize=(15, 3.2 * max(len(labels), 1)), layout="constrained")
+    axes = figure.subplots(max(len(labels), 1), columns, squeeze=False)
     figure.suptitle(f"Learning curves, stage {stage_name}")
     for row, label in enumerate(labels):
         stage = stage_of(results["algorithms"][label], stage_name) or {}
         selected = stage.get("selected_slot")
+        last_k = int((stage.get("select") or {}).get("last_k", 1))
         for trial in sorted(stage.get("trials", []), key=lambda t: t["slot"]):
             curves = trial_curves(run_dir, trial)
             chosen = trial["slot"] == selected
@@ -70,18 +143,27 @@ def plot_learning_curves(run_dir: Path, results: Results, stage_name: str, out: 
                     zorder=3 if chosen else 2,
                     label=f"slot {trial['slot']}{' (selected)' if chosen else ''}",
                 )
-        for col, (_, name) in enumerate(CURVES):
+            _success_axis(axes[row][-1], trial, last_k, chosen)
+        titles = [name for _, name in CURVES] + [_success_title(stage)]
+        for col, name in enumerate(titles):
             ax = axes[row][col]
-            ax.set_title(f"{label}: {name}")
+            ax.set_title(f"{label}: {name}", fontsize="medium")
             ax.set_xlabel("env step")
             ax.grid(alpha=0.3)
             if ax.lines:
                 ax.legend(fontsize="small")
             else:
                 _empty(ax, "no curve recorded")
+        axes[row][-1].set(ylabel="success rate", ylim=(-0.05, 1.05))
+        _select_note(axes[row][-1], stage)
     if not labels:
         _empty(axes[0][0], "no algorithm ran this stage")
-    return _save(figure, out)
+    return figure
+
+
+def plot_learning_curves(run_dir: Path, results: Results, stage_name: str, out: Path) -> Path:
+    """:func:`learning_curves_figure` as a PNG at ``out``."""
+    return _save(learning_curves_figure(run_dir, results, stage_name), out)
 
 
 def _draw_obstacles(top: Axes, side: Axes, obstacles: Mapping[str, Sequence[Any]]) -> None:

@@ -23,10 +23,12 @@ from uavspec.report.scenario_tables import scenario_table
 from uavspec.report.table import TIMING_MARK, Table, to_csv, to_latex, to_markdown
 from uavspec.report.tables import (
     effectiveness_table,
+    resolved_hyperparameter_tables,
     seed_repeats_table,
     stage_tables,
     table_key,
 )
+from uavspec.report.transfer import transfer_table
 
 REPORT_DIR = "report"
 REPORT_FILE = "report.md"
@@ -93,6 +95,28 @@ def _stage_sections(run_dir: Path, results: Results, out: Path) -> list[str]:
         lines += [_figure(figure, out, f"learning curves, stage {name}"), ""]
         for table in stage_tables(run_dir, results, name):
             lines += [_write_table(table, out), ""]
+        lines += _transfer_section(results, name, out)
+    return lines
+
+
+def _transfer_section(results: Results, stage_name: str, out: Path) -> list[str]:
+    """What the previous stage carried (step 0) and what this stage added ([] when nothing
+    was carried)."""
+    table = transfer_table(results, stage_name)
+    if table is None:
+        return []
+    return ["### Transfer from the previous stage", "", _write_table(table, out), ""]
+
+
+def _appendix_sections(results: Results, out: Path) -> list[str]:
+    """Every resolved hyperparameter of every trial (the stage tables show the searched and
+    set ones only)."""
+    tables = resolved_hyperparameter_tables(results)
+    if not tables:
+        return []
+    lines = ["## Appendix: resolved hyperparameters", ""]
+    for table in tables:
+        lines += [_write_table(table, out), ""]
     return lines
 
 
@@ -137,6 +161,7 @@ def render_report(run_dir: Path, out: Path | None = None) -> Path:
     lines = _header(results, title, _commit(run_dir))
     lines += _stage_sections(run_dir, results, out)
     lines += _evaluation_sections(run_dir, results, out)
+    lines += _appendix_sections(results, out)
     report = out / REPORT_FILE
     report.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
     return report

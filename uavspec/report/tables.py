@@ -1,9 +1,10 @@
 """The study's tables, built from ``results.json`` and the trials' ``metrics.jsonl`` files.
 
-Per stage and algorithm: the hyperparameters of every trial and the mean results of every trial
-(as the quadrotor paper's Tables 2-5); per stage: the selected trials side by side (Tables 6,
-11, 16); then the final effectiveness table (Table 17), the repeated-seed table and, when the
-spec gives them, the paper's reference numbers beside this run's. "Mean" is the mean over the
+Per stage and algorithm: the hyperparameters searched or set of every trial and the mean results
+of every trial (as the quadrotor paper's Tables 2-5), with every resolved hyperparameter in an
+appendix; per stage with several algorithms: the selected trials side by side (Tables 6, 11,
+16); then the final effectiveness table (Table 17), the repeated-seed table and, when the spec
+gives them, the paper's reference numbers beside this run's. "Mean" is the mean over the
 logged training steps of a trial's curve; every number comes from the run's files.
 """
 
@@ -100,15 +101,42 @@ def has_curves(run_dir: Path, trial: Mapping[str, Any]) -> bool:
     return bool(trial_curves(run_dir, trial))
 
 
-def hyperparameter_table(label: str, stage: Mapping[str, Any]) -> Table:
-    """Rows: seed, initial checkpoint, searched parameters (marked), the budget, then every
-    other hyperparameter (alphabetically)."""
-    trials = _trials(stage)
-    selected = stage.get("selected_slot")
-    flats = [flatten(t.get("hyperparameters") or {}) for t in trials]
+def default_hyperparameters(kind: str) -> dict[str, Cell]:
+    """The flattened defaults of algorithm ``kind``'s config ({} for an unknown kind)."""
+    from uavspec.algos.registry import ALGORITHM_CONFIGS
+    from uavspec.errors import UavspecError
+
+    try:
+        config = ALGORITHM_CONFIGS.get(kind).model_validate({"kind": kind})
+    except (UavspecError, ValueError):
+        return {}
+    return flatten(config.model_dump(mode="json"))
+
+
+def set_hyperparameters(trials: list[dict[str, Any]], flats: list[dict[str, Cell]]) -> set[str]:
+    """The names the spec or the stage set: each trial's ``set_by_spec``; for results written
+    before it was recorded, the names whose value differs from the config's default in some
+    trial (a value set to its default is then not told from a default)."""
+    names: set[str] = set()
+    for trial, flat in zip(trials, flats, strict=True):
+        recorded = trial.get("set_by_spec")
+        if recorded is not None:
+            names.update(str(n) for n in recorded)
+            continue
+        defaults = default_hyperparameters(str(flat.get("kind", "")))
+        names.update(n for n, v in flat.items() if n not in defaults or defaults[n] != v)
+    return names
+
+
+def _hyperparameter_rows(
+    trials: list[dict[str, Any]], flats: list[dict[str, Cell]], names: set[str] | None
+) -> list[tuple[Cell, ...]]:
+    """Seed, initial checkpoint, the searched parameters (marked), then the budget keys and
+    the others alphabetically: those in ``names``, or every one when ``names`` is None."""
     searched = sorted({name for t in trials for name in (t.get("params") or {})})
-    names = {name for f in flats for name in f} - set(searched) - {"kind", "name"}
-    others = [n for n in BUDGET_KEYS if n in names] + sorted(names - set(BUDGET_KEYS))
+    shown = {name for f in flats for name in f} if names is None else set(names)
+    shown -= set(searched) | {"kind", "name"}
+    others = [n for n in BUDGET_KEYS if n in shown] + sorted(shown - set(BUDGET_KEYS))
     rows: list[tuple[Cell, ...]] = [
         ("seed", *(str(t.get("seed")) for t in trials)),
         ("init_from", *(t.get("init_from") or "none" for t in trials)),
@@ -120,14 +148,29 @@ def hyperparameter_table(label: str, stage: Mapping[str, Any]) -> Table:
         ]
         rows.append((f"{name} {SEARCHED_MARK}", *values))
     rows += [(name, *(f.get(name) for f in flats)) for name in others]
+    return rows
+
+
+def hyperparameter_table(label: str, stage: Mapping[str, Any], full: bool = False) -> Table:
+    """Rows: seed, initial checkpoint, searched parameters (marked), then what the spec or
+    the stage set (:func:`set_hyperparameters`: the budget first, then alphabetically).
+    ``full``: every resolved hyperparameter instead (the report's appendix)."""
+    trials = _trials(stage)
+    selected = stage.get("selected_slot")
+    flats = [flatten(t.get("hyperparameters") or {}) for t in trials]
+    names = None if full else set_hyperparameters(trials, flats)
+    key = table_key(f"s{int(stage.get('index', 0)) + 1}", stage["name"], label, "hyperparameters")
+    what = "every resolved hyperparameter" if full else "hyperparameters searched or set"
+    note = "the rest are fixed." if full else "the others listed were set by the spec or stage."
+    notes = [f"{SEARCHED_MARK} sampled by the stage's search; {note}"]
+    if not full:
+        notes.append(f"Defaults left out: the appendix ({key}_all) lists every resolved value.")
     return Table(
-        key=table_key(
-            f"s{int(stage.get('index', 0)) + 1}", stage["name"], label, "hyperparameters"
-        ),
-        title=f"{_stage_title(stage)}: hyperparameters of each trial of {label}",
+        key=f"{key}_all" if full else key,
+        title=f"{_stage_title(stage)}: {what} of each trial of {label}",
         header=("Parameter", *(_slot_header(t, selected) for t in trials)),
-        rows=tuple(rows),
-        notes=(f"{SEARCHED_MARK} sampled by the stage's search; the rest are fixed.",),
+        rows=tuple(_hyperparameter_rows(trials, flats, names)),
+        notes=tuple(notes),
     )
 
 
@@ -312,17 +355,32 @@ def seed_repeats_table(results: Results) -> Table | None:
 
 
 def stage_tables(run_dir: Path, results: Results, stage_name: str) -> list[Table]:
-    """One stage: hyperparameters and mean results per algorithm, then the comparison."""
+    """One stage: hyperparameters (searched or set) and mean results per algorithm, then,
+    with several algorithms in the stage, the comparison of their selected trials."""
     tables: list[Table] = []
+    ran = 0
     for label, algo in results["algorithms"].items():
         stage = stage_of(algo, stage_name)
         if stage is not None:
             tables += [hyperparameter_table(label, stage)]
             tables += [mean_results_table(run_dir, label, stage)]
-    tables.append(comparison_table(run_dir, results, stage_name))
+            ran += 1
+    if ran > 1:
+        tables.append(comparison_table(run_dir, results, stage_name))
     return tables
 
 
 def training_tables(run_dir: Path, results: Results) -> list[Table]:
     """:func:`stage_tables` of every stage, in curriculum order."""
     return [t for name in stage_names(results) for t in stage_tables(run_dir, results, name)]
+
+
+def resolved_hyperparameter_tables(results: Results) -> list[Table]:
+    """Every resolved hyperparameter of every trial, per stage and algorithm (the appendix)."""
+    tables: list[Table] = []
+    for name in stage_names(results):
+        for label, algo in results["algorithms"].items():
+            stage = stage_of(algo, name)
+            if stage is not None:
+                tables.append(hyperparameter_table(label, stage, full=True))
+    return tables

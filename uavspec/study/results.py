@@ -66,7 +66,9 @@ def _evaluation_entry(record: dict[str, Any]) -> dict[str, Any]:
 
 
 def trial_entry(trial: FrozenTrial) -> dict[str, Any]:
-    """One trial of a stage. ``evaluations`` are the periodic ones (the objective is the mean
+    """One trial of a stage. ``hyperparameters`` is the resolved config; ``params`` the
+    searched values and ``set_by_spec`` the dotted names the spec or the stage set (the rest
+    are the config's defaults). ``evaluations`` are the periodic ones (the objective is the mean
     of the select metric over their last ``last_k``); ``carried_evaluation`` is the carried
     policy evaluated at step 0 before the stage trained (None in the first stage and where
     nothing was carried). In each evaluation's ``metrics``, ``eval/*`` are its deterministic
@@ -81,6 +83,7 @@ def trial_entry(trial: FrozenTrial) -> dict[str, Any]:
         "fail_reason": a.get(FAIL_REASON),
         "params": a.get("params", {}),
         "hyperparameters": a.get("hyperparameters", {}),
+        "set_by_spec": a.get("set_by_spec"),
         "seed": a.get("seed"),
         "init_from": a.get("init_from"),
         "objective": a.get("objective"),

@@ -95,6 +95,22 @@ def clean(value: Any) -> Any:
     return value
 
 
+def set_names(hyper: dict[str, Any], params: dict[str, Any]) -> list[str]:
+    """The dotted names (``actor.hidden``) of the hyperparameters the spec's algorithm entry
+    or the stage (budget, ``eval_episodes``) set, searched ones (``params``) left out."""
+    names: list[str] = []
+
+    def walk(mapping: dict[str, Any], prefix: str) -> None:
+        for key, value in mapping.items():
+            if isinstance(value, dict):
+                walk(value, f"{prefix}{key}.")
+            else:
+                names.append(f"{prefix}{key}")
+
+    walk({k: v for k, v in hyper.items() if k not in ("kind", "name")}, "")
+    return sorted(n for n in names if n not in params)
+
+
 def slot_dir(unit: Unit, slot: int) -> Path:
     """Relative folder of a finished slot."""
     return Path("tb") / unit.stage.name / unit.label / f"slot-{slot}"
@@ -237,6 +253,7 @@ def _configure(
     trial.set_user_attr("seed", seed)
     trial.set_user_attr("params", clean(params))
     trial.set_user_attr("hyperparameters", clean(hyper))
+    trial.set_user_attr("set_by_spec", set_names(hyper, params))
     config = algorithm_config(AlgorithmSpec.model_validate(hyper))
     trial.set_user_attr("hyperparameters", clean(config.model_dump(mode="json")))
     previous = ctx.plan.previous(unit)

@@ -51,6 +51,7 @@ def test_hyperparameter_table_puts_each_trial_in_its_column(fake_run: Path) -> N
     ]  # set_by_spec: gamma and actor.activation were left at their defaults
     assert table.key == "s2_trees_ppo_hyperparameters"
     assert any("s2_trees_ppo_hyperparameters_all" in n for n in table.notes)
+    assert any("set by the spec or the stage" in n for n in table.notes)
 
 
 def test_full_hyperparameter_table_lists_every_resolved_value(fake_run: Path) -> None:  # noqa: F811
@@ -75,6 +76,7 @@ def test_results_without_set_by_spec_show_the_values_that_differ_from_defaults(
     names = [r[0] for r in table.rows]
     assert names == ["seed", "init_from", "learning_rate *", "num_envs", "actor.hidden"]
     assert "gamma" not in names and "actor.activation" not in names
+    assert any("differ from the algorithm's defaults" in n for n in table.notes)
 
 
 def test_mean_results_are_curve_means_and_timing_is_marked(fake_run: Path) -> None:  # noqa: F811

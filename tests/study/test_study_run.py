@@ -62,6 +62,8 @@ def test_tensorboard_events_have_the_named_scalars(twice: tuple[Path, Path]) -> 
         "losses/policy_loss",
         "losses/value_loss",
         "eval/success_rate",
+        "eval/outcomes/success",  # evaluation episodes
+        "charts/outcomes/timeout",  # training episodes
         "reward_terms/target_reached",
         "perf/sps",
     }

@@ -151,6 +151,14 @@ def _hyperparameter_rows(
     return rows
 
 
+def _others_note(trials: list[dict[str, Any]], full: bool) -> str:
+    if full:
+        return "the rest are fixed."
+    if all(t.get("set_by_spec") is not None for t in trials):
+        return "the others listed were set by the spec or the stage."
+    return "the others listed differ from the algorithm's defaults."
+
+
 def hyperparameter_table(label: str, stage: Mapping[str, Any], full: bool = False) -> Table:
     """Rows: seed, initial checkpoint, searched parameters (marked), then what the spec or
     the stage set (:func:`set_hyperparameters`: the budget first, then alphabetically).
@@ -161,8 +169,7 @@ def hyperparameter_table(label: str, stage: Mapping[str, Any], full: bool = Fals
     names = None if full else set_hyperparameters(trials, flats)
     key = table_key(f"s{int(stage.get('index', 0)) + 1}", stage["name"], label, "hyperparameters")
     what = "every resolved hyperparameter" if full else "hyperparameters searched or set"
-    note = "the rest are fixed." if full else "the others listed were set by the spec or stage."
-    notes = [f"{SEARCHED_MARK} sampled by the stage's search; {note}"]
+    notes = [f"{SEARCHED_MARK} sampled by the stage's search; {_others_note(trials, full)}"]
     if not full:
         notes.append(f"Defaults left out: the appendix ({key}_all) lists every resolved value.")
     return Table(

@@ -212,6 +212,38 @@ def test_select_slot_and_tie_breakers_are_checked_at_their_lines(tmp_path: Path)
     assert rule.slot == 1 and rule.tie_breakers[0].metric == "charts/episodic_return"
 
 
+def test_outcome_metrics_name_their_episodes(tmp_path: Path) -> None:
+    """Outcome fractions are eval/outcomes/* or charts/outcomes/*; the bare old name is
+    refused with both."""
+    old = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              select:
+                tie_breakers: [{metric: outcomes/crash_obstacle, mode: min}]
+        """,
+    )
+    [(key, _, message)] = _problems(old)
+    assert key == "curriculum.stages.0.select.tie_breakers.0.metric"
+    assert "eval/outcomes/crash_obstacle" in message
+    assert "charts/outcomes/crash_obstacle" in message
+    ok = _write(
+        tmp_path,
+        """\
+        curriculum:
+          stages:
+            - name: a
+              select:
+                tie_breakers: [{metric: eval/outcomes/crash_obstacle, mode: min}]
+        """,
+        name="ok.yaml",
+    )
+    breaker = stage_list(load_spec(ok))[0].select.tie_breakers[0]
+    assert breaker.metric == "eval/outcomes/crash_obstacle"
+
+
 def test_validate_warns_when_a_stage_sampler_or_pruner_cannot_act(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -311,6 +311,13 @@ class BatchedSim:
 
     # --- views ----------------------------------------------------------------------------
 
+    @property
+    def current_frame(self) -> Frame:
+        """The frame of the last reset or step (a ``RuntimeError`` before the first reset)."""
+        if self.frame is None:
+            raise RuntimeError("call reset() before reading the frame")
+        return self.frame
+
     def _frame(self, action: np.ndarray, steps: np.ndarray) -> Frame:
         return Frame(
             body=self.dynamics.body(self.state),
@@ -323,7 +330,7 @@ class BatchedSim:
     def _observe(self, reset_mask: np.ndarray | None) -> np.ndarray:
         """Read the sensors: of the frame just stepped to, or after a reset of ``reset_mask``."""
         if reset_mask is None:
-            obs = self.pipeline.observe(self.frame)
+            obs = self.pipeline.observe(self.current_frame)
         else:
             frame = self._frame(self.action, self.steps)
             self.frame = frame

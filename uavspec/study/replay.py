@@ -77,14 +77,14 @@ def replay_episode(
     sim = env.sim
     finished = 0  # episodes env `target` has finished
     trail = [sim.dynamics.body(sim.state).position[target].copy()]
-    images = [draw(sim.frame, target, np.array(trail))] if slot == 0 else []
+    images = [draw(sim.current_frame, target, np.array(trail))] if slot == 0 else []
     ret, length = 0.0, 0
     while True:
         result = sim.step(np.clip(act(obs), -1.0, 1.0))
         done = result.terminated | result.truncated
         if finished == slot:
             trail.append(sim.dynamics.body(sim.state).position[target].copy())
-            images.append(draw(sim.frame, target, np.array(trail)))
+            images.append(draw(sim.current_frame, target, np.array(trail)))
             ret, length = ret + float(result.reward[target]), length + 1
             if done[target]:
                 return Replay(images, OUTCOMES[int(result.outcome[target])], length, ret)
@@ -98,7 +98,7 @@ def replay_episode(
                 finished += 1
                 if finished == slot:
                     trail = [sim.dynamics.body(sim.state).position[target].copy()]
-                    images = [draw(sim.frame, target, np.array(trail))]
+                    images = [draw(sim.current_frame, target, np.array(trail))]
 
 
 __all__ = ["EpisodeRun", "Replay", "episode_run", "replay_episode"]

@@ -13,6 +13,7 @@ import numpy as np
 
 from uavspec.envs.compiler import CompiledAgent, compile_agent
 from uavspec.envs.randomise import DomainRandomiser, agent_parameters, fixed_sizes
+from uavspec.envs.spaces import AgentSpaces, compiled_spaces
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
@@ -100,24 +101,13 @@ class BatchedSim:
             fixed_kinds.count("box"),
             fixed_kinds.count("sphere"),
         )
-        self.action_size = len(self.scene.action_names)
-        weights = self.rewards.observed_weights()
-        self.weights_size = 0 if weights is None else weights.shape[1]
-        self.observation_size = self.pipeline.size + self.weights_size
-        # objective weights are normalised to sum to 1: each is in [0, 1]
-        self.observation_low = np.concatenate(
-            [self.pipeline.low, np.zeros(self.weights_size, np.float32)]
-        )
-        self.observation_high = np.concatenate(
-            [self.pipeline.high, np.ones(self.weights_size, np.float32)]
-        )
-        self.observation_layout: list[tuple[str, slice]] = list(self.pipeline.layout)
-        if self.weights_size:
-            start = self.pipeline.size
-            self.observation_layout += [
-                (f"objective_weight.{name}", slice(start + i, start + i + 1))
-                for i, name in enumerate(self.rewards.objective_names)
-            ]
+        self.spaces: AgentSpaces = compiled_spaces(self.compiled, spec.agent_rewards(agent_index))
+        self.action_size = self.spaces.action_size
+        self.weights_size = self.spaces.weights_size
+        self.observation_size = self.spaces.observation_size
+        self.observation_low = self.spaces.observation_low
+        self.observation_high = self.spaces.observation_high
+        self.observation_layout: list[tuple[str, slice]] = list(self.spaces.observation_layout)
         self.state: State = {}
         self.target = np.zeros((num_envs, 3))
         self.obstacles = _padded(ObstacleArrays.empty(num_envs), self._obstacle_widths)

@@ -34,6 +34,30 @@ class RewardOutput:
     vector: np.ndarray  # (N, K) per-objective sums of contributions, K = len(objective_names)
 
 
+def objective_names(rewards: Rewards) -> list[str]:
+    """The objectives of ``rewards`` in vector order: the terms' (sorted), or the
+    scalarisation's, which must be the same set (a ``ValueError`` otherwise)."""
+    used = sorted({config.objective or DEFAULT_OBJECTIVE for config in rewards.terms})
+    if rewards.scalarisation is None:
+        return used
+    named = rewards.scalarisation.objectives
+    if set(named) != set(used):
+        raise ValueError(
+            f"scalarisation objectives must match the terms' objectives {used}, but got "
+            f"{named} (terms without `objective` belong to {DEFAULT_OBJECTIVE!r})"
+        )
+    return named
+
+
+def observed_objectives(rewards: Rewards) -> list[str]:
+    """The objectives whose sampled weights are appended to the observation, in order (none
+    without ``scalarisation.sample`` and ``observe``)."""
+    s = rewards.scalarisation
+    if s is None or s.sample is None or not s.observe:
+        return []
+    return objective_names(rewards)
+
+
 class RewardFunction:
     """The reward of one agent: its terms built from the registry, objectives and weights.
 
@@ -60,7 +84,7 @@ class RewardFunction:
                 f"reward term names must be unique (set `name`), but got duplicates {duplicates}"
             )
         term_objectives = [term.config.objective or DEFAULT_OBJECTIVE for term in self.terms]
-        self.objective_names = self._objectives(term_objectives)
+        self.objective_names = objective_names(rewards)
         index = {name: k for k, name in enumerate(self.objective_names)}
         self._objective_index = np.array([index[o] for o in term_objectives], dtype=np.int64)
         self._plan = [  # what every step reads: term, name, weight, objective column
@@ -70,18 +94,6 @@ class RewardFunction:
         self._ranges = self._sample_ranges()
         self._weights = self._initial_weights()
         self.reset(np.ones(num_envs, dtype=bool))
-
-    def _objectives(self, term_objectives: list[str]) -> list[str]:
-        used = sorted(set(term_objectives))
-        if self.scalarisation is None:
-            return used
-        named = self.scalarisation.objectives
-        if set(named) != set(used):
-            raise ValueError(
-                f"scalarisation objectives must match the terms' objectives {used}, but got "
-                f"{named} (terms without `objective` belong to {DEFAULT_OBJECTIVE!r})"
-            )
-        return named
 
     def _initial_weights(self) -> np.ndarray | None:
         """(N, K) weights: fixed ones broadcast, None without scalarisation or when sampled."""

@@ -51,6 +51,36 @@ def build_sensors(configs: list[SensorConfig], scene: SceneInfo) -> list[Sensor]
     return sensors
 
 
+def observation_size(sensors: list[Sensor]) -> int:
+    """Elements of the observation ``sensors`` assemble: each reading's width times its stack."""
+    return sum(s.width * s.config.stack for s in sensors)
+
+
+def observation_layout(sensors: list[Sensor]) -> list[tuple[str, slice]]:
+    """``(full name, slice)`` of every component of the observation ``sensors`` assemble, in
+    order (see the module docstring for the names); known from the configs alone."""
+    out: list[tuple[str, slice]] = []
+    start = 0
+    for s in sensors:
+        for k in range(s.config.stack):
+            suffix = f"@t-{k}" if s.config.stack > 1 else ""
+            for comp, width in s.components():
+                out.append((f"{s.name}.{comp}{suffix}", slice(start, start + width)))
+                start += width
+    return out
+
+
+def observation_bounds(sensors: list[Sensor]) -> tuple[np.ndarray, np.ndarray]:
+    """(size,) float32 lowest and highest value of each element of the observation
+    ``sensors`` assemble (each stacked reading's :func:`reading_bounds`)."""
+    bounds = [reading_bounds(s) for s in sensors]
+    if not bounds:
+        return np.zeros(0, np.float32), np.zeros(0, np.float32)
+    lows = [np.tile(low, s.config.stack) for s, (low, _) in zip(sensors, bounds, strict=True)]
+    highs = [np.tile(high, s.config.stack) for s, (_, high) in zip(sensors, bounds, strict=True)]
+    return np.concatenate(lows), np.concatenate(highs)
+
+
 class ObservationPipeline:
     """Reads ``sensors`` for ``num_envs`` envs and assembles the (N, size) float32 observation."""
 
@@ -62,8 +92,8 @@ class ObservationPipeline:
             np.zeros((num_envs, s.config.stack, s.width), dtype=np.float32) for s in sensors
         ]
         self._widths = {s.name: s.width for s in sensors}  # `width` walks the components
-        self.layout = self._layout()
-        self.size = sum(s.width * s.config.stack for s in sensors)
+        self.layout = observation_layout(sensors)
+        self.size = observation_size(sensors)
         configs = [s.config for s in sensors]
         shape = (len(sensors), num_envs)
         self.noise_std = np.array([[_fixed(c.noise_std)] * num_envs for c in configs]).reshape(
@@ -74,32 +104,13 @@ class ObservationPipeline:
         self._lossy = [is_random(c.dropout) or _fixed(c.dropout) > 0 for c in configs]
         self._index = {s.name: k for k, s in enumerate(sensors)}
         self._bounds = {s.name: reading_bounds(s) for s in sensors}
-        self.low, self.high = self._observation_bounds()
+        self.low, self.high = observation_bounds(sensors)
 
     def set_levels(self, mask: np.ndarray, noise_std: np.ndarray, dropout: np.ndarray) -> None:
         """Set the noise std and dropout probability (S, M) of the M envs where ``mask`` (N,)
         is true, one row per sensor in order (the values a reset drew)."""
         self.noise_std[:, mask] = noise_std
         self.dropout[:, mask] = dropout
-
-    def _observation_bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        """(size,) float32 lowest and highest value of each observation element."""
-        lows = [np.tile(self._bounds[s.name][0], s.config.stack) for s in self.sensors]
-        highs = [np.tile(self._bounds[s.name][1], s.config.stack) for s in self.sensors]
-        if not lows:
-            return np.zeros(0, np.float32), np.zeros(0, np.float32)
-        return np.concatenate(lows), np.concatenate(highs)
-
-    def _layout(self) -> list[tuple[str, slice]]:
-        out: list[tuple[str, slice]] = []
-        start = 0
-        for s in self.sensors:
-            for k in range(s.config.stack):
-                suffix = f"@t-{k}" if s.config.stack > 1 else ""
-                for comp, width in s.components():
-                    out.append((f"{s.name}.{comp}{suffix}", slice(start, start + width)))
-                    start += width
-        return out
 
     def _reading(self, sensor: Sensor, frame: Frame, rows: np.ndarray | None = None) -> np.ndarray:
         """(N, width) corrupted reading of one sensor; (M, width) of the envs ``rows`` (M,).
@@ -185,5 +196,8 @@ __all__ = [
     "ObservationPipeline",
     "build_sensors",
     "describe_layout",
+    "observation_bounds",
+    "observation_layout",
+    "observation_size",
     "reading_bounds",
 ]

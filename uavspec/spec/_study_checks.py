@@ -246,10 +246,12 @@ def _schedule(
 
 
 def _sizes(spec: Spec) -> tuple[int, int]:
-    from uavspec.envs.core import BatchedSim
+    """Observation and action sizes of ``spec``'s agent, from its compiled sensors, reward and
+    dynamics (no simulator is built)."""
+    from uavspec.envs.spaces import agent_spaces
 
-    sim = BatchedSim(spec, 1, spec.seed)
-    return sim.observation_size, sim.action_size
+    spaces = agent_spaces(spec)
+    return spaces.observation_size, spaces.action_size
 
 
 def _compatible(

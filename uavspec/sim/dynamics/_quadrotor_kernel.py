@@ -13,65 +13,91 @@ Vectors are tuples of scalars; the rotation matrix ``R`` is a 9-tuple, row-major
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from uavspec.sim._jit import njit, prange, use_parallel
+from uavspec.sim.dynamics._parameters import KernelParameters, Vec3
 
 MODES = ("attitude", "velocity", "rates", "motors")
 """Control modes by kernel code (the index)."""
 
-# Indices into the parameter vector built by :func:`parameters`.
-(
-    MASS,
-    GRAVITY,
-    HOVER_THRUST,
-    K_F,
-    KAPPA,
-    HALF_ARM,
-    MAX_THRUST,
-    MAX_ROTOR_SPEED,
-    THROTTLE_RANGE,
-    MAX_TILT,
-    TAN_MAX_TILT,
-    YAW_RATE_SCALE,
-    MAX_SPEED_XY,
-    MAX_SPEED_Z,
-    MIN_LIFT,
-    REFERENCE_TAU,
-    REFERENCE_ACCEL,
-    VELOCITY_I_LIMIT,
-    DRAG_FF_PER_MASS,
-    ATTITUDE_P,
-    RATE_I_LIMIT,
-    MIN_TILT_COS,
-) = range(22)
-# Triples (x, y, z) start at these indices.
-INERTIA = 22
-DRAG_LINEAR = 25
-DRAG_QUADRATIC = 28
-DRAG_ROTATIONAL = 31
-RATE_SCALE = 34
-VELOCITY_P = 37
-VELOCITY_I = 40
-RATE_P = 43
-RATE_I = 46
-RATE_D = 49
-N_PARAMETERS = 52
+
+@dataclass(frozen=True)
+class QuadrotorParameters(KernelParameters):
+    """The kernel's constants, computed from a ``QuadrotorConfig`` as the reference does
+    (:func:`uavspec.sim.dynamics.quadrotor.kernel_parameters`); field order is index order."""
+
+    mass: float  # [kg]
+    gravity: float  # [m/s^2]
+    hover_thrust: float  # m g [N]
+    k_f: float  # thrust coefficient [N s^2/rad^2]
+    kappa: float  # k_m / k_f [m]
+    half_arm: float  # arm length / sqrt(2) [m]
+    max_thrust: float  # one rotor at full speed [N]
+    max_rotor_speed: float  # [rad/s]
+    throttle_range: float  # [-]
+    max_tilt: float  # [rad]
+    tan_max_tilt: float  # [-]
+    yaw_rate_scale: float  # heading rate at command 1 [rad/s]
+    max_speed_xy: float  # [m/s]
+    max_speed_z: float  # [m/s]
+    min_lift: float  # least upward specific thrust [m/s^2]
+    reference_tau: float  # [s]
+    reference_accel: float  # [m/s^2]
+    velocity_i_limit: float  # [m/s^2]
+    drag_ff_per_mass: float  # drag feed-forward / mass [1/kg]
+    attitude_p: float  # [(rad/s)/rad]
+    rate_i_limit: float  # [rad/s^2]
+    min_tilt_cos: float  # [-]
+    inertia: Vec3  # [kg m^2]
+    drag_linear: Vec3  # [N s/m]
+    drag_quadratic: Vec3  # [N s^2/m^2]
+    drag_rotational: Vec3  # [N m s/rad]
+    rate_scale: Vec3  # body rates at command 1 (rates control) [rad/s]
+    velocity_p: Vec3  # velocity loop P gains
+    velocity_i: Vec3  # velocity loop I gains
+    rate_p: Vec3  # rate loop P gains
+    rate_i: Vec3  # rate loop I gains
+    rate_d: Vec3  # rate loop D gains
 
 
-def parameters(scalars: dict[str, float], triples: dict[str, np.ndarray]) -> np.ndarray:
-    """(N_PARAMETERS,) float64 vector from named scalars and 3-vectors (names as above)."""
-    p = np.full(N_PARAMETERS, np.nan)
-    names = globals()
-    for name, value in scalars.items():
-        p[names[name]] = value
-    for name, triple in triples.items():
-        start = names[name]
-        p[start : start + 3] = triple
-    if np.isnan(p).any():
-        raise ValueError("every quadrotor kernel parameter must be set")
-    return p
+_AT = QuadrotorParameters.offsets()
+# Indices into the packed vector (a Vec3 field's x; y and z follow).
+MASS = _AT["mass"]
+GRAVITY = _AT["gravity"]
+HOVER_THRUST = _AT["hover_thrust"]
+K_F = _AT["k_f"]
+KAPPA = _AT["kappa"]
+HALF_ARM = _AT["half_arm"]
+MAX_THRUST = _AT["max_thrust"]
+MAX_ROTOR_SPEED = _AT["max_rotor_speed"]
+THROTTLE_RANGE = _AT["throttle_range"]
+MAX_TILT = _AT["max_tilt"]
+TAN_MAX_TILT = _AT["tan_max_tilt"]
+YAW_RATE_SCALE = _AT["yaw_rate_scale"]
+MAX_SPEED_XY = _AT["max_speed_xy"]
+MAX_SPEED_Z = _AT["max_speed_z"]
+MIN_LIFT = _AT["min_lift"]
+REFERENCE_TAU = _AT["reference_tau"]
+REFERENCE_ACCEL = _AT["reference_accel"]
+VELOCITY_I_LIMIT = _AT["velocity_i_limit"]
+DRAG_FF_PER_MASS = _AT["drag_ff_per_mass"]
+ATTITUDE_P = _AT["attitude_p"]
+RATE_I_LIMIT = _AT["rate_i_limit"]
+MIN_TILT_COS = _AT["min_tilt_cos"]
+INERTIA = _AT["inertia"]
+DRAG_LINEAR = _AT["drag_linear"]
+DRAG_QUADRATIC = _AT["drag_quadratic"]
+DRAG_ROTATIONAL = _AT["drag_rotational"]
+RATE_SCALE = _AT["rate_scale"]
+VELOCITY_P = _AT["velocity_p"]
+VELOCITY_I = _AT["velocity_i"]
+RATE_P = _AT["rate_p"]
+RATE_I = _AT["rate_i"]
+RATE_D = _AT["rate_d"]
+N_PARAMETERS = QuadrotorParameters.size()
 
 
 @njit()
@@ -423,4 +449,11 @@ def quadrotor_step(
     return out, path
 
 
-__all__ = ["MODES", "N_PARAMETERS", "PLANT_SCALE", "STATE_KEYS", "parameters", "quadrotor_step"]
+__all__ = [
+    "MODES",
+    "N_PARAMETERS",
+    "PLANT_SCALE",
+    "STATE_KEYS",
+    "QuadrotorParameters",
+    "quadrotor_step",
+]

@@ -50,6 +50,7 @@ rad/s² of the last inner step (the rate loop's D term), and the controller memo
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -57,6 +58,7 @@ from pydantic import Field, model_validator
 
 from uavspec.sim import _jit
 from uavspec.sim.dynamics import _quadrotor_kernel
+from uavspec.sim.dynamics._parameters import Vec3
 from uavspec.sim.dynamics._pid import (
     MIN_LIFT_FRACTION,
     QuadrotorGains,
@@ -68,7 +70,7 @@ from uavspec.sim.dynamics._pid import (
     velocity_reference,
     yaw_rate_feedforward,
 )
-from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
+from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE, QuadrotorParameters
 from uavspec.sim.dynamics._rigid_body import RigidBody, rigid_body_step
 from uavspec.sim.dynamics._rotors import allocate, motor_lag, rotor_wrench
 from uavspec.sim.dynamics.base import Dynamics
@@ -178,6 +180,51 @@ class QuadrotorConfig(StrictModel):
         return self
 
 
+def kernel_parameters(config: QuadrotorConfig) -> QuadrotorParameters:
+    """The compiled kernel's constants, each value computed as the numpy reference does."""
+    c, g = config, config.gains
+    max_tilt = math.radians(c.max_tilt_deg)
+    return QuadrotorParameters(
+        mass=c.mass,
+        gravity=c.gravity,
+        hover_thrust=c.mass * c.gravity,
+        k_f=c.thrust_coefficient,
+        kappa=c.torque_coefficient / c.thrust_coefficient,
+        half_arm=c.arm_length / math.sqrt(2.0),
+        max_thrust=c.max_rotor_thrust,
+        max_rotor_speed=c.max_rotor_speed,
+        throttle_range=c.throttle_range,
+        max_tilt=max_tilt,
+        tan_max_tilt=float(np.tan(max_tilt)),
+        yaw_rate_scale=math.radians(c.max_yaw_rate_deg),
+        max_speed_xy=c.max_speed_xy,
+        max_speed_z=c.max_speed_z,
+        min_lift=MIN_LIFT_FRACTION * c.gravity,
+        reference_tau=g.reference_tau,
+        reference_accel=g.reference_accel,
+        velocity_i_limit=g.velocity_i_limit,
+        drag_ff_per_mass=g.drag_feedforward / c.mass,
+        attitude_p=g.attitude_p,
+        rate_i_limit=g.rate_i_limit,
+        min_tilt_cos=MIN_TILT_COSINE,
+        inertia=_vec3(c.inertia),
+        drag_linear=_vec3(c.drag_linear),
+        drag_quadratic=_vec3(c.drag_quadratic),
+        drag_rotational=_vec3(c.drag_rotational),
+        rate_scale=_vec3(np.radians([c.max_rate_deg, c.max_rate_deg, c.max_yaw_rate_deg])),
+        velocity_p=_vec3(g.velocity_p),
+        velocity_i=_vec3(g.velocity_i),
+        rate_p=_vec3(g.rate_p),
+        rate_i=_vec3(g.rate_i),
+        rate_d=_vec3(g.rate_d),
+    )
+
+
+def _vec3(values: Sequence[float] | np.ndarray) -> Vec3:
+    x, y, z = (float(v) for v in values)
+    return (x, y, z)
+
+
 @DYNAMICS.register("quadrotor")
 class Quadrotor(Dynamics[QuadrotorConfig]):
     """Batched X quadrotor (see the module docstring for the model and the action channels)."""
@@ -194,48 +241,7 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
         self._kappa = c.torque_coefficient / c.thrust_coefficient
         self._max_tilt = math.radians(c.max_tilt_deg)
         self._rate_scale = np.radians([c.max_rate_deg, c.max_rate_deg, c.max_yaw_rate_deg])
-        self._kernel_params = self._kernel_parameters()
-
-    def _kernel_parameters(self) -> np.ndarray:
-        """The compiled kernel's parameter vector, each value computed as the reference does."""
-        c, g = self.config, self.config.gains
-        scalars = {
-            "MASS": c.mass,
-            "GRAVITY": c.gravity,
-            "HOVER_THRUST": c.mass * c.gravity,
-            "K_F": c.thrust_coefficient,
-            "KAPPA": self._kappa,
-            "HALF_ARM": c.arm_length / math.sqrt(2.0),
-            "MAX_THRUST": c.max_rotor_thrust,
-            "MAX_ROTOR_SPEED": c.max_rotor_speed,
-            "THROTTLE_RANGE": c.throttle_range,
-            "MAX_TILT": self._max_tilt,
-            "TAN_MAX_TILT": float(np.tan(self._max_tilt)),
-            "YAW_RATE_SCALE": math.radians(c.max_yaw_rate_deg),
-            "MAX_SPEED_XY": c.max_speed_xy,
-            "MAX_SPEED_Z": c.max_speed_z,
-            "MIN_LIFT": MIN_LIFT_FRACTION * c.gravity,
-            "REFERENCE_TAU": g.reference_tau,
-            "REFERENCE_ACCEL": g.reference_accel,
-            "VELOCITY_I_LIMIT": g.velocity_i_limit,
-            "DRAG_FF_PER_MASS": g.drag_feedforward / c.mass,
-            "ATTITUDE_P": g.attitude_p,
-            "RATE_I_LIMIT": g.rate_i_limit,
-            "MIN_TILT_COS": MIN_TILT_COSINE,
-        }
-        triples = {
-            "INERTIA": self._inertia,
-            "DRAG_LINEAR": self._drag_linear,
-            "DRAG_QUADRATIC": self._drag_quadratic,
-            "DRAG_ROTATIONAL": self._drag_rotational,
-            "RATE_SCALE": self._rate_scale,
-            "VELOCITY_P": g.velocity_p,
-            "VELOCITY_I": g.velocity_i,
-            "RATE_P": g.rate_p,
-            "RATE_I": g.rate_i,
-            "RATE_D": g.rate_d,
-        }
-        return _quadrotor_kernel.parameters(scalars, triples)
+        self._kernel_params = kernel_parameters(c).pack()
 
     @property
     def action_names(self) -> tuple[str, ...]:

@@ -102,3 +102,32 @@ def test_backends_agree_among_turned_boxes() -> None:
     np.testing.assert_allclose(fast.rewards, ref.rewards, rtol=1e-9, atol=1e-9)
     np.testing.assert_array_equal(fast.outcomes, ref.outcomes)
     assert (fast.outcomes == OUTCOMES.index("crash_obstacle")).any()  # obstacles are hit
+
+
+def test_two_sims_with_their_own_backends_step_side_by_side() -> None:
+    """Each sim runs its own backend whatever the process-wide one, the same numbers as alone."""
+    spec = load_spec(SPECS / "sujecki2026/trees.yaml")
+    n, steps = 8, 40
+    with _jit.use_backend("numpy"):  # the process-wide choice; the sims' own win
+        fast = BatchedSim(spec, n, 4, backend="numba")
+        ref = BatchedSim(spec, n, 4, backend="numpy")
+        assert fast.dynamics.backend == "numba" and ref.dynamics.backend == "numpy"
+        assert _jit.backend() == "numpy"
+        rng = np.random.default_rng(4)
+        obs = [(fast.reset(), ref.reset())]
+        states, rewards = [], []
+        for _ in range(steps):
+            action = rng.uniform(-1, 1, (n, fast.action_size))
+            a, b = fast.step(action), ref.step(action)
+            obs.append((a.observation, b.observation))
+            states.append((fast.state["position"].copy(), ref.state["position"].copy()))
+            rewards.append((a.reward, b.reward))
+            assert _jit.backend() == "numpy"
+    for x, y in states:
+        np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-12)
+    for x, y in rewards:
+        np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-12)
+    for x, y in obs:
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-6)  # float32 readings
+    alone = rollout(SPECS / "sujecki2026/trees.yaml", "numba", n, steps, seed=4)
+    np.testing.assert_array_equal(np.array([o[0] for o in obs]), alone.observations)

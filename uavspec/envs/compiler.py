@@ -11,6 +11,7 @@ import numpy as np
 from uavspec.errors import SpecError
 from uavspec.sensors._pipeline import build_sensors
 from uavspec.sensors.base import Sensor
+from uavspec.sim._jit import Backend
 from uavspec.sim.dynamics import DYNAMICS, Dynamics
 from uavspec.sim.types import SceneInfo
 from uavspec.spec.models import Spec
@@ -53,10 +54,14 @@ def scene_info(spec: Spec, agent: Agent, dynamics: Dynamics[Any]) -> SceneInfo:
     )
 
 
-def compile_agent(spec: Spec, agent_index: int = 0) -> CompiledAgent:
-    """Build the static parts of agent ``agent_index``; bad combinations raise SpecError."""
+def compile_agent(
+    spec: Spec, agent_index: int = 0, *, backend: Backend | None = None
+) -> CompiledAgent:
+    """Build the static parts of agent ``agent_index``; bad combinations raise SpecError.
+    ``backend`` fixes the dynamics' backend (``None``: the one in effect at each step)."""
     agent = spec.scenario.agents[agent_index]
-    dynamics = DYNAMICS.get(agent.dynamics.kind)(agent.dynamics)  # type: ignore[attr-defined]
+    model = DYNAMICS.get(agent.dynamics.kind)  # type: ignore[attr-defined]
+    dynamics = model(agent.dynamics, backend=backend)
     scene = scene_info(spec, agent, dynamics)
     unknown = [name for name in spec.actions.locked if name not in scene.action_names]
     if unknown:

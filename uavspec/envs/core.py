@@ -16,6 +16,8 @@ from uavspec.envs.randomise import DomainRandomiser, agent_parameters, fixed_siz
 from uavspec.envs.spaces import AgentSpaces, compiled_spaces
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
+from uavspec.sim import _jit
+from uavspec.sim._jit import Backend
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
 from uavspec.sim.geometry import obstacle_clearance
@@ -69,14 +71,27 @@ class BatchedSim:
     bit-identical trajectories. Randomised parameters (a distribution where the spec takes a
     number: sensor noise and dropout, wind) are redrawn per env at each reset, each from its own
     stream (:mod:`uavspec.envs.randomise`); :meth:`randomised` gives their current values.
+
+    ``backend`` (``"numba"`` or ``"numpy"``, :mod:`uavspec.sim._jit`) fixes the implementation
+    every reset and step of this sim runs (dynamics, sensors, events), whatever the
+    process-wide choice; ``None`` (the default) follows the process-wide one.
     """
 
-    def __init__(self, spec: Spec, num_envs: int, seed: int, agent_index: int = 0) -> None:
+    def __init__(
+        self,
+        spec: Spec,
+        num_envs: int,
+        seed: int,
+        agent_index: int = 0,
+        *,
+        backend: Backend | None = None,
+    ) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be >= 1, but got num_envs={num_envs}")
         self.spec = spec
         self.num_envs = num_envs
-        self.compiled: CompiledAgent = compile_agent(spec, agent_index)
+        self.backend: Backend | None = None if backend is None else _jit.checked(backend)
+        self.compiled: CompiledAgent = compile_agent(spec, agent_index, backend=self.backend)
         self.scene = self.compiled.scene
         self.dynamics = self.compiled.dynamics
         streams = np.random.SeedSequence(seed).spawn(4)
@@ -120,6 +135,12 @@ class BatchedSim:
 
     def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
         """Start new episodes where ``mask`` (N,) is true (all when None); returns observations."""
+        if self.backend is not None:
+            with _jit.backend_scope(self.backend):
+                return self._reset(mask)
+        return self._reset(mask)
+
+    def _reset(self, mask: np.ndarray | None) -> np.ndarray:
         mask = np.ones(self.num_envs, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
         m = int(mask.sum())
         if m:
@@ -256,6 +277,12 @@ class BatchedSim:
         of each step's segment, :func:`uavspec.sim.events.detect_events`), so no trunk or
         target is passed through between two decisions; the first event on the path wins.
         """
+        if self.backend is not None:
+            with _jit.backend_scope(self.backend):
+                return self._step(action)
+        return self._step(action)
+
+    def _step(self, action: np.ndarray) -> StepResult:
         if self.frame is None:
             raise RuntimeError("call reset() before step()")
         action = np.clip(np.asarray(action, dtype=np.float64).reshape(self.num_envs, -1), -1, 1)

@@ -5,9 +5,13 @@ clearances (:mod:`uavspec.sim._geometry_kernel`) exist twice: as readable batche
 reference, in ``quadrotor.py`` and ``geometry.py``) and as numba kernels that loop over envs
 and compute each env on its own (the default, the same equations to rounding, ~1e-12).
 
-Backend, read at every call: ``"numba"`` (default) or ``"numpy"``; set it with the
-environment variable ``UAVSPEC_SIM_BACKEND`` before import, with :func:`set_backend`, or for a
-block with :func:`use_backend`. Without numba installed the numpy reference runs.
+Backend, read at every call: ``"numba"`` (default) or ``"numpy"``. Process-wide, set it with
+the environment variable ``UAVSPEC_SIM_BACKEND`` before import, with :func:`set_backend`, or for
+a block with :func:`use_backend`. Per instance, a dynamics model or a ``BatchedSim`` given
+``backend=`` runs that one whatever the process-wide choice: the model reads it in its step
+(:func:`resolve`), the simulator runs its reset and step inside :func:`backend_scope` (which
+holds for the calling thread only, so sims with different backends can step side by side).
+Without numba installed the numpy reference runs.
 
 Kernels are compiled on first use and cached on disk (``cache=True``), so only the first run
 after an install or an edit pays the compile time (seconds).
@@ -26,6 +30,7 @@ import os
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from contextvars import ContextVar
 from typing import Any, Literal, cast
 
 Backend = Literal["numba", "numpy"]
@@ -42,24 +47,50 @@ except ImportError:  # pragma: no cover - numba is a dependency; the reference s
 HAVE_NUMBA = numba is not None
 
 
-def _checked(name: str) -> Backend:
+def checked(name: str) -> Backend:
+    """``name`` as a :data:`Backend`; a ``ValueError`` naming the choices otherwise."""
     if name not in BACKENDS:
         raise ValueError(f"backend must be one of {list(BACKENDS)}, but got backend={name!r}")
     return cast(Backend, name)
 
 
-_backend: Backend = _checked(os.environ.get("UAVSPEC_SIM_BACKEND", "numba"))
+_backend: Backend = checked(os.environ.get("UAVSPEC_SIM_BACKEND", "numba"))
+_scoped: ContextVar[Backend | None] = ContextVar("uavspec_sim_backend", default=None)
 
 
 def backend() -> Backend:
-    """The backend in effect: ``"numba"`` only when it is selected and numba imports."""
-    return "numba" if _backend == "numba" and HAVE_NUMBA else "numpy"
+    """The backend in effect: the innermost :func:`backend_scope`'s, else the process-wide
+    one; ``"numba"`` only when it is selected and numba imports."""
+    chosen = _scoped.get() or _backend  # both checked when set
+    return "numba" if chosen == "numba" and HAVE_NUMBA else "numpy"
+
+
+def resolve(name: str | None) -> Backend:
+    """The backend an instance that chose ``name`` runs: ``name`` (``None``: :func:`backend`,
+    the one in effect at the call), ``"numpy"`` when numba does not import."""
+    if name is None:
+        return backend()
+    return "numba" if checked(name) == "numba" and HAVE_NUMBA else "numpy"
+
+
+@contextmanager
+def backend_scope(name: str | None) -> Iterator[None]:
+    """Run a block with :func:`backend` giving ``name`` in this thread (and context) only,
+    over any process-wide choice; ``None`` changes nothing."""
+    if name is None:
+        yield
+        return
+    token = _scoped.set(checked(name))
+    try:
+        yield
+    finally:
+        _scoped.reset(token)
 
 
 def set_backend(name: str) -> None:
     """Select ``"numba"`` (compiled kernels) or ``"numpy"`` (the reference) for later calls."""
     global _backend
-    _backend = _checked(name)
+    _backend = checked(name)
 
 
 @contextmanager

@@ -7,6 +7,8 @@ from typing import ClassVar, Generic, TypeVar
 
 import numpy as np
 
+from uavspec.sim import _jit
+from uavspec.sim._jit import Backend
 from uavspec.sim.types import BodyState, State
 from uavspec.spec.base import StrictModel
 
@@ -18,12 +20,22 @@ class Dynamics(ABC, Generic[ConfigT]):
 
     Subclasses set ``Config`` (a StrictModel with ``kind: Literal[...]``) and register with
     ``@DYNAMICS.register("kind")``. Every method is pure: no hidden RNG, no mutation of inputs.
+
+    ``backend`` (``"numba"`` or ``"numpy"``) fixes which implementation this instance's step
+    runs, where a model has both; ``None`` (the default) follows the one in effect at each call
+    (:func:`uavspec.sim._jit.backend`: process-wide, or a simulator's scope).
     """
 
     Config: ClassVar[type[StrictModel]]
 
-    def __init__(self, config: ConfigT) -> None:
+    def __init__(self, config: ConfigT, *, backend: Backend | None = None) -> None:
         self.config = config
+        self.chosen_backend: Backend | None = None if backend is None else _jit.checked(backend)
+
+    @property
+    def backend(self) -> Backend:
+        """The backend a step runs now: the instance's choice, else the one in effect."""
+        return _jit.resolve(self.chosen_backend)
 
     @property
     @abstractmethod

@@ -17,7 +17,7 @@ controller on the current state, the motor lag, then one semi-implicit Euler ste
 Backends (:mod:`uavspec.sim._jit`): by default ``step`` runs the compiled kernel
 :mod:`uavspec.sim.dynamics._quadrotor_kernel` (all inner steps of each env in one loop, the
 same equations to ~1e-12); with the ``numpy`` backend it runs the batched numpy code below,
-the readable reference.
+the readable reference. ``Quadrotor(config, backend=...)`` fixes the choice for one instance.
 
 Control modes (``control``), every channel in [-1, 1] (``u`` below), ``T_h = m g`` the hover
 thrust, ``c = max(R_zz, 0.5)`` the cosine of the tilt (compensation capped at 60°)::
@@ -56,7 +56,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from uavspec.sim import _jit
+from uavspec.sim._jit import Backend
 from uavspec.sim.dynamics import _quadrotor_kernel
 from uavspec.sim.dynamics._parameters import Vec3
 from uavspec.sim.dynamics._pid import (
@@ -231,8 +231,8 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
 
     Config = QuadrotorConfig
 
-    def __init__(self, config: QuadrotorConfig) -> None:
-        super().__init__(config)
+    def __init__(self, config: QuadrotorConfig, *, backend: Backend | None = None) -> None:
+        super().__init__(config, backend=backend)
         c = config
         self._inertia = np.asarray(c.inertia, dtype=np.float64)
         self._drag_linear = np.asarray(c.drag_linear, dtype=np.float64)
@@ -276,7 +276,7 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
         """Advance ``dt`` s in ``ceil(dt / inner_dt)`` inner steps under a held ``action``."""
         n_inner = max(1, math.ceil(dt / self.config.inner_dt - 1e-9))
         h = dt / n_inner
-        if _jit.backend() == "numba":
+        if self.backend == "numba":
             return self._kernel_step(state, action, wind, n_inner, h)[0]
         u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
         wind = np.asarray(wind, dtype=np.float64)
@@ -289,7 +289,7 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
     ) -> tuple[State, np.ndarray]:
         """``winds.shape[0]`` steps of ``dt`` s in one kernel call (numba backend): the same
         numbers as as many :meth:`step` calls, without the per-call array traffic."""
-        if _jit.backend() != "numba":
+        if self.backend != "numba":
             return super().step_path(state, action, winds, dt)
         n_inner = max(1, math.ceil(dt / self.config.inner_dt - 1e-9))
         return self._kernel_step(state, action, winds, n_inner, dt / n_inner)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavspec.envs.compiler import CompiledAgent, compile_agent
-from uavspec.envs.randomise import DomainRandomiser, agent_parameters, fixed_sizes
+from uavspec.envs.randomise import DomainRandomiser, agent_parameters
 from uavspec.envs.spaces import AgentSpaces, compiled_spaces
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
@@ -20,15 +20,14 @@ from uavspec.sim import _jit
 from uavspec.sim._jit import Backend
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
-from uavspec.sim.geometry import obstacle_clearance
 from uavspec.sim.layout import sample_obstacles
+from uavspec.sim.placement import clear_of_obstacles, padded_obstacles, size_fixed_obstacles
 from uavspec.sim.spawn import sample_spawn
 from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
 from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
 from uavspec.spec.models import Spec
-from uavspec.spec.scenario import FixedSpawn, SpawnDistribution
+from uavspec.spec.scenario import SpawnDistribution
 
-_SPAWN_RETRIES = 32
 _OUTCOME_NAMES = np.asarray(OUTCOMES, dtype=object)
 
 
@@ -46,21 +45,8 @@ class StepResult:
 
 
 def _padded(arrays: ObstacleArrays, widths: tuple[int, int, int]) -> ObstacleArrays:
-    """Pad (or keep) obstacle arrays to fixed widths so per-env rows can be replaced in place."""
-
-    def pad(values: np.ndarray, mask: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
-        n, k = mask.shape
-        if k > width:
-            raise ValueError(f"layout produced {k} obstacles, more than the {width} planned")
-        out = np.zeros((n, width, values.shape[2]))
-        out_mask = np.zeros((n, width), dtype=bool)
-        out[:, :k], out_mask[:, :k] = values, mask
-        return out, out_mask
-
-    c, cm = pad(arrays.cylinders, arrays.cylinder_mask, widths[0])
-    b, bm = pad(arrays.boxes, arrays.box_mask, widths[1])
-    s, sm = pad(arrays.spheres, arrays.sphere_mask, widths[2])
-    return ObstacleArrays(c, cm, b, bm, s, sm)
+    """Pad (or keep) obstacle arrays to fixed widths (:func:`padded_obstacles`)."""
+    return padded_obstacles(arrays, widths)
 
 
 class BatchedSim:
@@ -202,27 +188,15 @@ class BatchedSim:
 
     def _size_fixed_obstacles(self, layout: ObstacleArrays, mask: np.ndarray) -> None:
         """Give the fixed obstacles of ``layout`` (the envs of ``mask``, laid out at their
-        largest sizes) each env's drawn sizes and boxes' yaw, in place; nothing when none of
-        them is random."""
-        values = self.randomiser.values
-        if not any(p.startswith("scenario.obstacles.fixed.") for p in self.randomiser.random):
-            return
-        seen = {"cylinder": 0, "box": 0, "sphere": 0}
-        arrays = {"cylinder": layout.cylinders, "box": layout.boxes, "sphere": layout.spheres}
-        for i, obstacle in enumerate(self.spec.scenario.obstacles.fixed):
-            j = seen[obstacle.kind]
-            seen[obstacle.kind] += 1
-            for col, (name, _) in enumerate(fixed_sizes(obstacle), start=3):
-                drawn = values[f"scenario.obstacles.fixed.{i}.{name}"][mask]
-                if obstacle.kind == "cylinder":  # (x, y, radius, height)
-                    arrays["cylinder"][:, j, col - 1] = drawn
-                elif obstacle.kind == "box":  # (cx, cy, cz, half sizes, cos yaw, sin yaw)
-                    arrays["box"][:, j, col] = 0.5 * drawn
-                else:  # (cx, cy, cz, radius)
-                    arrays["sphere"][:, j, col] = drawn
-            if obstacle.kind == "box":
-                yaw = np.deg2rad(values[f"scenario.obstacles.fixed.{i}.yaw_deg"][mask])
-                arrays["box"][:, j, 6], arrays["box"][:, j, 7] = np.cos(yaw), np.sin(yaw)
+        largest sizes) each env's drawn sizes and boxes' yaw, in place
+        (:func:`~uavspec.sim.placement.size_fixed_obstacles`)."""
+        size_fixed_obstacles(
+            layout,
+            self.spec.scenario.obstacles.fixed,
+            self.randomiser.values,
+            self.randomiser.random,
+            mask,
+        )
 
     def _check_plant_factors(self) -> None:
         """Airframe factors other than 1 need dynamics that carry them in their state."""
@@ -253,20 +227,12 @@ class BatchedSim:
     def _clear(
         self, points: np.ndarray, spawn: SpawnDistribution, layout: ObstacleArrays, gap: float
     ) -> np.ndarray:
-        """Redraw the ``points`` (spawns or targets) that lie within ``gap`` [m] of an
-        obstacle's surface. Random tree layouts keep ``keep_out`` from them already; this is
-        for fixed layouts (``layout_seed``), whose trees do not move for each episode's draw,
-        so that both mean the same. A fixed spawn is left where it is."""
-        for _ in range(_SPAWN_RETRIES):
-            bad = obstacle_clearance(points, layout, ground=self.scene.ground) <= gap
-            if not bad.any() or isinstance(spawn, FixedSpawn):
-                break
-            redraw = sample_spawn(
-                spawn, self.spec.scenario.world, int(bad.sum()), self._rng_scenario
-            )
-            points = points.copy()
-            points[bad] = redraw
-        return points
+        """Redraw the ``points`` (spawns or targets) within ``gap`` [m] of an obstacle's
+        surface (:func:`~uavspec.sim.placement.clear_of_obstacles`)."""
+        return clear_of_obstacles(
+            points, spawn, layout, gap, self.spec.scenario.world, self.scene.ground,
+            self._rng_scenario,
+        )  # fmt: skip
 
     # --- step -----------------------------------------------------------------------------
 

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel
 
+from uavspec.sim.placement import fixed_sizes
 from uavspec.spec.distributions import describe, draw, is_random
 from uavspec.spec.models import Spec
 
@@ -66,17 +67,6 @@ def agent_parameters(spec: Spec, agent_index: int = 0) -> dict[str, Any]:
         if obstacle.kind == "box":
             params[f"scenario.obstacles.fixed.{i}.yaw_deg"] = obstacle.yaw_deg
     return params
-
-
-def fixed_sizes(obstacle: Any) -> list[tuple[str, Any]]:
-    """A fixed obstacle's size fields, ``(name, number or distribution)``: a cylinder's radius
-    and height, a sphere's radius, a box's three edge lengths (``size.0`` .. ``size.2``; its
-    ``yaw_deg``, also per env, is not a size)."""
-    if obstacle.kind == "box":
-        return [(f"size.{k}", v) for k, v in enumerate(obstacle.size)]
-    if obstacle.kind == "cylinder":
-        return [("radius", obstacle.radius), ("height", obstacle.height)]
-    return [("radius", obstacle.radius)]
 
 
 def _stream(seed: int, path: str) -> np.random.Generator:

@@ -89,8 +89,9 @@ def test_velocity_world() -> None:
 
 # Per sensor kind: the fields a valid config needs (none today), and a variant that sets every
 # option away from its default. A new sensor kind fails here until it is listed.
-REQUIRED: dict[str, dict[str, object]] = {}
+REQUIRED: dict[str, dict[str, object]] = {"relative": {"other": "target"}}
 VARIANTS: dict[str, dict[str, object]] = {
+    "relative": {"quantities": ["velocity", "position"], "frame": "body", "position_scale": 5.0},
     "altitude": {"name": "alt", "stack": 2},
     "imu": {"velocity_scale": 2.0, "rate_scale": 1.0, "include_yaw": False},
     "position": {"noise_std": 0.1},

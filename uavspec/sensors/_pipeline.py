@@ -25,7 +25,7 @@ import numpy as np
 
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
-from uavspec.sim.types import BodyState, Frame, SceneInfo
+from uavspec.sim.types import Frame, SceneInfo, take_body
 from uavspec.spec.distributions import is_random, largest
 
 NOISE_SIGMAS = 5.0
@@ -118,7 +118,7 @@ class ObservationPipeline:
         For a subset only those envs are read, but the noise and dropout draws are still taken
         for all N envs (and the rows kept), so the generator advances exactly as a full read.
         """
-        sub = frame if rows is None else _take(frame, rows)
+        sub = frame if rows is None else take_frame(frame, rows)
         m = self.num_envs if rows is None else rows.shape[0]
         x = np.asarray(sensor.read(sub), dtype=np.float32)
         width = self._widths[sensor.name]
@@ -167,17 +167,16 @@ def _fixed(value: object) -> float:
     return 0.0 if is_random(value) else float(value)  # type: ignore[arg-type]
 
 
-def _take(frame: Frame, rows: np.ndarray) -> Frame:
+def take_frame(frame: Frame, rows: np.ndarray) -> Frame:
     """The frame of the envs ``rows`` (M,) only (sensors read envs independently)."""
-    b = frame.body
+    others = frame.others
     return Frame(
-        body=BodyState(
-            b.position[rows], b.velocity[rows], b.attitude[rows], b.angular_velocity[rows]
-        ),
+        body=take_body(frame.body, rows),
         target=frame.target[rows],
         obstacles=frame.obstacles.take(rows),
         action=frame.action[rows],
         step=np.asarray(frame.step)[rows],
+        others=None if others is None else {k: take_body(v, rows) for k, v in others.items()},
     )
 
 
@@ -200,4 +199,5 @@ __all__ = [
     "observation_layout",
     "observation_size",
     "reading_bounds",
+    "take_frame",
 ]

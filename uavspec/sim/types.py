@@ -6,6 +6,7 @@ Quaternions are (w, x, y, z) and rotate body vectors into the world frame.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -63,6 +64,13 @@ def box_footprint(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return c * hx + s * hy, s * hx + c * hy
 
 
+def take_body(body: BodyState, rows: np.ndarray) -> BodyState:
+    """The bodies of the rows ``rows`` (an int or bool index over N)."""
+    return BodyState(
+        body.position[rows], body.velocity[rows], body.attitude[rows], body.angular_velocity[rows]
+    )
+
+
 @dataclass(frozen=True)
 class ObstacleArrays:
     """Every env's obstacles, padded to a common count; ``*_mask`` marks the real ones.
@@ -113,6 +121,10 @@ class Frame:
 
     Quantities several readers derive (the Euler angles, the distance to the target) are
     computed on first use and kept with the frame, whose arrays are never written in place.
+
+    ``others`` (several agents only, :mod:`uavspec.sim.world`): agent name -> that agent's
+    body in the same env, row for row with ``body`` (what relative sensors read); ``None`` in
+    the one-agent simulator.
     """
 
     body: BodyState
@@ -120,6 +132,7 @@ class Frame:
     obstacles: ObstacleArrays
     action: FloatArray  # (N, A)
     step: np.ndarray  # (N,) int64
+    others: Mapping[str, BodyState] | None = None
 
     @cached_property
     def euler(self) -> FloatArray:

@@ -1,0 +1,48 @@
+"""Reward for closing on another body: an agent of the same game (pursuit), or the target."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from uavspec.rewards.base import RewardTerm, RewardTermConfig
+from uavspec.rewards.registry import REWARD_TERMS
+from uavspec.sim.types import Frame, Transition
+from uavspec.spec.base import PositiveFloat
+
+
+class ClosingSpeedConfig(RewardTermConfig):
+    kind: Literal["closing_speed"] = "closing_speed"
+    other: str = Field(
+        "target", description="The body closed on: another agent's `name`, or `target`."
+    )
+    max_speed: PositiveFloat = Field(
+        10.0, description="Closing speed [m/s] that earns the full reward (+1 or -1)."
+    )
+
+
+def _distance(frame: Frame, other: str) -> np.ndarray:
+    if other == "target":
+        return np.linalg.norm(frame.body.position - frame.target, axis=1)
+    if frame.others is None or other not in frame.others:
+        raise ValueError(f"closing_speed reads agent {other!r}, but the frame does not hold it")
+    return np.linalg.norm(frame.body.position - frame.others[other].position, axis=1)
+
+
+@REWARD_TERMS.register("closing_speed")
+class ClosingSpeed(RewardTerm):
+    """``d = |p - p_other|`` [m] before (``d_{t-1}``) and after (``d_t``) the step, with
+    ``p_other`` the position of the body ``other`` (an agent, or the target):
+    ``r = clip((d_{t-1} - d_t) / (max_speed * control_period), -1, 1)``, positive when closing
+    in (a pursuer's weight > 0), negative when falling back (an evader takes a weight < 0)."""
+
+    Config = ClosingSpeedConfig
+    config: ClosingSpeedConfig
+
+    def __call__(self, transition: Transition) -> np.ndarray:
+        other = self.config.other
+        closing = _distance(transition.before, other) - _distance(transition.after, other)
+        step_length = self.config.max_speed * transition.control_period
+        return np.clip(closing / step_length, -1.0, 1.0)

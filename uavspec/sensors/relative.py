@@ -1,0 +1,109 @@
+"""Another body relative to the aircraft: an agent of the same game, or the target."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from uavspec.sensors._frames import to_frame
+from uavspec.sensors.base import PHYSICAL_LIMIT, Sensor, SensorConfig
+from uavspec.sensors.registry import SENSORS
+from uavspec.sim.types import Frame
+from uavspec.spec.base import PositiveFloat
+
+TARGET = "target"
+"""The body name of the scenario's target (a static point) in relative sensors and outcomes."""
+
+
+class RelativeConfig(SensorConfig):
+    kind: Literal["relative"] = "relative"
+    other: str = Field(
+        description="The body observed: another agent's `name`, or `target` (the scenario's "
+        "target, at rest)."
+    )
+    quantities: list[Literal["position", "velocity"]] = Field(
+        default_factory=lambda: ["position"],
+        min_length=1,
+        description="What is read, in this order: `position` (offset and distance), "
+        "`velocity` (the other's velocity minus the aircraft's).",
+    )
+    frame: Literal["world", "heading", "body"] = Field(
+        "heading",
+        description="Frame of the offset and the relative velocity: world, heading (yaw "
+        "only) or body.",
+    )
+    position_scale: PositiveFloat | None = Field(
+        None, description="Length that maps to 1 [m]; default: the world's horizontal extent."
+    )
+    velocity_scale: PositiveFloat = Field(10.0, description="Speed that maps to 1 [m/s].")
+
+
+@SENSORS.register("relative")
+class Relative(Sensor):
+    """With ``d = p_other - p`` and ``u = v_other - v`` (world frame) and ``R`` the world,
+    heading (yaw) or body rotation::
+
+        position.offset   = clip(R^T d / position_scale, -1, 1)            (3)
+        position.distance = min(|d| / position_scale, 1)                   (1)
+        velocity          = clip(R^T u / velocity_scale, -L, L)            (3)
+
+    with ``L`` = :data:`~uavspec.sensors.base.PHYSICAL_LIMIT`. The relative velocity is the
+    world-frame difference turned into the frame (no ``omega x d`` term). The target is at rest.
+    Another agent's body comes from ``frame.others`` (the multi-agent world fills it).
+    """
+
+    Config = RelativeConfig
+    config: RelativeConfig
+
+    @property
+    def position_scale(self) -> float:
+        return self.config.position_scale or self.scene.horizontal_extent
+
+    def components(self) -> list[tuple[str, int]]:
+        widths = {"position": [("offset", 3), ("distance", 1)], "velocity": [("velocity", 3)]}
+        return [c for q in self.config.quantities for c in widths[q]]
+
+    def _other(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
+        if self.config.other == TARGET:
+            return frame.target, np.zeros_like(frame.body.velocity)
+        if frame.others is None or self.config.other not in frame.others:
+            known = sorted(frame.others or {})
+            raise ValueError(
+                f"relative sensor {self.name!r} reads agent {self.config.other!r}, but the "
+                f"frame has {known or 'no other agents'} (several agents need the game env)"
+            )
+        body = frame.others[self.config.other]
+        return body.position, body.velocity
+
+    def read(self, frame: Frame) -> np.ndarray:
+        position, velocity = self._other(frame)
+        attitude, which = frame.body.attitude, self.config.frame
+        parts = []
+        for quantity in self.config.quantities:
+            if quantity == "position":
+                d = position - frame.body.position
+                d = d if which == "world" else to_frame(d, attitude, which)
+                d = d / self.position_scale
+                distance = np.minimum(np.linalg.norm(d, axis=1, keepdims=True), 1.0)
+                parts += [np.clip(d, -1.0, 1.0), distance]
+            else:
+                u = velocity - frame.body.velocity
+                u = u if which == "world" else to_frame(u, attitude, which)
+                parts.append(
+                    np.clip(u / self.config.velocity_scale, -PHYSICAL_LIMIT, PHYSICAL_LIMIT)
+                )
+        return np.concatenate(parts, axis=1).astype(np.float32)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        low: list[float] = []
+        high: list[float] = []
+        for quantity in self.config.quantities:
+            if quantity == "position":
+                low += [-1.0, -1.0, -1.0, 0.0]
+                high += [1.0, 1.0, 1.0, 1.0]
+            else:
+                low += [-PHYSICAL_LIMIT] * 3
+                high += [PHYSICAL_LIMIT] * 3
+        return np.array(low, np.float32), np.array(high, np.float32)

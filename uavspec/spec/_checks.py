@@ -363,13 +363,23 @@ def airframe_factors(spec: Spec, sources: SourceMap) -> list[Problem]:
     return problems
 
 
-def cross_checks(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
-    """Every cross-field check of a validated ``spec`` (``data`` is what was validated)."""
+def cross_checks(
+    spec: Spec, data: dict[str, Any], sources: SourceMap, *, several_agents: bool = False
+) -> list[Problem]:
+    """Every cross-field check of a validated ``spec`` (``data`` is what was validated).
+
+    ``several_agents`` accepts several agents, teams and outcomes (the multi-agent game,
+    :mod:`uavspec.envs.game`); by default they are refused, as the one-agent env and the study
+    runner simulate one agent.
+    """
+    from uavspec.spec._game_checks import game_checks
+
     return [
         *unique_names(spec, data, sources),
         *locked_actions(spec, sources),
         *positions_in_world(spec, sources),
-        *single_agent(spec, sources),
+        *([] if several_agents else single_agent(spec, sources)),
+        *game_checks(spec, sources, several_agents=several_agents),
         *airframe_factors(spec, sources),
         *scalarisation_objectives(spec, data, sources),
         *algorithm_configs(spec, data, sources),

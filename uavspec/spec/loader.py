@@ -96,16 +96,19 @@ def _resolve(
     return data, sources, files
 
 
-def validate_data(data: dict[str, Any], sources: SourceMap) -> Spec:
+def validate_data(
+    data: dict[str, Any], sources: SourceMap, *, several_agents: bool = False
+) -> Spec:
     """Validate resolved data as a :class:`Spec` and run the cross-field checks.
 
-    Raises :class:`SpecError` with every problem, each located through ``sources``.
+    Raises :class:`SpecError` with every problem, each located through ``sources``. Several
+    agents, teams and outcomes are refused unless ``several_agents`` (the multi-agent game).
     """
     try:
         spec = Spec.model_validate(data)
     except ValidationError as error:
         raise SpecError(_sorted(problems_from(error, Spec, data, sources))) from None
-    problems = cross_checks(spec, data, sources)
+    problems = cross_checks(spec, data, sources, several_agents=several_agents)
     if problems:
         raise SpecError(_sorted(problems))
     return spec
@@ -116,20 +119,25 @@ def load_spec_with_source(
     overrides: Mapping[str, Any] | None = None,
     *,
     overrides_origin: str = "<overrides>",
+    several_agents: bool = False,
 ) -> tuple[Spec, SourceInfo]:
     """Load, resolve and validate a spec file; also say where every value came from."""
     data, sources, files = _resolve(path, overrides, overrides_origin)
-    spec = validate_data(data, sources)
+    spec = validate_data(data, sources, several_agents=several_agents)
     return spec, SourceInfo(str(path), tuple(files), data, sources)
 
 
-def load_spec(path: str | Path, overrides: Mapping[str, Any] | None = None) -> Spec:
+def load_spec(
+    path: str | Path, overrides: Mapping[str, Any] | None = None, *, several_agents: bool = False
+) -> Spec:
     """Load, resolve and validate a spec file (see the module docstring for the steps).
 
     ``overrides`` maps dotted paths to values, e.g. ``{"rewards.terms.time_penalty.weight": 2}``.
+    ``several_agents`` accepts several agents, teams and ``outcomes`` (for the multi-agent
+    game, :class:`uavspec.envs.game.BatchedGame`); by default they are refused.
     Raises :class:`SpecError` for any problem with the file or the overrides.
     """
-    return load_spec_with_source(path, overrides)[0]
+    return load_spec_with_source(path, overrides, several_agents=several_agents)[0]
 
 
 def parse_assignment(text: str, origin: str = "--set", index: int = 1) -> tuple[str, Any]:

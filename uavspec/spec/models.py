@@ -18,7 +18,7 @@ from pydantic.json_schema import JsonSchemaValue
 from pydantic_core import CoreSchema
 
 from uavspec.spec.base import StrictModel
-from uavspec.spec.plugins import SensorSpec
+from uavspec.spec.plugins import OutcomeSpec, SensorSpec
 from uavspec.spec.scenario import Scenario
 from uavspec.spec.study import Curriculum, Evaluation, Report
 from uavspec.spec.task import Actions, Rewards, Termination
@@ -112,6 +112,13 @@ class Spec(StrictModel):
     actions: Actions = Field(default_factory=Actions)
     rewards: Rewards
     termination: Termination = Field(default_factory=Termination)
+    outcomes: list[OutcomeSpec] = Field(
+        default_factory=list,
+        description="How a game of several agents ends and who wins: conditions tested in "
+        "order after every step, the first that fires decides (`info['outcome']`); played by "
+        "the multi-agent envs only (uavspec.envs.game).",
+        exclude_if=lambda value: not value,  # one-agent specs dump (and hash) as before
+    )
     algorithms: list[AlgorithmSpec] = Field(default_factory=list)
     curriculum: Curriculum | None = Field(
         None, description="Stages with search and carry-over; none: one stage 'main'."

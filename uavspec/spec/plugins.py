@@ -13,6 +13,7 @@ from pydantic import Field
 from uavspec.rewards import REWARD_TERMS
 from uavspec.sensors import SENSORS
 from uavspec.sim.dynamics import DYNAMICS
+from uavspec.sim.outcomes import OUTCOME_KINDS
 
 
 def _union(configs: list[type[Any]]) -> Any:
@@ -24,10 +25,12 @@ def _union(configs: list[type[Any]]) -> Any:
 if TYPE_CHECKING:
     from uavspec.rewards.base import RewardTermConfig as RewardTermSpec
     from uavspec.sensors.base import SensorConfig as SensorSpec
+    from uavspec.sim.outcomes import OutcomeConfig as OutcomeSpec
     from uavspec.spec.base import StrictModel as DynamicsConfig
 else:
     DynamicsConfig = _union([cls.Config for _, cls in DYNAMICS.items()])
     SensorSpec = _union([cls.Config for _, cls in SENSORS.items()])
     RewardTermSpec = _union([cls.Config for _, cls in REWARD_TERMS.items()])
+    OutcomeSpec = _union([cls.Config for _, cls in OUTCOME_KINDS.items()])
 
-__all__ = ["DynamicsConfig", "RewardTermSpec", "SensorSpec"]
+__all__ = ["DynamicsConfig", "OutcomeSpec", "RewardTermSpec", "SensorSpec"]

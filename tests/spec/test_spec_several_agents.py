@@ -1,0 +1,72 @@
+"""Specs of several agents: refused for the one-agent env, accepted for the game, checked."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from uavspec.errors import SpecError
+from uavspec.spec.loader import load_spec
+
+SPECS = Path(__file__).resolve().parents[2] / "specs"
+PURSUIT = SPECS / "pursuit_1v1.yaml"
+
+
+def _messages(path: Path, overrides: dict | None = None, *, several: bool = True) -> list[str]:
+    with pytest.raises(SpecError) as error:
+        load_spec(path, overrides, several_agents=several)
+    return [f"{p.key}: {p.message}" for p in error.value.problems]
+
+
+def test_the_game_path_accepts_several_agents_teams_and_outcomes() -> None:
+    spec = load_spec(PURSUIT, several_agents=True)
+    assert [a.name for a in spec.scenario.agents] == ["pursuer", "evader"]
+    assert [a.team for a in spec.scenario.agents] == ["pursuers", "evaders"]
+    assert [o.name for o in spec.outcomes] == ["capture", "escape"]
+
+
+def test_the_one_agent_path_still_refuses_them_naming_the_keys() -> None:
+    messages = _messages(PURSUIT, several=False)  # sorted by line
+    assert [m.split(":")[0] for m in messages] == [
+        "scenario.agents.0.team", "scenario.agents.1", "scenario.agents.1.team", "outcomes",
+    ]  # fmt: skip
+    assert "several agents are not supported yet" in messages[1]
+    assert "teams are not supported yet" in messages[0]
+    assert "outcomes are played by the multi-agent game only" in messages[3]
+
+
+def test_outcomes_of_a_one_agent_spec_are_refused_unless_for_the_game() -> None:
+    over = {"outcomes": [{"kind": "time_limit", "winner": "tie"}]}
+    quickstart = SPECS / "quickstart.yaml"
+    assert _messages(quickstart, over, several=False) == [
+        "outcomes: outcomes are played by the multi-agent game only (uavspec.envs.game."
+        "BatchedGame, a spec loaded with several_agents=True); the one-agent env would ignore them"
+    ]
+    # the study sections (stages, evaluation) are `uavspec run`'s, one agent only for now
+    game = {**over, "curriculum": None, "evaluation": None}
+    assert len(load_spec(quickstart, game, several_agents=True).outcomes) == 1
+
+
+def test_unknown_bodies_winners_and_self_references_are_located() -> None:
+    over = {
+        "outcomes.0.between": ["pursuer", "evadr"],
+        "outcomes.1.winner": "evaders_team",
+        "scenario.agents.0.sensors.0.other": "pursuer",
+        "scenario.agents.1.rewards.terms.0.other": "nobody",
+    }
+    assert _messages(PURSUIT, over) == [  # in the order of the overrides
+        "outcomes.0.between.1: a body must be one of 'pursuer', 'evader', 'target', but got "
+        "'evadr'; did you mean 'evader'?",
+        "outcomes.1.winner: winner must be one of 'pursuers', 'evaders', 'tie', but got "
+        "'evaders_team'; did you mean 'evaders'?",
+        "scenario.agents.0.sensors.0.other: other (of agent 'pursuer') must be one of 'evader', "
+        "'target', but got 'pursuer'",
+        "scenario.agents.1.rewards.terms.0.other: other (of agent 'evader') must be one of "
+        "'pursuer', 'target', but got 'nobody'",
+    ]
+
+
+def test_one_agent_specs_dump_without_outcomes() -> None:
+    """So a one-agent spec's hash (the study's and the goldens') is unchanged."""
+    assert "outcomes" not in load_spec(SPECS / "quickstart.yaml").model_dump(mode="json")

@@ -1,0 +1,208 @@
+"""Game outcomes as data: conditions on named bodies that end a game and name its winner.
+
+Each ``kind`` is a condition on the bodies of N games (agents by name, and ``target``); an
+outcome names the team that wins when it fires (``winner``), or ``tie``. The world tests the
+outcomes of a spec in order after every decision step, and the first that fires decides the
+game (:func:`first_outcome`). Spatial conditions are tested at the end of every physics step of
+the decision (both bodies at the same instants), so a capture is not flown through between two
+decisions; a condition that reads a dead agent does not fire.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import ClassVar, Literal
+
+import numpy as np
+from pydantic import Field
+
+from uavspec.registry import Registry
+from uavspec.spec.base import PositiveFloat, Scalar, StrictModel
+
+TIE = "tie"
+"""The ``winner`` of an outcome that no team wins."""
+
+
+@dataclass(frozen=True)
+class Bodies:
+    """What outcome conditions read for N games after one decision step.
+
+    ``paths``: body name -> (R + 1, N, 3) positions [m] at the decision's start and after
+    each of its R physics steps (the target: (1, N, 3), at rest). ``alive``: name -> (N,)
+    whether the body was in play during the step. ``step``: (N,) decisions since reset.
+    """
+
+    paths: Mapping[str, np.ndarray]
+    alive: Mapping[str, np.ndarray]
+    step: np.ndarray
+    ground: float
+    max_steps: int
+
+
+class OutcomeConfig(StrictModel):
+    """Fields every outcome has; subclasses add ``kind: Literal[...]`` and their condition."""
+
+    name: str | None = Field(None, description="Unique name in `info['outcome']`; default: kind.")
+    winner: str = Field(description="The team that wins when it fires, or `tie`.")
+
+
+class Outcome(ABC):
+    """One condition of a game's end. ``holds`` is pure over :class:`Bodies`."""
+
+    Config: ClassVar[type[OutcomeConfig]]
+    terminates: ClassVar[bool] = True  # False: the game is truncated (a time limit)
+
+    def __init__(self, config: OutcomeConfig) -> None:
+        self.config = config
+
+    @property
+    def name(self) -> str:
+        return self.config.name or str(getattr(self.config, "kind"))  # noqa: B009
+
+    def bodies(self) -> tuple[str, ...]:
+        """The body names the condition reads."""
+        return ()
+
+    @abstractmethod
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        """(N,) bool: the condition holds during the last step (alive bodies or not)."""
+
+    def fired(self, bodies: Bodies) -> np.ndarray:
+        """(N,) bool: :meth:`holds`, where every body it reads was alive."""
+        out = np.asarray(self.holds(bodies), dtype=bool)
+        for name in self.bodies():
+            out = out & bodies.alive[name]
+        return out
+
+
+OUTCOME_KINDS: Registry[type[Outcome]] = Registry("outcome kind")
+
+
+def _offsets(bodies: Bodies, between: tuple[str, str]) -> np.ndarray:
+    """(R, N, 3) offsets ``b - a`` at the end of every physics step of the decision."""
+    a, b = (bodies.paths[name] for name in between)
+    d = b - a  # a body at rest (the target) broadcasts over the path
+    return d[1:] if d.shape[0] > 1 else d
+
+
+class ProximityConfig(OutcomeConfig):
+    kind: Literal["proximity"] = "proximity"
+    between: tuple[str, str] = Field(description="Two body names: agents or `target`.")
+    within: PositiveFloat | tuple[PositiveFloat, PositiveFloat, PositiveFloat] = Field(
+        description="A number: Euclidean distance [m]; three numbers: a bound per world axis "
+        "(x, y, z) [m], all of which must hold."
+    )
+
+
+@OUTCOME_KINDS.register("proximity")
+class Proximity(Outcome):
+    """``|p_b - p_a| <= within`` (Euclidean), or ``|p_b - p_a|_i <= within_i`` on every axis
+    ``i`` (per-axis), at the end of some physics step of the decision."""
+
+    Config = ProximityConfig
+    config: ProximityConfig
+
+    def bodies(self) -> tuple[str, ...]:
+        return self.config.between
+
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        d = _offsets(bodies, self.config.between)
+        within = self.config.within
+        if isinstance(within, tuple):
+            close = np.all(np.abs(d) <= np.asarray(within), axis=-1)
+        else:
+            close = np.linalg.norm(d, axis=-1) <= within
+        return np.any(close, axis=0)
+
+
+class SeparationConfig(OutcomeConfig):
+    kind: Literal["separation"] = "separation"
+    between: tuple[str, str] = Field(description="Two body names: agents or `target`.")
+    beyond: PositiveFloat = Field(description="Euclidean distance [m] beyond which it fires.")
+
+
+@OUTCOME_KINDS.register("separation")
+class Separation(Outcome):
+    """``|p_b - p_a| > beyond`` at the end of some physics step of the decision."""
+
+    Config = SeparationConfig
+    config: SeparationConfig
+
+    def bodies(self) -> tuple[str, ...]:
+        return self.config.between
+
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        d = _offsets(bodies, self.config.between)
+        return np.any(np.linalg.norm(d, axis=-1) > self.config.beyond, axis=0)
+
+
+class BelowHeightConfig(OutcomeConfig):
+    kind: Literal["below_height"] = "below_height"
+    body: str = Field(description="An agent's name.")
+    height: Scalar = Field(description="Height above the ground [m] below which it fires.")
+
+
+@OUTCOME_KINDS.register("below_height")
+class BelowHeight(Outcome):
+    """``z - ground < height`` at the end of some physics step of the decision."""
+
+    Config = BelowHeightConfig
+    config: BelowHeightConfig
+
+    def bodies(self) -> tuple[str, ...]:
+        return (self.config.body,)
+
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        z = bodies.paths[self.config.body][1:, :, 2]
+        return np.any(z - bodies.ground < self.config.height, axis=0)
+
+
+class TimeLimitConfig(OutcomeConfig):
+    kind: Literal["time_limit"] = "time_limit"
+    max_steps: int | None = Field(
+        None, ge=1, description="Decision steps; default: `termination.max_steps`."
+    )
+
+
+@OUTCOME_KINDS.register("time_limit")
+class TimeLimit(Outcome):
+    """``step >= max_steps``; the game is truncated (not terminated), with a winner."""
+
+    Config = TimeLimitConfig
+    config: TimeLimitConfig
+    terminates = False
+
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        limit = self.config.max_steps or bodies.max_steps
+        return np.asarray(bodies.step) >= limit
+
+
+def build_outcomes(configs: list[OutcomeConfig]) -> list[Outcome]:
+    """One outcome per config (by ``kind``); names (``name`` or ``kind``) must be unique."""
+    outcomes = [OUTCOME_KINDS.get(str(getattr(c, "kind", "")))(c) for c in configs]
+    names = [o.name for o in outcomes]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"outcome names must be unique, but got duplicates {dup}")
+    return outcomes
+
+
+def first_outcome(outcomes: list[Outcome], bodies: Bodies) -> np.ndarray:
+    """(N,) int: 1 + the index of the first outcome that fires in each game, 0 where none."""
+    code = np.zeros(np.shape(bodies.step), dtype=np.int64)
+    for i in reversed(range(len(outcomes))):
+        code = np.where(outcomes[i].fired(bodies), i + 1, code)
+    return code
+
+
+__all__ = [
+    "OUTCOME_KINDS",
+    "TIE",
+    "Bodies",
+    "Outcome",
+    "OutcomeConfig",
+    "build_outcomes",
+    "first_outcome",
+]

@@ -1,0 +1,100 @@
+"""Cross-field checks of several agents: teams, game outcomes and relative sensors.
+
+The one-agent env (``BatchedSim``, ``uavspec run``) refuses several agents and teams
+(:func:`uavspec.spec._checks.single_agent`) and outcomes; a spec loaded for the multi-agent
+game (``several_agents=True``) accepts them. Both check that every body an outcome or a
+relative sensor names exists.
+"""
+
+from __future__ import annotations
+
+from uavspec.errors import Problem, did_you_mean
+from uavspec.sensors.relative import TARGET
+from uavspec.sim.outcomes import TIE
+from uavspec.spec._yaml import KeyPath, SourceMap
+from uavspec.spec.models import Spec
+
+
+def teams(spec: Spec) -> dict[str, list[str]]:
+    """Team name -> its agents' names, in agent order; an agent without ``team`` is a team of
+    its own, named after it."""
+    out: dict[str, list[str]] = {}
+    for agent in spec.scenario.agents:
+        out.setdefault(agent.team or agent.name, []).append(agent.name)
+    return out
+
+
+def _name_problem(
+    name: str, known: list[str], what: str, path: KeyPath, sources: SourceMap
+) -> list[Problem]:
+    if name in known:
+        return []
+    message = (
+        f"{what} must be one of {', '.join(map(repr, known))}, but got {name!r}"
+        f"{did_you_mean(name, known)}"
+    )
+    return [sources.problem(path, message, at_value=True)]
+
+
+def outcome_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """Every outcome's bodies are agents (or ``target``), its winner a team or ``tie``, its
+    name unique."""
+    agents = [a.name for a in spec.scenario.agents]
+    winners = [*teams(spec), TIE]
+    problems: list[Problem] = []
+    seen: set[str] = set()
+    for i, outcome in enumerate(spec.outcomes):
+        path: KeyPath = ("outcomes", i)
+        if hasattr(outcome, "between"):
+            for k, body in enumerate(outcome.between):
+                where = (*path, "between", k)
+                problems += _name_problem(body, [*agents, TARGET], "a body", where, sources)
+            if outcome.between[0] == outcome.between[1]:
+                message = f"between must name two different bodies, but got {outcome.between}"
+                problems.append(sources.problem((*path, "between"), message))
+        if hasattr(outcome, "body"):
+            problems += _name_problem(outcome.body, agents, "body", (*path, "body"), sources)
+        problems += _name_problem(outcome.winner, winners, "winner", (*path, "winner"), sources)
+        name = outcome.name or outcome.kind
+        if name in seen:
+            message = f"duplicate outcome name {name!r}; give each outcome a unique 'name'"
+            problems.append(sources.problem(path, message))
+        seen.add(name)
+    return problems
+
+
+def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """A relative sensor or a closing_speed term reads another agent, or the target."""
+    names = [a.name for a in spec.scenario.agents]
+    problems: list[Problem] = []
+    for j, agent in enumerate(spec.scenario.agents):
+        prefix: KeyPath = (
+            ("sensors",) if agent.sensors is None else ("scenario", "agents", j, "sensors")
+        )
+        others = [n for n in names if n != agent.name] + [TARGET]
+        for k, sensor in enumerate(spec.agent_sensors(j)):
+            if getattr(sensor, "kind", None) != "relative":
+                continue
+            what = f"other (of agent {agent.name!r})"
+            problems += _name_problem(sensor.other, others, what, (*prefix, k, "other"), sources)
+        terms: KeyPath = (
+            ("rewards",) if agent.rewards is None else ("scenario", "agents", j, "rewards")
+        )
+        for k, term in enumerate(spec.agent_rewards(j).terms):
+            if getattr(term, "kind", None) == "closing_speed":
+                what = f"other (of agent {agent.name!r})"
+                where = (*terms, "terms", k, "other")
+                problems += _name_problem(term.other, others, what, where, sources)
+    return problems
+
+
+def game_checks(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
+    """The checks of this module; without ``several_agents``, ``outcomes`` are refused."""
+    problems = outcome_problems(spec, sources) + relative_sensor_problems(spec, sources)
+    if spec.outcomes and not several_agents:
+        message = (
+            "outcomes are played by the multi-agent game only (uavspec.envs.game.BatchedGame, "
+            "a spec loaded with several_agents=True); the one-agent env would ignore them"
+        )
+        problems.append(sources.problem(("outcomes",), message))
+    return problems

@@ -1,5 +1,6 @@
 """Compile one agent of a spec into the parts the batched simulator runs: dynamics, static scene
-facts, sensors and the reward function. Pure construction, no state."""
+facts, sensors and the reward function; or every agent, in groups, into a game's
+:class:`~uavspec.sim.world.World`. Pure construction, no state."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from uavspec.sensors.base import Sensor
 from uavspec.sim._jit import Backend
 from uavspec.sim.dynamics import DYNAMICS, Dynamics
 from uavspec.sim.types import SceneInfo
+from uavspec.sim.world import Group, World
 from uavspec.spec.models import Spec
 from uavspec.spec.scenario import Agent
 
@@ -81,3 +83,43 @@ def compile_agent(
     locked = np.array([name in spec.actions.locked for name in scene.action_names], dtype=bool)
     sensors = build_sensors(list(spec.agent_sensors(agent_index)), scene)
     return CompiledAgent(spec, agent, dynamics, scene, sensors, locked)
+
+
+def group_agents(spec: Spec) -> list[list[int]]:
+    """The agents' indexes in groups: equal dynamics config and sensors (so equal action
+    channels) share a group, in order of first appearance; each group in scenario order."""
+    groups: list[list[int]] = []
+    agents = spec.scenario.agents
+    for i, agent in enumerate(agents):
+        for group in groups:
+            first = group[0]
+            same_sensors = spec.agent_sensors(first) == spec.agent_sensors(i)
+            if agents[first].dynamics == agent.dynamics and same_sensors:
+                group.append(i)
+                break
+        else:
+            groups.append([i])
+    return groups
+
+
+def compile_world(spec: Spec, *, backend: Backend | None = None) -> World:
+    """The static parts of a game of ``spec``'s agents (any number): each group compiled once,
+    from its first agent (:func:`compile_agent`), and the outcomes."""
+    from uavspec.sim.outcomes import build_outcomes
+
+    groups = []
+    for indices in group_agents(spec):
+        compiled = compile_agent(spec, indices[0], backend=backend)
+        names = tuple(spec.scenario.agents[i].name for i in indices)
+        groups.append(
+            Group(
+                names, tuple(indices), compiled.dynamics, compiled.scene, compiled.sensors,
+                compiled.locked,
+            )
+        )  # fmt: skip
+    obstacles = spec.scenario.obstacles
+    kinds = [o.kind for o in obstacles.fixed]
+    widths = (kinds.count("cylinder") + obstacles.count_range[1], kinds.count("box"),
+              kinds.count("sphere"))  # fmt: skip
+    outcomes = tuple(build_outcomes(list(spec.outcomes)))
+    return World(spec, tuple(groups), outcomes, widths)

@@ -49,6 +49,31 @@ def _padded(arrays: ObstacleArrays, widths: tuple[int, int, int]) -> ObstacleArr
     return padded_obstacles(arrays, widths)
 
 
+def _refuse_several_agents(spec: Spec) -> None:
+    """The one-agent simulator never drops an agent: several agents, teams or outcomes are
+    the game's (:class:`uavspec.envs.game.BatchedGame`)."""
+    from uavspec.errors import Problem, SpecError
+
+    agents = spec.scenario.agents
+    problems = []
+    if len(agents) > 1:
+        names = ", ".join(repr(a.name) for a in agents)
+        message = (
+            f"BatchedSim simulates one agent, but got {len(agents)} ({names}); "
+            "use uavspec.envs.game.BatchedGame for several"
+        )
+        problems.append(Problem(spec.name, 0, 0, "scenario.agents", message))
+    for j, agent in enumerate(agents):
+        if agent.team is not None:
+            message = "BatchedSim has no teams; use uavspec.envs.game.BatchedGame"
+            problems.append(Problem(spec.name, 0, 0, f"scenario.agents.{j}.team", message))
+    if spec.outcomes:
+        message = "BatchedSim plays no outcomes; use uavspec.envs.game.BatchedGame"
+        problems.append(Problem(spec.name, 0, 0, "outcomes", message))
+    if problems:
+        raise SpecError(problems)
+
+
 class BatchedSim:
     """N independent episodes of agent ``agent_index`` of ``spec``, stepped together.
 
@@ -74,6 +99,7 @@ class BatchedSim:
     ) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be >= 1, but got num_envs={num_envs}")
+        _refuse_several_agents(spec)
         self.spec = spec
         self.num_envs = num_envs
         self.backend: Backend | None = None if backend is None else _jit.checked(backend)

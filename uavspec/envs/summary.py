@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from uavspec.spec.models import Spec
 
 
@@ -40,7 +42,9 @@ def describe_spec(spec: Spec, *, layout: bool = False) -> str:
     """The world in words (:func:`~uavspec.envs.scenario_text.describe_world`), then the
     observation size and layout, action space and reward terms of every agent of ``spec``;
     with ``layout`` also every observation component and its index range."""
-    from uavspec.envs.core import BatchedSim
+    from uavspec.envs.compiler import compile_agent
+    from uavspec.envs.spaces import compiled_spaces
+    from uavspec.rewards._compose import RewardFunction
 
     lines = [f"spec {spec.name!r} (seed {spec.seed})"]
     if spec.description:
@@ -55,17 +59,22 @@ def describe_spec(spec: Spec, *, layout: bool = False) -> str:
         f"decision, at most {spec.termination.max_steps} decisions"
     )
     for index, agent in enumerate(spec.scenario.agents):
-        sim = BatchedSim(spec, 1, spec.seed, agent_index=index)
+        compiled = compile_agent(spec, index)  # no simulator: a spec of several agents too
+        spaces = compiled_spaces(compiled, spec.agent_rewards(index))
+        rng = np.random.default_rng(spec.seed)
+        rewards = RewardFunction(spec.agent_rewards(index), compiled.scene, 1, rng)
         locked = set(spec.actions.locked)
-        channels = ", ".join(f"{n} (locked)" if n in locked else n for n in sim.scene.action_names)
+        channels = ", ".join(
+            f"{n} (locked)" if n in locked else n for n in compiled.scene.action_names
+        )
         lines.append(f"agent {agent.name!r}: {agent.dynamics.kind} dynamics")  # type: ignore[attr-defined]
-        lines.append(f"  actions: Box([-1, 1], ({sim.action_size},)): {channels}")
-        lines.append(f"  observation: Box(({sim.observation_size},)) float32")
-        for head, start, stop, count in _ranges(sim.observation_layout):
+        lines.append(f"  actions: Box([-1, 1], ({spaces.action_size},)): {channels}")
+        lines.append(f"  observation: Box(({spaces.observation_size},)) float32")
+        for head, start, stop, count in _ranges(list(spaces.observation_layout)):
             lines.append(
                 f"    [{start:4d}:{stop:4d}] {head} ({stop - start} values, {count} parts)"
             )
-        for sensor in sim.compiled.sensors:
+        for sensor in compiled.sensors:
             if getattr(sensor.config, "kind", "") == "rays":
                 tags = ", ".join(getattr(sensor.config, "tags", []))
                 lines.append(
@@ -74,9 +83,12 @@ def describe_spec(spec: Spec, *, layout: bool = False) -> str:
         if layout:
             from uavspec.sensors._pipeline import describe_layout
 
-            lines += ["    " + row for row in describe_layout(sim.observation_layout).splitlines()]
+            lines += [
+                "    " + row
+                for row in describe_layout(list(spaces.observation_layout)).splitlines()
+            ]
         lines.append("  reward terms (weight, objective):")
-        for term in sim.rewards.terms:
+        for term in rewards.terms:
             cfg = term.config
             lines.append(f"    {term.name:<24} {cfg.weight:>10g}  {cfg.objective or 'main'}")
     lines += _randomised_lines(spec)

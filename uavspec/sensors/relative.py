@@ -17,14 +17,17 @@ TARGET = "target"
 """The body name of the scenario's target (a static point) in relative sensors and outcomes."""
 
 
+Quantity = Literal["position", "velocity"]
+
+
 class RelativeConfig(SensorConfig):
     kind: Literal["relative"] = "relative"
     other: str = Field(
         description="The body observed: another agent's `name`, or `target` (the scenario's "
         "target, at rest)."
     )
-    quantities: list[Literal["position", "velocity"]] = Field(
-        default_factory=lambda: ["position"],
+    quantities: list[Quantity] = Field(
+        default_factory=lambda: list[Quantity](["position"]),
         min_length=1,
         description="What is read, in this order: `position` (offset and distance), "
         "`velocity` (the other's velocity minus the aircraft's).",

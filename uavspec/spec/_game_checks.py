@@ -55,7 +55,7 @@ def outcome_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
         if hasattr(outcome, "body"):
             problems += _name_problem(outcome.body, agents, "body", (*path, "body"), sources)
         problems += _name_problem(outcome.winner, winners, "winner", (*path, "winner"), sources)
-        name = outcome.name or outcome.kind
+        name = outcome.name or str(getattr(outcome, "kind", ""))
         if name in seen:
             message = f"duplicate outcome name {name!r}; give each outcome a unique 'name'"
             problems.append(sources.problem(path, message))
@@ -84,7 +84,8 @@ def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
             if getattr(term, "kind", None) == "closing_speed":
                 what = f"other (of agent {agent.name!r})"
                 where = (*terms, "terms", k, "other")
-                problems += _name_problem(term.other, others, what, where, sources)
+                other = str(getattr(term, "other", ""))
+                problems += _name_problem(other, others, what, where, sources)
     return problems
 
 

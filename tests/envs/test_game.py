@@ -1,0 +1,198 @@
+"""The multi-agent game: the one-agent simulator's numbers at M = 1, batched vs single games,
+groups of several agents, dead agents, and outcomes end to end."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from game_specs import SPECS, pursuit, three_agents
+
+from uavspec.envs.core import BatchedSim
+from uavspec.envs.game import BatchedGame
+from uavspec.errors import SpecError
+from uavspec.sim.world import frames_of, take_state
+from uavspec.spec.loader import load_spec
+
+ONE_AGENT = [
+    SPECS / "quickstart.yaml",  # quadrotor, open field
+    SPECS / "point_mass.yaml",  # random trees, rays
+    SPECS / "sujecki2026" / "noise_dr.yaml",  # randomised sensor noise and dropout, wind
+]
+
+
+@pytest.mark.parametrize("path", ONE_AGENT, ids=lambda p: p.stem)
+def test_one_agent_game_gives_the_simulators_numbers(path: Path) -> None:
+    """The row trick keeps numbers: every array equal, bit for bit, partial resets included."""
+    spec = load_spec(path)
+    n, seed = 6, 5
+    sim, game = BatchedSim(spec, n, seed), BatchedGame(spec, n, seed)
+    (name,) = game.agents
+    np.testing.assert_array_equal(game.reset()[name], sim.reset())
+    rng = np.random.default_rng(seed)
+    resets = 0
+    for _ in range(205):  # past the quickstart's and point mass's 200-step limits
+        action = rng.uniform(-1.2, 1.2, (n, sim.action_size))
+        want = sim.step(action)
+        obs, reward, terminated, truncated, infos = game.step({name: action})
+        np.testing.assert_array_equal(obs[name], want.observation)
+        np.testing.assert_array_equal(reward[name], want.reward)
+        np.testing.assert_array_equal(terminated[name], want.terminated)
+        np.testing.assert_array_equal(truncated[name], want.truncated)
+        np.testing.assert_array_equal(infos[name]["event"], sim.outcome_names(want.outcome))
+        np.testing.assert_array_equal(infos[name]["reward_vector"], want.reward_vector)
+        assert infos[name]["reward_terms"].keys() == want.reward_terms.keys()
+        for term, value in want.reward_terms.items():
+            np.testing.assert_array_equal(infos[name]["reward_terms"][term], value)
+        np.testing.assert_array_equal(game.positions()[name], sim.current_frame.body.position)
+        finished = want.terminated | want.truncated
+        np.testing.assert_array_equal(game.done, finished)
+        if finished.any():
+            resets += int(finished.sum())
+            np.testing.assert_array_equal(game.reset(finished)[name], sim.reset(finished))
+    assert resets > 0  # the partial resets were exercised
+
+
+def _play(game: BatchedGame, actions: list[dict[str, np.ndarray]]) -> list[tuple]:
+    out = []
+    for step in actions:
+        obs, reward, terminated, truncated, infos = game.step(step)
+        out.append((obs, reward, terminated, truncated, {a: i["outcome"] for a, i in infos.items()},
+                    game.positions()))  # fmt: skip
+        if game.done.all():
+            break
+    return out
+
+
+@pytest.mark.parametrize("which", ["pursuit", "three"])
+def test_batched_games_equal_single_games_from_the_same_state(which: str, tmp_path: Path) -> None:
+    """N games in one call step exactly as each game alone (no row reads another env's)."""
+    spec = pursuit() if which == "pursuit" else three_agents(tmp_path)
+    n = 4
+    batched = BatchedGame(spec, n, seed=1)
+    batched.reset()
+    start = batched.state
+    assert start is not None
+    rng = np.random.default_rng(0)
+    sizes = {a: s.action_size for a, s in batched.spaces.items()}
+    actions = [{a: rng.uniform(-1, 1, (n, k)) for a, k in sizes.items()} for _ in range(40)]
+    together = _play(batched, actions)
+    for env in range(n):
+        single = BatchedGame(spec, 1, seed=99)  # another seed: the state is given
+        single.reset()
+        single.state = take_state(single.world, start, np.array([env]))
+        single.frames = frames_of(single.world, single.state)
+        alone = _play(single, [{a: v[env : env + 1] for a, v in s.items()} for s in actions])
+        for t, step in enumerate(alone):
+            for part, part_alone in zip(together[t], step, strict=True):
+                for agent, value in part_alone.items():
+                    np.testing.assert_array_equal(value, part[agent][env : env + 1])
+
+
+def test_a_spec_of_several_agents_never_loses_one(tmp_path: Path) -> None:
+    spec = three_agents(tmp_path)
+    with pytest.raises(SpecError, match="BatchedSim simulates one agent, but got 3"):
+        BatchedSim(spec, 2, 0)
+    game = BatchedGame(spec, 5, seed=2)
+    assert game.agents == ("hunter", "blue_1", "blue_2")
+    assert [g.agents for g in game.world.groups] == [("hunter",), ("blue_1", "blue_2")]
+    obs = game.reset()
+    assert obs.keys() == {"hunter", "blue_1", "blue_2"}
+    assert obs["hunter"].shape == (5, 14) and obs["blue_1"].shape == (5, 20)
+    positions = game.positions()
+    assert np.all((positions["blue_1"][:, :2] >= 8) & (positions["blue_1"][:, :2] <= 12))
+    assert np.all((positions["blue_2"][:, 0] <= -8) & (positions["blue_2"][:, 1] >= 8))
+    zero = {a: np.zeros((5, 4)) for a in game.agents}
+    out = game.step(zero)
+    for part in out:
+        assert part.keys() == {"hunter", "blue_1", "blue_2"}
+    # each group row reads its own agent: blue_1's relative offset to the hunter is its own
+    hunter = game.positions()["hunter"]
+    for name in ("blue_1", "blue_2"):
+        body = game.world.groups[1].agents.index(name)
+        assert body in (0, 1)
+        offset = hunter - game.positions()[name]
+        # body frame at yaw 0 for blue_1 (no yaw range); distance in the 4th element
+        scale = game.world.groups[1].sensors[0].position_scale  # type: ignore[attr-defined]
+        np.testing.assert_allclose(
+            out.observation[name][:, 3],
+            np.minimum(np.linalg.norm(offset, axis=1) / scale, 1),
+            rtol=1e-6,
+        )
+
+
+def test_a_dead_agent_is_frozen_earns_nothing_and_ends_once(tmp_path: Path) -> None:
+    spec = three_agents(
+        tmp_path, {"scenario.agents.1.spawn": {"kind": "fixed", "position": [10, 10, 0.6]}}
+    )
+    game = BatchedGame(spec, 2, seed=4)
+    game.reset()
+    down = {a: np.zeros((2, 4)) for a in game.agents}
+    down["blue_1"] = np.tile([0.0, 0.0, -1.0, 0.0], (2, 1))  # into the ground
+    ended, frozen = 0, None
+    for _ in range(10):
+        _, reward, terminated, truncated, infos = game.step(down)
+        ended += int(terminated["blue_1"][0])
+        if frozen is not None:
+            np.testing.assert_array_equal(game.positions()["blue_1"], frozen)
+            np.testing.assert_array_equal(reward["blue_1"], [0.0, 0.0])
+            assert not terminated["blue_1"].any() and not truncated["blue_1"].any()
+        if terminated["blue_1"].all():
+            assert infos["blue_1"]["event"].tolist() == ["crash_ground"] * 2
+            assert reward["blue_1"][0] == pytest.approx(
+                sum(v[0] for v in infos["blue_1"]["reward_terms"].values())
+            )
+            frozen = game.positions()["blue_1"].copy()
+    assert ended == 1
+    assert not game.done.any()  # the others play on
+    assert game.state is not None and game.state.alive.tolist() == [[True, False, True]] * 2
+
+
+def _approach(n: int, speed: float = 1.0) -> dict[str, np.ndarray]:
+    toward = np.tile([speed, speed, 0.0, 0.0], (n, 1)) / np.sqrt(2)
+    return {"pursuer": toward, "evader": np.zeros((n, 4))}
+
+
+def test_capture_ends_the_game_for_the_pursuers() -> None:
+    fixed = {
+        "scenario.agents.0.spawn": {"kind": "fixed", "position": [0, 0, 4]},
+        "scenario.agents.1.spawn": {"kind": "fixed", "position": [3, 3, 4]},
+    }
+    game = BatchedGame(pursuit(fixed), 3, seed=0)
+    game.reset()
+    gaps = []
+    for _ in range(30):
+        _, _, terminated, truncated, infos = game.step(_approach(3))
+        where = game.positions()
+        gaps.append(np.linalg.norm(where["pursuer"] - where["evader"], axis=1))
+        if game.done.any():
+            break
+    assert game.done.all() and len(gaps) < 30
+    # not before: the pursuer was more than 1 m away at the end of the decision before
+    assert np.all(gaps[-2] > 1.0) and np.all(gaps[-1] < 1.6)
+    assert infos["pursuer"]["outcome"].tolist() == ["capture"] * 3
+    assert infos["evader"]["winner"].tolist() == ["pursuers"] * 3
+    assert terminated["pursuer"].all() and terminated["evader"].all()
+    assert not truncated["evader"].any()
+
+
+def test_the_time_limit_gives_the_evaders_the_game_and_truncates() -> None:
+    game = BatchedGame(pursuit({"termination.max_steps": 5}), 2, seed=0)
+    game.reset()
+    hold = {a: np.zeros((2, 4)) for a in game.agents}
+    for _ in range(5):
+        _, _, terminated, truncated, infos = game.step(hold)
+    assert game.done.all()
+    assert infos["evader"]["outcome"].tolist() == ["escape"] * 2
+    assert infos["pursuer"]["winner"].tolist() == ["evaders"] * 2
+    assert truncated["pursuer"].all() and not terminated["pursuer"].any()
+
+
+def test_actions_must_name_every_agent_and_no_other() -> None:
+    game = BatchedGame(pursuit(), 1, seed=0)
+    game.reset()
+    with pytest.raises(KeyError, match="no action for agent 'evader'"):
+        game.step({"pursuer": np.zeros((1, 4))})
+    with pytest.raises(KeyError, match="unknown agents"):
+        game.step({"pursuer": np.zeros((1, 4)), "evader": np.zeros((1, 4)), "x": np.zeros(4)})

@@ -1,0 +1,272 @@
+"""N games of a spec of several agents, stepped in one array call (VMAS style: dicts by agent).
+
+:class:`BatchedGame` is the stateful adapter over the pure functions of :mod:`uavspec.sim.world`:
+it holds the state, the generators, the sensors' pipelines (one per group) and the agents'
+reward functions, and returns every quantity as a dict keyed by agent name. Games are reset
+by mask (no autoreset): ``done`` says which are over.
+
+>>> spec = load_spec("specs/pursuit_1v1.yaml", several_agents=True)
+>>> game = BatchedGame(spec, num_envs=64, seed=0)
+>>> obs = game.reset()                                   # name -> (N, D) float32
+>>> obs, reward, terminated, truncated, infos = game.step({"pursuer": a, "evader": b})
+>>> game.reset(game.done)                                # start the finished games again
+
+Randomness: the seed's streams are the one-agent simulator's (scenario, wind, observation
+noise, reward weights, and the per-parameter randomisation streams), so a one-agent spec gives
+:class:`~uavspec.envs.core.BatchedSim`'s numbers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from uavspec.envs.compiler import compile_world
+from uavspec.envs.randomise import DomainRandomiser, agent_parameters
+from uavspec.envs.spaces import AgentSpaces, compiled_spaces
+from uavspec.errors import Problem, SpecError
+from uavspec.rewards._compose import RewardFunction
+from uavspec.sensors._pipeline import ObservationPipeline
+from uavspec.sim import _jit
+from uavspec.sim._jit import Backend
+from uavspec.sim.types import OUTCOMES, Frame, Transition
+from uavspec.sim.world import (
+    Draws,
+    Streams,
+    Terminal,
+    World,
+    WorldState,
+    agent_events,
+    agent_frame,
+    frames_of,
+    initial,
+    terminal,
+    transition,
+)
+from uavspec.spec.models import Spec
+
+_EVENT_NAMES = np.asarray(OUTCOMES, dtype=object)
+
+Obs = dict[str, np.ndarray]
+
+
+class GameStep(NamedTuple):
+    """What :meth:`BatchedGame.step` returns, each a dict keyed by agent name.
+
+    ``observation`` (N, D) float32; ``reward`` (N,) float64 (0 after the agent's death
+    step); ``terminated`` / ``truncated`` (N,) bool (the step that ended the agent's episode);
+    ``infos[name]``: ``reward_terms`` (term -> (N,)), ``reward_vector`` (N, K), ``event`` (N,)
+    the agent's own event (:data:`~uavspec.sim.types.OUTCOMES`), ``alive`` (N,), and the
+    game's ``outcome`` (N,) names (:attr:`World.outcome_names`) and ``winner`` (N,) team,
+    ``tie`` or ``""``.
+    """
+
+    observation: Obs
+    reward: dict[str, np.ndarray]
+    terminated: dict[str, np.ndarray]
+    truncated: dict[str, np.ndarray]
+    infos: dict[str, dict[str, Any]]
+
+
+def teams_of(spec: Spec) -> dict[str, str]:
+    """Agent name -> team (its ``team``, else its own name)."""
+    return {a.name: a.team or a.name for a in spec.scenario.agents}
+
+
+class BatchedGame:
+    """N independent games of every agent of ``spec``; see the module docstring."""
+
+    def __init__(
+        self, spec: Spec, num_envs: int, seed: int, *, backend: Backend | None = None
+    ) -> None:
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be >= 1, but got num_envs={num_envs}")
+        self.spec = spec
+        self.num_envs = num_envs
+        self.backend: Backend | None = None if backend is None else _jit.checked(backend)
+        self.world: World = compile_world(spec, backend=self.backend)
+        self.agents: tuple[str, ...] = self.world.agents
+        self.teams = teams_of(spec)
+        streams = np.random.SeedSequence(seed).spawn(4)
+        rng_scenario, rng_wind, rng_obs, rng_reward = (np.random.default_rng(s) for s in streams)
+        self.streams = Streams(rng_scenario, rng_wind)
+        self.pipelines = [
+            ObservationPipeline(g.sensors, num_envs * g.size, rng_obs) for g in self.world.groups
+        ]
+        parameters: dict[str, Any] = {}
+        for i in range(len(self.agents)):
+            parameters.update(agent_parameters(spec, i))
+        self.randomiser = DomainRandomiser(parameters, num_envs, seed)
+        self._check_plant_factors()
+        self._apply_levels(np.ones(num_envs, dtype=bool))
+        self.rewards: dict[str, RewardFunction] = {}
+        self.spaces: dict[str, AgentSpaces] = {}
+        for i, name in enumerate(self.agents):  # scenario order: the reward stream's order
+            group = self.world.groups[self.world.place(name)[0]]
+            rewards = spec.agent_rewards(i)
+            self.rewards[name] = RewardFunction(rewards, group.scene, num_envs, rng_reward)
+            compiled = _Compiled(group.sensors, group.scene.action_names)
+            self.spaces[name] = compiled_spaces(compiled, rewards)  # type: ignore[arg-type]
+        self.state: WorldState | None = None
+        self.frames: tuple[Frame, ...] = ()
+        self.done = np.zeros(num_envs, dtype=bool)
+
+    # --- reset ----------------------------------------------------------------------------
+
+    def reset(self, mask: np.ndarray | None = None) -> Obs:
+        """Start new games where ``mask`` (N,) is true (all when None); observations by agent."""
+        with _jit.backend_scope(self.backend):
+            return self._reset(mask)
+
+    def _reset(self, mask: np.ndarray | None) -> Obs:
+        mask = np.ones(self.num_envs, dtype=bool) if mask is None else np.asarray(mask, bool)
+        if self.state is None and not mask.all():
+            raise RuntimeError("the first reset() must start every game (mask None)")
+        if mask.any():
+            self.randomiser.reset(mask)
+            self._apply_levels(mask)
+            draws = Draws(self.randomiser.values, self.randomiser.random)
+            self.state = initial(self.world, draws, mask, self.streams, self.state)
+            for reward in self.rewards.values():
+                reward.reset(mask)
+            self.done = self.done & ~mask
+        assert self.state is not None  # set by the first reset (mask all true)
+        self.frames = frames_of(self.world, self.state)
+        return self._observe(mask)
+
+    def _apply_levels(self, mask: np.ndarray) -> None:
+        """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws)."""
+        values = self.randomiser.values
+        for group, pipeline in zip(self.world.groups, self.pipelines, strict=True):
+            noise, dropout = [], []
+            for i in group.indices:
+                agent = self.spec.scenario.agents[i]
+                prefix = "sensors" if agent.sensors is None else f"scenario.agents.{i}.sensors"
+                count = len(group.sensors)
+                noise.append([values[f"{prefix}.{k}.noise_std"][mask] for k in range(count)])
+                dropout.append([values[f"{prefix}.{k}.dropout"][mask] for k in range(count)])
+            s = len(group.sensors)
+            pipeline.set_levels(
+                np.repeat(mask, group.size),
+                np.stack([np.reshape(x, (s, -1)) for x in noise], axis=2).reshape(s, -1),
+                np.stack([np.reshape(x, (s, -1)) for x in dropout], axis=2).reshape(s, -1),
+            )
+
+    def _check_plant_factors(self) -> None:
+        """Airframe factors other than 1 need dynamics that carry them (the quadrotor)."""
+        from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
+
+        problems = []
+        for group in self.world.groups:
+            probe = group.dynamics.initial_state(np.zeros((1, 3)), np.zeros(1))
+            if PLANT_SCALE in probe:
+                continue
+            for i in group.indices:
+                for p in (f"scenario.agents.{i}.mass_scale", f"scenario.agents.{i}.thrust_scale"):
+                    if p in self.randomiser.random or self.randomiser.parameters[p] != 1.0:
+                        message = "these dynamics have no airframe factors; it must be 1"
+                        problems.append(Problem(self.spec.name, 0, 0, p, message))
+        if problems:
+            raise SpecError(problems)
+
+    # --- step -----------------------------------------------------------------------------
+
+    def step(self, actions: Mapping[str, np.ndarray]) -> GameStep:
+        """Advance every game one decision with ``actions`` (agent name -> (N, A) in [-1, 1];
+        every agent, dead ones too: their actions are ignored)."""
+        with _jit.backend_scope(self.backend):
+            return self._step(actions)
+
+    def _step(self, actions: Mapping[str, np.ndarray]) -> GameStep:
+        if self.state is None:
+            raise RuntimeError("call reset() before step()")
+        before, frames_before = self.state, self.frames
+        after, paths = transition(self.world, before, actions, self.streams)
+        frames = frames_of(self.world, after)
+        end = terminal(self.world, after, frames, paths)
+        self.state = replace(after, alive=end.alive)
+        self.frames = frames
+        self.done = self.done | end.done
+        rewards, infos = self._rewards(frames_before, frames, end, before.alive)
+        observation = self._observe(None)
+        outcome = np.asarray(self.world.outcome_names, dtype=object)[end.outcome]
+        terminated, truncated = {}, {}
+        for i, name in enumerate(self.agents):
+            terminated[name], truncated[name] = end.terminated[:, i], end.truncated[:, i]
+            infos[name].update(outcome=outcome, winner=end.winner, alive=end.alive[:, i])
+        return GameStep(observation, rewards, terminated, truncated, infos)
+
+    def _rewards(
+        self, before: tuple[Frame, ...], after: tuple[Frame, ...], end: Terminal, alive: np.ndarray
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
+        """Each agent's reward from its rows' transition; 0 after its death step."""
+        physics, max_steps = self.spec.scenario.physics, self.spec.termination.max_steps
+        rewards, infos = {}, {}
+        for g, group in enumerate(self.world.groups):
+            for k, (name, i) in enumerate(zip(group.agents, group.indices, strict=True)):
+                events = agent_events(group, end.events[g], k)
+                transition_k = Transition(
+                    agent_frame(group, before[g], k),
+                    agent_frame(group, after[g], k),
+                    events,
+                    physics.control_period,
+                    max_steps,
+                )
+                out = self.rewards[name](transition_k)
+                live = alive[:, i]
+                reward, terms, vector = out.reward, out.terms, out.vector
+                if not live.all():
+                    reward = np.where(live, reward, 0.0)
+                    terms = {t: np.where(live, v, 0.0) for t, v in terms.items()}
+                    vector = np.where(live[:, None], vector, 0.0)
+                code = np.where(
+                    end.terminated[:, i] | end.truncated[:, i], events.outcome_codes(), 0
+                )
+                rewards[name] = reward
+                infos[name] = {
+                    "reward_terms": terms,
+                    "reward_vector": vector,
+                    "event": _EVENT_NAMES[code],
+                }
+        return {n: rewards[n] for n in self.agents}, {n: infos[n] for n in self.agents}
+
+    # --- views ----------------------------------------------------------------------------
+
+    def _observe(self, reset_mask: np.ndarray | None) -> Obs:
+        """Every agent's observation of the current frames (after a reset of ``reset_mask``)."""
+        out: Obs = {}
+        for group, pipeline, frame in zip(
+            self.world.groups, self.pipelines, self.frames, strict=True
+        ):
+            if reset_mask is None:
+                obs = pipeline.observe(frame)
+            else:
+                obs = pipeline.reset(frame, np.repeat(reset_mask, group.size))
+            for k, name in enumerate(group.agents):
+                mine = obs if group.size == 1 else obs[group.rows(self.num_envs, k)]
+                weights = self.rewards[name].observed_weights()
+                if weights is not None:
+                    mine = np.concatenate([mine, weights.astype(np.float32)], axis=1)
+                out[name] = mine
+        return {n: out[n] for n in self.agents}
+
+    def positions(self) -> dict[str, np.ndarray]:
+        """Agent name -> (N, 3) position [m] now."""
+        from uavspec.sim.world import bodies
+
+        if self.state is None:
+            raise RuntimeError("call reset() before reading positions")
+        return {n: b.position for n, b in bodies(self.world, self.state).items()}
+
+
+class _Compiled(NamedTuple):
+    """What :func:`compiled_spaces` reads of a compiled agent."""
+
+    sensors: list[Any]
+    action_names: tuple[str, ...]
+
+
+__all__ = ["BatchedGame", "GameStep", "teams_of"]

@@ -1,0 +1,517 @@
+"""Several agents in N worlds at once: the game's state and its pure transition functions.
+
+Shapes are env-major. Agents with equal dynamics config, sensors and action channels form a
+*group* (derived from the spec, :func:`uavspec.envs.compiler.compile_world`); a group's M_g
+agents are flattened to ``N * M_g`` rows, row ``n * M_g + k`` being agent ``k`` of the group in
+env ``n``. Every one-agent kernel and plugin (dynamics, sensors, reward terms, events) runs
+unchanged on those rows, each row reading its own env's target and obstacles (repeated per
+row). Agent-agent quantities (relative sensors, outcomes) see every agent by name.
+
+The functions, in the order a step calls them::
+
+    state          = initial(world, draws, mask, streams, state)   # reset the envs of mask
+    state, paths   = transition(world, state, actions, streams)    # actions: name -> (N, A)
+    frames         = frames_of(world, state)                       # per group, what is read
+    end            = terminal(world, state, frames, paths)         # events, outcomes, alive
+    state          = replace(state, alive=end.alive)
+
+Observations and rewards read the frames through the sensors' pipelines and the agents' reward
+functions (:mod:`uavspec.envs.game`), which keep the per-env memory that frame stacks, noise
+and stateful reward terms need. Generators are passed explicitly (``Streams``); nothing here
+keeps state. A dead agent is frozen where it died, its action is zero and it earns nothing
+after its death step; a game ends when an outcome fires, every agent is dead, or at
+``termination.max_steps``.
+
+With one agent (one group, M_g = 1) every array and draw is the one-agent simulator's
+(:class:`uavspec.envs.core.BatchedSim`), in the same order: the same seed gives the same
+numbers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from uavspec.sensors._pipeline import take_frame
+from uavspec.sensors.base import Sensor
+from uavspec.sensors.relative import TARGET
+from uavspec.sim.dynamics import Dynamics
+from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
+from uavspec.sim.events import detect_events
+from uavspec.sim.layout import sample_obstacles
+from uavspec.sim.outcomes import Bodies, Outcome, first_outcome
+from uavspec.sim.placement import (
+    OBSTACLE_FIELDS,
+    clear_of_obstacles,
+    padded_obstacles,
+    size_fixed_obstacles,
+)
+from uavspec.sim.spawn import sample_spawn
+from uavspec.sim.types import BodyState, Events, Frame, ObstacleArrays, SceneInfo, State, take_body
+from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
+from uavspec.spec.models import Spec
+
+ALL_ENDED = "all_ended"
+"""The game outcome when every agent's episode ended by its own events (success, a crash,
+leaving the world: each agent's ``event``) and no outcome fired."""
+TIMEOUT = "timeout"
+"""The game outcome at ``termination.max_steps`` when no outcome fired."""
+RUNNING = "running"
+
+
+@dataclass(frozen=True)
+class Group:
+    """Agents stepped as one: equal dynamics config, sensors and action channels."""
+
+    agents: tuple[str, ...]  # names, in scenario order
+    indices: tuple[int, ...]  # their indexes in scenario.agents
+    dynamics: Dynamics[Any]
+    scene: SceneInfo
+    sensors: list[Sensor]
+    locked: np.ndarray  # (A,) bool: channels held at neutral
+
+    @property
+    def size(self) -> int:
+        """M_g, the agents of the group."""
+        return len(self.agents)
+
+    def rows(self, n: int, k: int) -> np.ndarray:
+        """(N,) the rows of the group's agent ``k`` in its ``n * M_g`` flattened rows."""
+        return np.arange(n) * self.size + k
+
+
+@dataclass(frozen=True)
+class World:
+    """Everything static about a game: the spec, its groups and outcomes."""
+
+    spec: Spec
+    groups: tuple[Group, ...]
+    outcomes: tuple[Outcome, ...]
+    obstacle_widths: tuple[int, int, int]
+
+    @property
+    def agents(self) -> tuple[str, ...]:
+        """Every agent's name, in scenario order (the columns of ``alive``)."""
+        return tuple(a.name for a in self.spec.scenario.agents)
+
+    def place(self, name: str) -> tuple[int, int]:
+        """``(group, index in the group)`` of agent ``name``."""
+        for g, group in enumerate(self.groups):
+            if name in group.agents:
+                return g, group.agents.index(name)
+        raise KeyError(f"no agent named {name!r}; agents: {', '.join(self.agents)}")
+
+    @property
+    def outcome_names(self) -> tuple[str, ...]:
+        """Game outcome codes: running, the spec's outcomes in order, all_ended, timeout."""
+        return (RUNNING, *(o.name for o in self.outcomes), ALL_ENDED, TIMEOUT)
+
+
+@dataclass(frozen=True)
+class Streams:
+    """The generators a game draws from: scenario sampling and wind gusts."""
+
+    scenario: np.random.Generator
+    wind: np.random.Generator
+
+
+@dataclass(frozen=True)
+class Draws:
+    """The per-env values of the randomised parameters (:mod:`uavspec.envs.randomise`)."""
+
+    values: Mapping[str, np.ndarray]  # dotted path -> (N,)
+    random: Sequence[str]  # the paths drawn from a distribution
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """N games. Per group ``g``, rows ``N * M_g``: ``dynamics[g]``, ``action[g]``,
+    ``obstacles[g]`` (each row its env's). Per env: ``target`` (N, 3), ``world_obstacles``,
+    ``steps`` (N,), ``gust`` (N, 3), ``wind``; ``alive`` (N, M) in scenario order."""
+
+    dynamics: tuple[State, ...]
+    action: tuple[np.ndarray, ...]
+    obstacles: tuple[ObstacleArrays, ...]
+    target: np.ndarray
+    world_obstacles: ObstacleArrays
+    steps: np.ndarray
+    gust: np.ndarray
+    wind: WindParams
+    alive: np.ndarray
+
+    @property
+    def num_envs(self) -> int:
+        return int(self.steps.shape[0])
+
+
+@dataclass(frozen=True)
+class Terminal:
+    """What the last step decided, for N games and M agents (scenario order).
+
+    ``events[g]``: the one-agent events of group ``g``'s rows. ``terminated`` / ``truncated``
+    (N, M): this step ended the agent's episode (its own event, or the game's end); each holds
+    once per agent and episode. ``alive`` (N, M) after the step. ``outcome`` (N,) index into
+    :attr:`World.outcome_names`; ``winner`` (N,) the winning team, ``tie``, or ``""``.
+    """
+
+    events: tuple[Events, ...]
+    terminated: np.ndarray
+    truncated: np.ndarray
+    alive: np.ndarray
+    outcome: np.ndarray
+    winner: np.ndarray
+
+    @property
+    def done(self) -> np.ndarray:
+        """(N,) the game is over (every agent's episode has ended)."""
+        return ~self.alive.any(axis=1)
+
+
+# --- reset ------------------------------------------------------------------------------
+
+
+def _assign(old: np.ndarray | None, rows: np.ndarray, value: np.ndarray, n: int) -> np.ndarray:
+    out = np.zeros((n, *value.shape[1:]), dtype=value.dtype) if old is None else old.copy()
+    out[rows] = value
+    return out
+
+
+def _plant(draws: Draws, indices: Sequence[int], mask: np.ndarray) -> np.ndarray:
+    """(m * M_g, 2) airframe factors (mass, thrust) of the agents ``indices``, env-major."""
+    per_agent = [
+        np.stack([draws.values[f"scenario.agents.{i}.{p}"][mask] for p in _PLANT], 1)
+        for i in indices
+    ]
+    return np.stack(per_agent, axis=1).reshape(-1, 2)
+
+
+_PLANT = ("mass_scale", "thrust_scale")
+
+
+def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generator) -> Any:
+    """Target, obstacles, starts and yaws of the envs of ``mask`` (the one-agent order of
+    draws: target, starts, layout, clearing, yaws)."""
+    scenario, m = world.spec.scenario, int(mask.sum())
+    agents = scenario.agents
+    ground = world.groups[0].scene.ground
+    target = sample_spawn(scenario.target.spawn, scenario.world, m, rng)
+    starts = [sample_spawn(a.spawn, scenario.world, m, rng) for a in agents]
+    keep_points = np.stack([*starts, target], axis=1)
+    layout = padded_obstacles(
+        sample_obstacles(scenario.obstacles, scenario.world, m, rng, keep_points),
+        world.obstacle_widths,
+    )
+    size_fixed_obstacles(layout, scenario.obstacles.fixed, draws.values, draws.random, mask)
+    keep_out = float(getattr(scenario.obstacles, "keep_out", 0.0))
+    scenes = {i: g.scene for g in world.groups for i in g.indices}
+    for i, agent in enumerate(agents):
+        gap = max(keep_out, scenes[i].collision_radius + scenes[i].trigger_margin)
+        starts[i] = clear_of_obstacles(
+            starts[i], agent.spawn, layout, gap, scenario.world, ground, rng
+        )
+    target = clear_of_obstacles(
+        target, scenario.target.spawn, layout, keep_out, scenario.world, ground, rng
+    )
+    yaws = []
+    for agent, start in zip(agents, starts, strict=True):
+        yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
+        if agent.face_target:
+            delta = target - start
+            yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
+        yaws.append(yaw)
+    return target, layout, starts, yaws
+
+
+def initial(
+    world: World,
+    draws: Draws,
+    mask: np.ndarray,
+    streams: Streams,
+    state: WorldState | None = None,
+) -> WorldState:
+    """A new episode in the envs where ``mask`` (N,) holds; the others keep ``state`` (every
+    env must be in ``mask`` when ``state`` is None). Returns a new state."""
+    mask = np.asarray(mask, dtype=bool)
+    n = mask.shape[0]
+    if state is None and not mask.all():
+        raise ValueError("the first initial state must reset every env (mask all true)")
+    m = int(mask.sum())
+    if m == 0 and state is not None:
+        return state
+    target, layout, starts, yaws = _spawns(world, draws, mask, streams.scenario)
+    dynamics, actions, obstacles = [], [], []
+    for g, group in enumerate(world.groups):
+        rows = np.repeat(mask, group.size)
+        start = np.stack([starts[i] for i in group.indices], axis=1).reshape(-1, 3)
+        yaw = np.stack([yaws[i] for i in group.indices], axis=1).reshape(-1)
+        fresh = group.dynamics.initial_state(start, yaw)
+        if PLANT_SCALE in fresh:  # this episode's airframe factors
+            fresh[PLANT_SCALE] = _plant(draws, group.indices, mask)
+        old = None if state is None else state.dynamics[g]
+        width = n * group.size
+        dynamics.append(
+            {k: _assign(None if old is None else old[k], rows, v, width) for k, v in fresh.items()}
+        )
+        a = len(group.dynamics.action_names)
+        previous = None if state is None else state.action[g]
+        actions.append(_assign(previous, rows, np.zeros((int(rows.sum()), a)), width))
+    world_obstacles = _replace_rows(None if state is None else state.world_obstacles, mask, layout)
+    for group in world.groups:
+        obstacles.append(world_obstacles.take(np.repeat(np.arange(n), group.size)))
+    wind_cfg = world.spec.scenario.wind
+    values = draws.values
+    wind = WindParams.from_values(
+        wind_cfg,
+        values["scenario.wind.speed"].copy(),
+        values["scenario.wind.direction_deg"].copy(),
+        values["scenario.wind.gust_std"].copy(),
+    )
+    gust = wind_init(wind.take(mask), m, streams.wind)
+    alive = np.ones((m, len(world.agents)), dtype=bool)
+    return WorldState(
+        dynamics=tuple(dynamics),
+        action=tuple(actions),
+        obstacles=tuple(obstacles),
+        target=_assign(None if state is None else state.target, mask, target, n),
+        world_obstacles=world_obstacles,
+        steps=_assign(None if state is None else state.steps, mask, np.zeros(m, np.int64), n),
+        gust=_assign(None if state is None else state.gust, mask, gust, n),
+        wind=wind,
+        alive=_assign(None if state is None else state.alive, mask, alive, n),
+    )
+
+
+def _replace_rows(
+    old: ObstacleArrays | None, mask: np.ndarray, new: ObstacleArrays
+) -> ObstacleArrays:
+    """``old`` with the envs of ``mask`` replaced by ``new`` (a copy; ``new`` when none)."""
+    if old is None:
+        return new
+    fields = {}
+    for name in OBSTACLE_FIELDS:
+        array = getattr(old, name).copy()
+        array[mask] = getattr(new, name)
+        fields[name] = array
+    return ObstacleArrays(**fields)
+
+
+def take_state(world: World, state: WorldState, envs: np.ndarray) -> WorldState:
+    """The games ``envs`` (an int index array over N) of ``state``, as a state of their own."""
+    envs = np.asarray(envs, dtype=np.int64)
+    rows = [(envs[:, None] * g.size + np.arange(g.size)[None]).reshape(-1) for g in world.groups]
+    return WorldState(
+        dynamics=tuple(
+            {k: v[r] for k, v in d.items()} for d, r in zip(state.dynamics, rows, strict=True)
+        ),
+        action=tuple(a[r] for a, r in zip(state.action, rows, strict=True)),
+        obstacles=tuple(o.take(r) for o, r in zip(state.obstacles, rows, strict=True)),
+        target=state.target[envs],
+        world_obstacles=state.world_obstacles.take(envs),
+        steps=state.steps[envs],
+        gust=state.gust[envs],
+        wind=state.wind.take(envs),
+        alive=state.alive[envs],
+    )
+
+
+# --- step -------------------------------------------------------------------------------
+
+
+def _group_action(
+    group: Group, actions: Mapping[str, np.ndarray], alive: np.ndarray, n: int
+) -> np.ndarray:
+    """(N * M_g, A) the group's actions: clipped to [-1, 1], locked channels and dead agents
+    at zero."""
+    width = len(group.dynamics.action_names)
+    parts = []
+    for name, i in zip(group.agents, group.indices, strict=True):
+        if name not in actions:
+            raise KeyError(f"no action for agent {name!r}; actions must name every agent")
+        a = np.clip(np.asarray(actions[name], dtype=np.float64).reshape(n, -1), -1, 1)
+        if a.shape[1] != width:
+            raise ValueError(f"action of {name!r} must have shape (N, {width}), but got {a.shape}")
+        a[:, group.locked] = 0.0
+        if not alive[:, i].all():
+            a = np.where(alive[:, i, None], a, 0.0)
+        parts.append(a)
+    return parts[0] if group.size == 1 else np.stack(parts, axis=1).reshape(n * group.size, -1)
+
+
+def transition(
+    world: World, state: WorldState, actions: Mapping[str, np.ndarray], streams: Streams
+) -> tuple[WorldState, tuple[np.ndarray, ...]]:
+    """Advance every game one decision (``action_repeat`` physics steps) with ``actions``
+    (agent name -> (N, A) in [-1, 1]). Returns the new state and, per group, the path flown:
+    (R + 1, N * M_g, 3) positions at the start and after each physics step (dead agents stay
+    where they are)."""
+    unknown = sorted(set(actions) - set(world.agents))
+    if unknown:
+        raise KeyError(f"actions for unknown agents {unknown}; agents: {', '.join(world.agents)}")
+    n, physics = state.num_envs, world.spec.scenario.physics
+    gust = state.gust
+    winds = np.empty((physics.action_repeat, n, 3))
+    for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
+        gust = wind_step(gust, state.wind, physics.dt, streams.wind)
+        winds[k] = air_velocity(state.wind, gust)
+    dynamics, applied, paths = [], [], []
+    for g, group in enumerate(world.groups):
+        action = _group_action(group, actions, state.alive, n)
+        old = state.dynamics[g]
+        start = group.dynamics.body(old).position
+        wind_rows = winds if group.size == 1 else np.repeat(winds, group.size, axis=1)
+        new, flown = group.dynamics.step_path(old, action, wind_rows, physics.dt)
+        alive = state.alive[:, list(group.indices)].reshape(-1)
+        if not alive.all():  # the dead are frozen where they died
+            new = {k: np.where(_column(alive, v), v, old[k]) for k, v in new.items()}
+            flown = np.where(alive[None, :, None], flown, start[None])
+        dynamics.append(new)
+        applied.append(action)
+        paths.append(np.concatenate([start[None], flown]))
+    after = replace(
+        state,
+        dynamics=tuple(dynamics),
+        action=tuple(applied),
+        steps=state.steps + 1,
+        gust=gust,
+    )
+    return after, tuple(paths)
+
+
+def _column(alive: np.ndarray, like: np.ndarray) -> np.ndarray:
+    return alive.reshape(alive.shape + (1,) * (like.ndim - 1))
+
+
+# --- views ------------------------------------------------------------------------------
+
+
+def bodies(world: World, state: WorldState) -> dict[str, BodyState]:
+    """Agent name -> its (N,) body in every env."""
+    out: dict[str, BodyState] = {}
+    for g, group in enumerate(world.groups):
+        body = group.dynamics.body(state.dynamics[g])
+        for k, name in enumerate(group.agents):
+            out[name] = body if group.size == 1 else take_body(body, group.rows(state.num_envs, k))
+    return out
+
+
+def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
+    """Per group, the frame of its ``N * M_g`` rows; ``others`` holds every agent's body in
+    the row's env (what relative sensors read)."""
+    n = state.num_envs
+    everyone = bodies(world, state) if len(world.agents) > 1 else None
+    frames = []
+    for g, group in enumerate(world.groups):
+        size = group.size
+        others = None
+        if everyone is not None:
+            env = np.repeat(np.arange(n), size)
+            others = {k: v if size == 1 else take_body(v, env) for k, v in everyone.items()}
+        frames.append(
+            Frame(
+                body=group.dynamics.body(state.dynamics[g]),
+                target=state.target if size == 1 else np.repeat(state.target, size, axis=0),
+                obstacles=state.obstacles[g],
+                action=state.action[g],
+                step=state.steps if size == 1 else np.repeat(state.steps, size),
+                others=others,
+            )
+        )
+    return tuple(frames)
+
+
+def agent_frame(group: Group, frame: Frame, k: int) -> Frame:
+    """The (N,) frame of the group's agent ``k`` (the group's frame itself when M_g = 1)."""
+    if group.size == 1:
+        return frame
+    rows = group.rows(frame.target.shape[0] // group.size, k)
+    return take_frame(frame, rows)
+
+
+def agent_events(group: Group, events: Events, k: int) -> Events:
+    """The (N,) events of the group's agent ``k``."""
+    if group.size == 1:
+        return events
+    rows = group.rows(events.success.shape[0] // group.size, k)
+    return Events(**{f: getattr(events, f)[rows] for f in Events.__dataclass_fields__})
+
+
+# --- end of a step ----------------------------------------------------------------------
+
+
+def _agent_columns(world: World, per_group: Sequence[np.ndarray], n: int) -> np.ndarray:
+    """(N, M) in scenario order from per-group (N * M_g,) row arrays."""
+    out = np.zeros((n, len(world.agents)), dtype=per_group[0].dtype)
+    for group, values in zip(world.groups, per_group, strict=True):
+        out[:, list(group.indices)] = values.reshape(n, group.size)
+    return out
+
+
+def terminal(
+    world: World, state: WorldState, frames: Sequence[Frame], paths: Sequence[np.ndarray]
+) -> Terminal:
+    """The events of every agent (the one-agent rules, on its rows), then the game outcomes
+    of :attr:`World.outcomes` in order, for ``state`` just stepped to (``frames`` its frames,
+    ``paths`` the paths flown). ``state.alive`` is who was alive during the step."""
+    n, spec = state.num_envs, world.spec
+    events = tuple(
+        detect_events(frame, group.scene, spec.termination, path)
+        for group, frame, path in zip(world.groups, frames, paths, strict=True)
+    )
+    own_end = _agent_columns(world, [e.terminated for e in events], n)
+    alive = state.alive
+    code = np.zeros(n, dtype=np.int64)
+    if world.outcomes:
+        code = first_outcome(list(world.outcomes), _outcome_bodies(world, state, paths))
+    terminates = np.array([False, *(o.terminates for o in world.outcomes)])
+    terminated = alive & (own_end | terminates[code][:, None])
+    timeout = state.steps >= spec.termination.max_steps
+    cut = timeout | ((code > 0) & ~terminates[code])
+    truncated = alive & ~terminated & cut[:, None]
+    left = alive & ~terminated & ~truncated
+    survivors = (alive & ~own_end).any(axis=1)
+    k = len(world.outcomes)
+    outcome = np.where(code > 0, code, np.where(~survivors, k + 1, np.where(timeout, k + 2, 0)))
+    outcome = np.where(alive.any(axis=1), outcome, 0)  # a game already over stays as it was
+    winners = np.array(["", *(o.config.winner for o in world.outcomes), "", ""], dtype=object)
+    return Terminal(events, terminated, truncated, left, outcome, winners[outcome])
+
+
+def _outcome_bodies(world: World, state: WorldState, paths: Sequence[np.ndarray]) -> Bodies:
+    n = state.num_envs
+    body_paths: dict[str, np.ndarray] = {TARGET: state.target[None]}
+    live: dict[str, np.ndarray] = {TARGET: np.ones(n, dtype=bool)}
+    for group, path in zip(world.groups, paths, strict=True):
+        for k, (name, i) in enumerate(zip(group.agents, group.indices, strict=True)):
+            body_paths[name] = path if group.size == 1 else path[:, group.rows(n, k)]
+            live[name] = state.alive[:, i]
+    return Bodies(
+        paths=body_paths,
+        alive=live,
+        step=state.steps,
+        ground=world.groups[0].scene.ground,
+        max_steps=world.spec.termination.max_steps,
+    )
+
+
+__all__ = [
+    "ALL_ENDED",
+    "RUNNING",
+    "TIMEOUT",
+    "Draws",
+    "Group",
+    "Streams",
+    "Terminal",
+    "World",
+    "WorldState",
+    "agent_events",
+    "agent_frame",
+    "bodies",
+    "frames_of",
+    "initial",
+    "take_state",
+    "terminal",
+    "transition",
+]

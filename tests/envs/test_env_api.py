@@ -12,8 +12,17 @@ from gymnasium.vector import AutoresetMode
 
 import uavspec
 from uavspec.envs.vector import UavVectorEnv
+from uavspec.spec.loader import load_spec_data
 
-SPECS = sorted(str(p) for p in Path("specs").rglob("*.yaml"))
+
+def is_game(path: str | Path) -> bool:
+    """A spec of several agents or with outcomes: the multi-agent game's, not a gymnasium env's
+    (tests/envs/test_parallel_env.py checks those)."""
+    data = load_spec_data(path)[0]
+    return "outcomes" in data or len(data["scenario"]["agents"]) > 1
+
+
+SPECS = sorted(str(p) for p in Path("specs").rglob("*.yaml") if not is_game(p))
 
 
 @pytest.mark.parametrize("path", SPECS)

@@ -15,10 +15,17 @@ from gymnasium.utils.env_checker import check_env
 
 from uavspec.envs.factory import make_env, make_vec_env
 from uavspec.sensors._pipeline import NOISE_SIGMAS
-from uavspec.spec.loader import load_spec
+from uavspec.spec.loader import load_spec, load_spec_data
+
+
+def is_game(path: Path) -> bool:
+    """A spec of several agents or with outcomes: the multi-agent game's (not a gymnasium env)."""
+    data = load_spec_data(path)[0]
+    return "outcomes" in data or len(data["scenario"]["agents"]) > 1
+
 
 ROOT = Path(__file__).resolve().parents[2]
-SPECS = sorted((ROOT / "specs").rglob("*.yaml"))
+SPECS = sorted(p for p in (ROOT / "specs").rglob("*.yaml") if not is_game(p))
 IDS = [str(p.relative_to(ROOT / "specs")) for p in SPECS]
 
 

@@ -7,20 +7,37 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from game_specs import pursuit, three_agents
+from game_specs import SPECS, pursuit, three_agents
 from pettingzoo.test import parallel_api_test
 
 from uavspec.envs.game import BatchedGame
 from uavspec.envs.parallel import UavParallelEnv
+from uavspec.spec.loader import load_spec, load_spec_data
 
 
-@pytest.mark.parametrize("which", ["pursuit", "three", "three_short"])
-def test_parallel_api_test_passes_without_warnings(which: str, tmp_path: Path) -> None:
-    if which == "pursuit":
-        spec = pursuit()
-    else:  # agents that leave at different steps (a short limit: the game's end)
-        over = {"termination.max_steps": 8} if which == "three_short" else None
-        spec = three_agents(tmp_path, over)
+def _is_game(path: Path) -> bool:
+    data = load_spec_data(path)[0]
+    return "outcomes" in data or len(data["scenario"]["agents"]) > 1
+
+
+GAMES = sorted(p for p in SPECS.rglob("*.yaml") if _is_game(p))
+
+
+def test_the_shipped_game_specs_are_found() -> None:
+    assert "pursuit_1v1.yaml" in [p.name for p in GAMES]
+
+
+@pytest.mark.parametrize("path", GAMES, ids=lambda p: p.name)
+def test_every_shipped_game_spec_passes_the_api_test(path: Path) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        parallel_api_test(UavParallelEnv(load_spec(path, several_agents=True)), num_cycles=100)
+
+
+@pytest.mark.parametrize("which", ["three", "three_short"])
+def test_parallel_api_test_passes_on_a_spec_not_shipped(which: str, tmp_path: Path) -> None:
+    # agents that leave at different steps; a short limit: the game's end
+    spec = three_agents(tmp_path, {"termination.max_steps": 8} if which == "three_short" else None)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # PettingZoo's test only warns about dict keys
         parallel_api_test(UavParallelEnv(spec), num_cycles=250)

@@ -9,7 +9,7 @@ import pytest
 
 from uavspec.envs.stages import spec_for_stage, stage_list
 from uavspec.errors import SpecError
-from uavspec.spec.loader import load_spec
+from uavspec.spec.loader import load_spec, load_spec_data
 from uavspec.spec.study import MAIN_STAGE, Budget, Stage
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -32,7 +32,9 @@ def _problems(path: Path) -> list[tuple[str, int, str]]:
 
 @pytest.mark.parametrize("path", SPECS, ids=lambda p: str(p.relative_to(ROOT)))
 def test_every_shipped_spec_is_valid(path: Path) -> None:
-    load_spec(path)
+    data = load_spec_data(path)[0]
+    game = "outcomes" in data or len(data["scenario"]["agents"]) > 1  # the multi-agent game's
+    load_spec(path, several_agents=game)
 
 
 def test_quickstart_is_a_two_stage_study() -> None:

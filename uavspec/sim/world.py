@@ -387,21 +387,27 @@ def _column(alive: np.ndarray, like: np.ndarray) -> np.ndarray:
 # --- views ------------------------------------------------------------------------------
 
 
+def _by_agent(world: World, rows: Sequence[BodyState], n: int) -> dict[str, BodyState]:
+    """Agent name -> its (N,) body, from each group's (N * M_g,) row bodies."""
+    out: dict[str, BodyState] = {}
+    for group, body in zip(world.groups, rows, strict=True):
+        for k, name in enumerate(group.agents):
+            out[name] = body if group.size == 1 else take_body(body, group.rows(n, k))
+    return out
+
+
 def bodies(world: World, state: WorldState) -> dict[str, BodyState]:
     """Agent name -> its (N,) body in every env."""
-    out: dict[str, BodyState] = {}
-    for g, group in enumerate(world.groups):
-        body = group.dynamics.body(state.dynamics[g])
-        for k, name in enumerate(group.agents):
-            out[name] = body if group.size == 1 else take_body(body, group.rows(state.num_envs, k))
-    return out
+    rows = [g.dynamics.body(d) for g, d in zip(world.groups, state.dynamics, strict=True)]
+    return _by_agent(world, rows, state.num_envs)
 
 
 def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
     """Per group, the frame of its ``N * M_g`` rows; ``others`` holds every agent's body in
     the row's env (what relative sensors read)."""
     n = state.num_envs
-    everyone = bodies(world, state) if len(world.agents) > 1 else None
+    rows = [g.dynamics.body(d) for g, d in zip(world.groups, state.dynamics, strict=True)]
+    everyone = _by_agent(world, rows, n) if len(world.agents) > 1 else None
     frames = []
     for g, group in enumerate(world.groups):
         size = group.size
@@ -411,7 +417,7 @@ def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
             others = {k: v if size == 1 else take_body(v, env) for k, v in everyone.items()}
         frames.append(
             Frame(
-                body=group.dynamics.body(state.dynamics[g]),
+                body=rows[g],
                 target=state.target if size == 1 else np.repeat(state.target, size, axis=0),
                 obstacles=state.obstacles[g],
                 action=state.action[g],

@@ -41,13 +41,19 @@ def test_a_models_own_backend_wins_over_the_process_wide_one(chosen: str) -> Non
         assert own.backend == chosen
         got, got_path = own.step_path(state, action, winds, 0.02)
         single = own.step(state, action, winds[0], 0.02)
-    np.testing.assert_array_equal(got_path, want_path)
+    # The compiled kernel is exact; numpy's SIMD loops can round a last bit differently from
+    # one call to the next (they depend on the arrays' alignment), so the reference is held
+    # to a few ulps (rtol 4e-15); the other backend differs by ~1e-13 relative and fails it.
+    same = (
+        np.testing.assert_array_equal
+        if chosen == "numba"
+        else lambda a, b, err_msg="": np.testing.assert_allclose(a, b, rtol=4e-15, atol=0)
+    )
+    same(got_path, want_path)
     for key in want:
-        np.testing.assert_array_equal(got[key], want[key], err_msg=key)
+        same(got[key], want[key], err_msg=key)
     with _jit.use_backend(chosen):
-        np.testing.assert_array_equal(
-            single["position"], Quadrotor(config).step(state, action, winds[0], 0.02)["position"]
-        )
+        same(single["position"], Quadrotor(config).step(state, action, winds[0], 0.02)["position"])
 
 
 def test_two_models_with_different_backends_agree_side_by_side() -> None:

@@ -403,6 +403,9 @@ def readme(out: Path) -> str:
     final, development = _scenario_names(results, "final"), _scenario_names(results, "development")
     made = [f"the study {_provenance(manifest)}"]
     made += [f"{n} {_provenance(m)}" for n, m in manifests.items() if m]
+    replay_manifest = _optional(out / "replay" / "manifest.json")
+    if replay_manifest:
+        made.append(f"replay {_provenance(replay_manifest)}")
     lines = [
         "# Sujecki & Frąszczak (Sensors 2026) reproduced with uavspec",
         "",

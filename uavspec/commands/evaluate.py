@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from uavspec.commands._options import add_set_argument
+from uavspec.commands._scenario import add_scenario_arguments
 from uavspec.errors import CompatibilityError, UavspecError
 
 
@@ -41,17 +42,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         default=None,
         help="env seed (default: the spec's seed; with --scenario the run's evaluation seed)",
     )
-    p.add_argument("--stage", default=None, help="curriculum stage name or index")
-    p.add_argument(
-        "--scenario",
-        default=None,
-        metavar="NAME",
-        help="a scenario of the spec's evaluation set (`evaluation` without a set): the run's "
-        "final evaluation of it, reproduced",
-    )
-    p.add_argument(
-        "--quick", action="store_true", help="with --scenario: the scenario of a --quick run"
-    )
+    add_scenario_arguments(p)
     p.add_argument(
         "--num-envs", type=int, default=None, help="envs stepped at once (default min(N, 100))"
     )

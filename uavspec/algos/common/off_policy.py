@@ -10,7 +10,9 @@ from __future__ import annotations
 import math
 import time
 from abc import abstractmethod
+from typing import Any
 
+import numpy as np
 import torch
 
 from uavspec.algos.common.buffers import ReplayBuffer
@@ -45,33 +47,63 @@ class OffPolicyTrainer(BaseTrainer):
             if self.budget_reached():
                 break
             t0 = time.perf_counter()
-            self.collect_step()
+            self.record(*self.step_env(self.act(self.obs)))
             t1 = time.perf_counter()
             rollout_s += t1 - t0
-            if self.global_step > c.learning_starts and self.vector_steps % c.train_freq == 0:
-                for _ in range(c.gradient_steps):
-                    batch = self.replay.sample(c.batch_size, self.gens.replay)
-                    for name, value in self.update(batch).items():
-                        sums[name] = sums.get(name, torch.zeros((), device=self.device)) + value
-                    count += 1
-                    self.updates += 1
+            if self.ready():
+                count += self.learn_into(sums)
             update_s += time.perf_counter() - t1
         metrics = {name: float(total) / count for name, total in sums.items()}
         metrics["perf/rollout_s"] = rollout_s
         metrics["perf/update_s"] = update_s
         return metrics
 
+    # --- the step interface (one-agent loop above; a game's coordinator for roles) -------
+
     @torch.no_grad()
-    def collect_step(self) -> None:
-        """One vector step: uniform actions before ``learning_starts``, then ``explore``."""
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        """Behaviour actions (N, A) in [-1, 1]: uniform before ``learning_starts``, then
+        ``explore``; the step's observations ``obs`` are kept for the replay."""
         if self.global_step < self.config.learning_starts:
             shape = (self.num_envs, self.act_size)
             action = torch.rand(shape, generator=self.gens.actions, device=self.device) * 2 - 1
         else:
-            action = self.explore(self.tensor(self.obs))
-        action_np = action.cpu().numpy()
-        next_obs, rewards, terminated, _, infos = self.step_env(action_np)
+            action = self.explore(self.tensor(obs))
+        self.last_obs, self.last_action = obs, action.cpu().numpy()
+        return self.last_action
+
+    def record(
+        self,
+        next_obs: np.ndarray,
+        rewards: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        infos: dict[str, Any],
+    ) -> None:
+        """Store the transitions (true next observations where episodes ended) and move on to
+        ``next_obs`` (raw, as the env returns them)."""
         real_next = self.observe(final_observations(next_obs, infos), update=False)
-        self.replay.add(self.obs, action_np, rewards, real_next, terminated)
+        self.replay.add(self.last_obs, self.last_action, rewards, real_next, terminated)
         self.obs = self.observe(next_obs)
         self.vector_steps += 1
+
+    def ready(self) -> bool:
+        """A training phase is due: past ``learning_starts``, every ``train_freq`` steps."""
+        c = self.config
+        return self.global_step > c.learning_starts and self.vector_steps % c.train_freq == 0
+
+    def learn_into(self, sums: dict[str, torch.Tensor]) -> int:
+        """``gradient_steps`` updates; adds their losses to ``sums``, returns how many."""
+        c = self.config
+        for _ in range(c.gradient_steps):
+            batch = self.replay.sample(c.batch_size, self.gens.replay)
+            for name, value in self.update(batch).items():
+                sums[name] = sums.get(name, torch.zeros((), device=self.device)) + value
+            self.updates += 1
+        return c.gradient_steps
+
+    def learn(self) -> dict[str, float]:
+        """One training phase; its mean losses."""
+        sums: dict[str, torch.Tensor] = {}
+        count = self.learn_into(sums)
+        return {name: float(total) / count for name, total in sums.items()}

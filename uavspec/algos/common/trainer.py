@@ -143,6 +143,41 @@ class BaseTrainer(ABC):
     def budget_reached(self) -> bool:
         return self.global_step >= self.total_timesteps
 
+    # --- the step interface: a game's coordinator drives learners through it -------------
+    # ``act(obs) -> actions`` (N, A) for the networks' observations, then the env step, then
+    # ``record(next_obs, rewards, terminated, truncated, infos)``; ``learn()`` when
+    # ``ready()``. The one-agent ``iteration`` of PPO, SAC and DDPG is that same loop.
+
+    steps_in_games: bool = True
+    """Whether the algorithm can learn from steps it does not drive (REINFORCE resets every
+    env at each iteration, so it cannot share games with other learners)."""
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        raise NotImplementedError(f"{type(self).__module__} has no step interface")
+
+    def record(
+        self,
+        next_obs: np.ndarray,
+        rewards: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        infos: dict[str, Any],
+    ) -> None:
+        raise NotImplementedError(f"{type(self).__module__} has no step interface")
+
+    def ready(self) -> bool:
+        raise NotImplementedError(f"{type(self).__module__} has no step interface")
+
+    def learn(self) -> dict[str, float]:
+        raise NotImplementedError(f"{type(self).__module__} has no step interface")
+
+    @torch.no_grad()
+    def deterministic_action(self, obs: np.ndarray) -> np.ndarray:
+        """Deterministic policy actions (N, A) in [-1, 1] for raw observations (no statistics
+        updated): what the trainer's policy does in an evaluation game."""
+        x = self.tensor(self.observe(obs, update=False))
+        return np.clip(self.actor.act(x, True).cpu().numpy(), -1.0, 1.0)
+
     # --- helpers for iterations -----------------------------------------------------------
 
     def observe(self, obs: np.ndarray, update: bool = True) -> np.ndarray:
@@ -269,9 +304,11 @@ class BaseTrainer(ABC):
     # --- checkpoints --------------------------------------------------------------------
 
     def save(self, path: Path) -> Path:
-        return save_checkpoint(
-            path,
-            {
+        return save_checkpoint(path, self.payload())
+
+    def payload(self) -> dict[str, Any]:
+        """What a checkpoint of this trainer holds (see :mod:`~uavspec.algos.common.checkpoint`)."""
+        return {
                 "algorithm": str(getattr(self.config, "kind")),  # noqa: B009
                 "config": self.config.model_dump(mode="json"),
                 "observation_size": self.obs_size,
@@ -283,14 +320,16 @@ class BaseTrainer(ABC):
                 "modules": {name: m.state_dict() for name, m in self.modules().items()},
                 "obs_normalizer": self.normalizer.state_dict() if self.normalizer else None,
                 "global_step": self.global_step,
-            },
-        )
+        }
 
     def load_initial(self, path: Path) -> None:
         """Start from a checkpoint's weights and observation statistics (``init_from``); the
         statistics keep their mean, with the count capped and the variance floored (config
         ``obs_norm_carry_count``, ``obs_norm_carry_var_floor``) so that they adapt to the new task."""
-        payload = load_checkpoint(path)
+        self.load_payload(load_checkpoint(path))
+
+    def load_payload(self, payload: dict[str, Any]) -> None:
+        """:meth:`load_initial` from a checkpoint's dict (a role's part of a game checkpoint)."""
         check_compatible(
             payload,
             algorithm=str(getattr(self.config, "kind")),  # noqa: B009

@@ -50,6 +50,8 @@ class Trainer(BaseTrainer):
             RewardNormalizer(self.num_envs, c.gamma, c.reward_clip) if c.normalize_reward else None
         )
         self.num_iterations = math.ceil(self.total_timesteps / c.batch_size)
+        self.step_in_rollout = 0
+        self.updates = 0
 
     def modules(self) -> dict[str, nn.Module]:
         return {"actor": self.actor, "critic": self.critic}
@@ -65,50 +67,77 @@ class Trainer(BaseTrainer):
         }
 
     def iteration(self) -> dict[str, float]:
-        c = self.config
-        if c.anneal_lr:
-            fraction = 1.0 - self.iteration_index / self.num_iterations
-            self.optimizer.param_groups[0]["lr"] = fraction * c.learning_rate
         t0 = time.perf_counter()
-        last_values = self.rollout()
+        while not self.ready():
+            self.record(*self.step_env(self.act(self.obs)))
         t1 = time.perf_counter()
-        b = self.buffer
+        metrics = self.learn()
+        metrics["perf/rollout_s"] = t1 - t0
+        metrics["perf/update_s"] = time.perf_counter() - t1
+        return metrics
+
+    # --- the step interface (one-agent loop above; a game's coordinator for roles) -------
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        """Sample actions (N, A) for the networks' observations ``obs`` and buffer step ``t``'s
+        observation, action, log-probability and value."""
+        b, t = self.buffer, self.step_in_rollout
+        x = self.tensor(obs)
+        mean, log_std = self.actor(x)
+        action = mean + log_std.exp() * torch.randn(
+            mean.shape, generator=self.gens.actions, device=self.device
+        )
+        b.obs[t] = obs
+        b.actions[t] = action.cpu().numpy()
+        b.logprobs[t] = gaussian_log_prob(action, mean, log_std).cpu().numpy()
+        b.values[t] = self.critic(x).cpu().numpy()
+        return b.actions[t]
+
+    @torch.no_grad()
+    def record(
+        self,
+        next_obs: np.ndarray,
+        rewards: np.ndarray,
+        terminated: np.ndarray,
+        truncated: np.ndarray,
+        infos: dict[str, Any],
+    ) -> None:
+        """Buffer the step's rewards and ends (``V(final_obs)`` where truncated) and move on to
+        ``next_obs`` (raw, as the env returns them)."""
+        b, t = self.buffer, self.step_in_rollout
+        dones = terminated | truncated
+        if self.reward_normalizer is not None:
+            rewards = self.reward_normalizer(rewards, dones)
+        b.rewards[t], b.terminated[t], b.dones[t] = rewards, terminated, dones
+        b.final_values[t] = 0.0
+        if truncated.any():
+            final = self.observe(final_observations(next_obs, infos)[truncated], False)
+            b.final_values[t, truncated] = self.critic(self.tensor(final)).cpu().numpy()
+        self.obs = self.observe(next_obs)
+        self.step_in_rollout += 1
+
+    def ready(self) -> bool:
+        """The buffer holds ``num_steps`` steps of every env."""
+        return self.step_in_rollout == self.config.num_steps
+
+    def learn(self) -> dict[str, float]:
+        """GAE over the full buffer (bootstrapped from ``V(s_T)``) and the update epochs."""
+        c, b = self.config, self.buffer
+        if c.anneal_lr:
+            fraction = 1.0 - self.updates / self.num_iterations
+            self.optimizer.param_groups[0]["lr"] = fraction * c.learning_rate
+        with torch.no_grad():
+            last_values = self.critic(self.tensor(self.obs)).cpu().numpy()
         nv = next_values(b.values, last_values, b.final_values, b.dones)
         advantages = gae(b.rewards, b.values, nv, b.terminated, b.dones, c.gamma, c.gae_lambda)
         returns = advantages + b.values
         metrics = self.update(advantages, returns)
         metrics["losses/explained_variance"] = explained_variance(b.values, returns)
         metrics["charts/learning_rate"] = float(self.optimizer.param_groups[0]["lr"])
-        metrics["perf/rollout_s"] = t1 - t0
-        metrics["perf/update_s"] = time.perf_counter() - t1
+        self.step_in_rollout = 0
+        self.updates += 1
         return metrics
-
-    @torch.no_grad()
-    def rollout(self) -> np.ndarray:
-        """Fill the buffer with ``num_steps`` steps of every env; returns ``V(s_T)`` (N,)."""
-        b, gen = self.buffer, self.gens.actions
-        for t in range(self.config.num_steps):
-            obs = self.tensor(self.obs)
-            mean, log_std = self.actor(obs)
-            action = mean + log_std.exp() * torch.randn(
-                mean.shape, generator=gen, device=self.device
-            )
-            b.obs[t] = self.obs
-            b.actions[t] = action.cpu().numpy()
-            b.logprobs[t] = gaussian_log_prob(action, mean, log_std).cpu().numpy()
-            b.values[t] = self.critic(obs).cpu().numpy()
-            next_obs, rewards, terminated, truncated, infos = self.step_env(b.actions[t])
-            dones = terminated | truncated
-            if self.reward_normalizer is not None:
-                rewards = self.reward_normalizer(rewards, dones)
-            b.rewards[t], b.terminated[t], b.dones[t] = rewards, terminated, dones
-            b.final_values[t] = 0.0
-            if truncated.any():
-                final = self.observe(final_observations(next_obs, infos)[truncated], False)
-                b.final_values[t, truncated] = self.critic(self.tensor(final)).cpu().numpy()
-            self.obs = self.observe(next_obs)
-        last: np.ndarray = self.critic(self.tensor(self.obs)).cpu().numpy()
-        return last
 
     def update(self, advantages: np.ndarray, returns: np.ndarray) -> dict[str, float]:
         """``update_epochs`` passes of shuffled minibatches over the flattened batch."""

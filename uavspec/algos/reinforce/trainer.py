@@ -34,6 +34,7 @@ from uavspec.algos.reinforce.config import ReinforceConfig
 class Trainer(BaseTrainer):
     config: ReinforceConfig
     actor: GaussianActor
+    steps_in_games = False
 
     def build(self) -> None:
         c, g = self.config, self.gens.init

@@ -6,6 +6,7 @@ imports torch.
 
 from uavspec.algos.api import TrainResult, algorithm_config, load_policy, train
 from uavspec.algos.ddpg.config import DDPGConfig
+from uavspec.algos.independent.config import IndependentConfig
 from uavspec.algos.ppo.config import PPOConfig
 from uavspec.algos.registry import ALGORITHM_CONFIGS
 from uavspec.algos.reinforce.config import ReinforceConfig
@@ -14,6 +15,7 @@ from uavspec.algos.sac.config import SACConfig
 __all__ = [
     "ALGORITHM_CONFIGS",
     "DDPGConfig",
+    "IndependentConfig",
     "PPOConfig",
     "ReinforceConfig",
     "SACConfig",

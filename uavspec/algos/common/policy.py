@@ -51,6 +51,19 @@ class Policy:
     @classmethod
     def load(cls, path: Path, *, device: str = "cpu", seed: int = 0) -> Policy:
         payload = load_checkpoint(path)
+        if "roles" in payload:
+            raise UavspecError(
+                f"checkpoint {str(path)!r} holds the roles of a game "
+                f"({', '.join(payload['roles'])}): load them with "
+                "uavspec.algos.independent.checkpoint.load_roles"
+            )
+        return cls.from_payload(payload, path, device=device, seed=seed)
+
+    @classmethod
+    def from_payload(
+        cls, payload: dict[str, Any], path: Path, *, device: str = "cpu", seed: int = 0
+    ) -> Policy:
+        """The policy of a checkpoint's dict (``path`` names it in errors)."""
         check_keys(payload, path)
         try:
             actor = build_actor(payload["actor_spec"], torch.Generator().manual_seed(0))
@@ -82,8 +95,9 @@ class Policy:
         )
 
     @torch.no_grad()
-    def act(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
-        """Actions (N, A) in the env's bounds for observations (N, D)."""
+    def act(self, obs: np.ndarray, deterministic: bool = True, view: Any = None) -> np.ndarray:
+        """Actions (N, A) in the env's bounds for observations (N, D) (``view`` unused: the
+        :class:`~uavspec.policies.base.Policy` protocol's game view, for scripts)."""
         obs = np.asarray(obs)
         if obs.ndim != 2 or obs.shape[1] != self.observation_size:
             raise ValueError(

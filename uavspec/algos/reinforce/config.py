@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import ClassVar, Literal
 
 from pydantic import Field
 
@@ -24,6 +24,9 @@ class ReinforceConfig(AlgorithmConfig):
     with "dynamic exploration") is ``baseline: none``, ``norm_adv: false`` and
     ``std_schedule: learned``; see ``std_schedule`` for why that reading.
     """
+
+    learns_in_games: ClassVar[bool] = False
+    """It resets every env at each iteration, so it cannot share games with other learners."""
 
     kind: Literal["reinforce"] = "reinforce"
     learning_rate: float = Field(1e-3, gt=0, description="Adam learning rate.")

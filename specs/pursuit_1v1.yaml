@@ -1,8 +1,9 @@
 # 1-vs-1 pursuit and evasion with point masses: the pursuer (6 m/s) must come within 1 m of the
 # evader (5 m/s) before the time limit; otherwise the evader's team wins.
-# A game of several agents: load it with load_spec(path, several_agents=True) and play it with
-# uavspec.envs.game.BatchedGame (N games at once) or uavspec.envs.parallel.UavParallelEnv
-# (PettingZoo). `uavspec run` does not train it yet (it trains one agent).
+# Study: uavspec run specs/pursuit_1v1.yaml  (both sides learn with PPO at the same time, in the
+# same games; 2 trials, about a minute on 2 cores). Play it with uavspec.envs.game.BatchedGame
+# (N games at once), uavspec.envs.multi_vector.GameVectorEnv (autoreset) or
+# uavspec.envs.parallel.UavParallelEnv (PettingZoo).
 name: pursuit_1v1
 seed: 0
 description: 1-vs-1 pursuit and evasion, point masses on world-frame velocity set-points.
@@ -51,3 +52,36 @@ termination: {max_steps: 200}                    # 20 s
 outcomes:
   - {kind: proximity, name: capture, between: [pursuer, evader], within: 1.0, winner: pursuers}
   - {kind: time_limit, name: escape, winner: evaders}
+
+# Independent learners: each role is a PPO learner of its own; both train at the same time in
+# the same 64 games. The game sets each learner's num_envs and budget.
+algorithms:
+  - kind: independent
+    name: ppo_vs_ppo
+    num_envs: 64
+    total_timesteps: 100000
+    roles:
+      pursuer:
+        agents: [pursuer]
+        algorithm: {kind: ppo, num_steps: 32, num_minibatches: 4, update_epochs: 4}
+      evader:
+        agents: [evader]
+        algorithm: {kind: ppo, num_steps: 32, num_minibatches: 4, update_epochs: 4}
+
+curriculum:
+  stages:
+    - name: main
+      trials: 2
+      search:
+        ppo_vs_ppo:
+          roles.pursuer.algorithm.learning_rate: {kind: log_uniform, low: 3.0e-4, high: 1.0e-3}
+          roles.evader.algorithm.learning_rate: {kind: log_uniform, low: 3.0e-4, high: 1.0e-3}
+      eval_every: 20000
+      eval_episodes: 64
+      select: {metric: eval/win_rate/pursuers, mode: max, last_k: 2}
+      sampler: {kind: random}
+      pruner: {kind: none}
+
+evaluation:
+  episodes: 200
+  deterministic: true

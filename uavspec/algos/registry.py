@@ -4,6 +4,7 @@ them); trainers are imported lazily by kind, so ``uavspec validate`` never impor
 from __future__ import annotations
 
 import difflib
+from typing import Any
 
 from uavspec.registry import Registry
 from uavspec.spec.base import StrictModel
@@ -41,6 +42,19 @@ ALIASES: dict[str, tuple[str, ...]] = {
 }
 """Names other libraries (SB3, CleanRL, Spinning Up) use, and ours for them, in order of
 preference; only the names the algorithm has are suggested."""
+
+
+def with_hyperparameter(entry: dict[str, Any], name: str, value: Any) -> dict[str, Any]:
+    """``entry`` with ``name`` set to ``value``; a dotted name (``roles.pursuer.algorithm.
+    learning_rate``) sets a nested key, copying the mappings along its path."""
+    head, _, rest = name.partition(".")
+    out = dict(entry)
+    if not rest:
+        out[head] = value
+        return out
+    inner = out.get(head)
+    out[head] = with_hyperparameter(inner if isinstance(inner, dict) else {}, rest, value)
+    return out
 
 
 def hyperparameter_names(config: type[StrictModel]) -> list[str]:

@@ -372,8 +372,9 @@ def cross_checks(
     :mod:`uavspec.envs.game`); by default they are refused, as the one-agent env and the study
     runner simulate one agent.
     """
-    from uavspec.spec._game_checks import game_checks
+    from uavspec.spec._game_checks import game_checks, plays_games
 
+    several_agents = several_agents or plays_games(spec)
     return [
         *unique_names(spec, data, sources),
         *locked_actions(spec, sources),

@@ -89,9 +89,81 @@ def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
     return problems
 
 
+def plays_games(spec: Spec) -> bool:
+    """Whether an algorithm entry of ``spec`` trains roles in games (``kind: independent``):
+    then several agents, teams and outcomes are the study's, not a mistake."""
+    from uavspec.algos.registry import ALGORITHM_CONFIGS
+
+    return any(
+        a.kind in ALGORITHM_CONFIGS and getattr(ALGORITHM_CONFIGS.get(a.kind), "plays_games", False)
+        for a in spec.algorithms
+    )
+
+
+def is_game(spec: Spec) -> bool:
+    """Several agents, a team or an outcome: ``spec`` is played as a game."""
+    agents = spec.scenario.agents
+    return len(agents) > 1 or any(a.team for a in agents) or bool(spec.outcomes)
+
+
+def role_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """The roles of each game algorithm name agents and teams of the scenario, and cover
+    every agent once; one-agent algorithms are refused on a game (they would train one)."""
+    from uavspec.algos.registry import ALGORITHM_CONFIGS
+
+    agents = [a.name for a in spec.scenario.agents]
+    known_teams = teams(spec)
+    problems: list[Problem] = []
+    for i, algorithm in enumerate(spec.algorithms):
+        if algorithm.kind not in ALGORITHM_CONFIGS:
+            continue  # reported by algorithm_configs
+        if not getattr(ALGORITHM_CONFIGS.get(algorithm.kind), "plays_games", False):
+            if is_game(spec) and algorithm.enabled:
+                message = (
+                    f"{algorithm.kind} trains one agent, but this scenario is a game of "
+                    f"{len(agents)} agents: train them in roles (kind: independent, roles: ...)"
+                )
+                problems.append(sources.problem(("algorithms", i, "kind"), message, at_value=True))
+            continue
+        roles = algorithm.hyperparameters.get("roles")
+        if not isinstance(roles, dict):
+            continue  # reported by algorithm_configs
+        claimed: dict[str, str] = {}
+        for role, entry in roles.items():
+            if not isinstance(entry, dict):
+                continue
+            path: KeyPath = ("algorithms", i, "roles", role)
+            names: list[str] = []
+            if isinstance(entry.get("agents"), list):
+                for k, name in enumerate(entry["agents"]):
+                    problems += _name_problem(
+                        str(name), agents, "an agent", (*path, "agents", k), sources
+                    )
+                    names.append(str(name))
+            elif isinstance(entry.get("team"), str):
+                problems += _name_problem(
+                    entry["team"], list(known_teams), "team", (*path, "team"), sources
+                )
+                names = known_teams.get(entry["team"], [])
+            for name in names:
+                if name in claimed:
+                    message = f"agent {name!r} is in roles {claimed[name]!r} and {role!r}"
+                    problems.append(sources.problem(path, message))
+                claimed[name] = role
+        missing = [a for a in agents if a not in claimed]
+        if missing:
+            message = (
+                f"agents {', '.join(map(repr, missing))} have no role: every agent needs a "
+                "learner (`algorithm`) or a fixed `policy`"
+            )
+            problems.append(sources.problem(("algorithms", i, "roles"), message))
+    return problems
+
+
 def game_checks(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
     """The checks of this module; without ``several_agents``, ``outcomes`` are refused."""
     problems = outcome_problems(spec, sources) + relative_sensor_problems(spec, sources)
+    problems += role_problems(spec, sources)
     if spec.outcomes and not several_agents:
         message = (
             "outcomes are played by the multi-agent game only (uavspec.envs.game.BatchedGame, "

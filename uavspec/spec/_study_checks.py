@@ -15,7 +15,11 @@ from typing import Any
 from pydantic import ValidationError
 
 from uavspec.algos import ALGORITHM_CONFIGS
-from uavspec.algos.registry import hyperparameter_names, unknown_hyperparameter
+from uavspec.algos.registry import (
+    hyperparameter_names,
+    unknown_hyperparameter,
+    with_hyperparameter,
+)
 from uavspec.errors import Problem, SpecError, did_you_mean
 from uavspec.spec._overrides import apply_overrides_with_sources
 from uavspec.spec._problems import problems_from, show
@@ -140,7 +144,7 @@ def _search(
         valid_entry = _validates(config, entry)  # if not, that is reported at the entry
         for name, param in space.items():
             here = (*path, "search", label, name)
-            if name not in names:
+            if name.partition(".")[0] not in names:
                 problems.append(sources.problem(here, unknown_hyperparameter(name, algorithm.kind)))
                 continue
             if param.kind == "per_trial" and len(param.values) != stage.trials:
@@ -151,7 +155,7 @@ def _search(
                 problems.append(sources.problem((*here, "values"), message))
             for key, value in _candidates(param) if valid_entry else []:
                 try:
-                    config.model_validate({**entry, name: value})
+                    config.model_validate(with_hyperparameter(entry, name, value))
                 except ValidationError as error:
                     found = problems_from(error, config, {name: value}, SourceMap())
                     why = "; ".join(f"{p.key}: {p.message}" for p in found)

@@ -13,6 +13,7 @@ import numpy as np
 
 from uavspec.algos import load_policy
 from uavspec.spec.study import Evaluation
+from uavspec.study.game_scenarios import evaluate_game_scenario, is_game_checkpoint
 from uavspec.study.plan import EVALUATION_SEED_OFFSET, PlannedScenario
 from uavspec.study.scenarios import evaluate_scenario
 from uavspec.study.trial import Context, selected_checkpoint
@@ -61,6 +62,17 @@ def evaluate_checkpoint(
     evaluation scenario of the plan, in the spec's order."""
     evaluation, seed = ctx.plan.evaluation, evaluation_seed(ctx)
     out: dict[str, dict[str, Any]] = {}
+    if is_game_checkpoint(checkpoint):
+        return {
+            scenario.name: evaluate_game_scenario(
+                checkpoint,
+                scenario,
+                seed=seed,
+                num_envs=scenario_envs(evaluation, scenario),
+                device=ctx.device,
+            )
+            for scenario in ctx.plan.scenarios
+        }
     for scenario in ctx.plan.scenarios:
         policy = load_policy(checkpoint, device=ctx.device, seed=seed)
         out[scenario.name] = evaluate_scenario(

@@ -22,6 +22,7 @@ from typing import Any, Literal
 import numpy as np
 
 from uavspec.algos import algorithm_config
+from uavspec.algos.registry import with_hyperparameter
 from uavspec.envs.stages import apply_to_spec, spec_for_stage
 from uavspec.spec.models import AlgorithmSpec, Spec
 from uavspec.spec.study import (
@@ -117,7 +118,8 @@ class Unit:
         }
         if self.num_episodes is not None:
             entry["num_episodes"] = self.num_episodes
-        entry.update(params)
+        for name, value in params.items():
+            entry = with_hyperparameter(entry, name, value)
         return entry
 
 

@@ -29,7 +29,9 @@ from optuna.trial import TrialState
 
 from uavspec.algos import algorithm_config, train
 from uavspec.envs.factory import make_vec_env
+from uavspec.envs.multi_vector import make_game_vec_env
 from uavspec.errors import CompatibilityError, DivergenceError, UavspecError
+from uavspec.spec._game_checks import is_game
 from uavspec.spec.models import AlgorithmSpec
 from uavspec.study import storage as store
 from uavspec.study.objective import EpisodeWindow, EvalCallback, objective, select
@@ -206,7 +208,11 @@ def env_factory(unit: Unit, window_size: int | None) -> tuple[Callable[..., Vect
     wrapped in an :class:`EpisodeWindow` when the stage has an advance criterion."""
     windows: list[Any] = []
 
-    def make_env(num_envs: int, seed: int) -> VectorEnv:
+    game = is_game(unit.spec)
+
+    def make_env(num_envs: int, seed: int) -> Any:
+        if game:
+            return make_game_vec_env(unit.spec, num_envs, seed=seed)
         env: VectorEnv = make_vec_env(
             unit.spec, num_envs, seed=seed, autoreset_mode=AutoresetMode.SAME_STEP
         )

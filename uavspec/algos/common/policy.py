@@ -26,6 +26,9 @@ class Policy:
     observation_layout, global_step).
     """
 
+    needs_view = False
+    """It acts on its observations alone (no :class:`~uavspec.policies.base.GameView`)."""
+
     def __init__(
         self,
         actor: Actor,

@@ -71,9 +71,46 @@ def load_role(path: Path, role: str | None, *, device: str = "cpu", seed: int = 
 
 def fixed_policy(source: dict[str, Any], agents: tuple[str, ...], env: Any, trainer: Any) -> Any:
     """The fixed policy a role's ``policy`` entry names, for ``agents`` of ``env``."""
+    return fixed_source_policy(source, agents, env, trainer.seed)
+
+
+
+
+def game_members(path: Path, env: Any, *, device: str = "cpu", seed: int = 0) -> list[Any]:
+    """Every member of the game a checkpoint was trained in, frozen: its learned roles'
+    policies and the fixed policies its config names, as
+    :class:`~uavspec.algos.independent.members.Fixed` members (what evaluation games play)."""
+    from uavspec.algos.independent.config import IndependentConfig
+    from uavspec.algos.independent.members import Fixed
+
+    payload = load_checkpoint(Path(path))
+    roles = role_payloads(payload, Path(path))
+    config = IndependentConfig.model_validate(payload["config"])
+    members: list[Any] = []
+    for name, agents in payload["agents"].items():
+        agents = tuple(agents)
+        if name in roles:
+            policy = Policy.from_payload(roles[name], Path(path), device=device, seed=seed)
+            members.append(Fixed(name, agents, policy))
+            continue
+        role = config.roles[name.split(".")[0]]
+        assert role.policy is not None
+        members.append(Fixed(name, agents, fixed_source_policy(role.policy, agents, env, seed)))
+    return members
+
+
+def fixed_source_policy(source: dict[str, Any], agents: tuple[str, ...], env: Any, seed: int) -> Any:
     from uavspec.policies.sources import make_policy
 
-    return make_policy(source, agents=agents, env=env, seed=trainer.seed)
+    return make_policy(source, agents=agents, env=env, seed=seed)
 
 
-__all__ = ["RolePolicy", "fixed_policy", "load_role", "load_roles", "role_payloads"]
+__all__ = [
+    "RolePolicy",
+    "fixed_policy",
+    "fixed_source_policy",
+    "game_members",
+    "load_role",
+    "load_roles",
+    "role_payloads",
+]

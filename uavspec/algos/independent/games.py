@@ -50,7 +50,7 @@ def play_evaluation(
     lengths = np.zeros(n, dtype=np.int64)
     winners = np.full(n, "", dtype=object)
     outcomes = np.full(n, "", dtype=object)
-    needs_view = [a for m in members if not hasattr(m, "trainer") for a in m.agents]
+    needs_view = [a for m in members if getattr(m, "needs_view", False) for a in m.agents]
     for _ in range(max_steps):
         now = views(env, needs_view) if needs_view else {}
         actions: dict[str, np.ndarray] = {}

@@ -117,6 +117,11 @@ class Fixed:
     agents: tuple[str, ...]
     policy: Policy
 
+    @property
+    def needs_view(self) -> bool:
+        """Whether the policy reads the games' state (scripts do; checkpoints do not)."""
+        return bool(getattr(self.policy, "needs_view", True))
+
     def act(self, obs: dict[str, np.ndarray], views: dict[str, GameView]) -> dict[str, np.ndarray]:
         return self.deterministic(obs, views)
 

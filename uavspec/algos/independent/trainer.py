@@ -201,7 +201,9 @@ class Trainer:
         )
 
     def _step(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        fixed_agents = [a for m in self.members if isinstance(m, Fixed) for a in m.agents]
+        fixed_agents = [
+            a for m in self.members if isinstance(m, Fixed) and m.needs_view for a in m.agents
+        ]
         now = views(self.env, fixed_agents) if fixed_agents else {}
         actions: dict[str, np.ndarray] = {}
         for member in self.members:

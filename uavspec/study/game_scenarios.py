@@ -1,0 +1,105 @@
+"""The final test of a game: a game checkpoint's roles (and its fixed policies) over the
+games of one evaluation scenario, with win, tie and outcome counts and their intervals.
+
+The record keeps the one-agent schema's headline fields, read for the *primary* team (the
+team of the first learning role): ``successes`` / ``success_rate`` / ``success_interval``
+are its wins. ``wins`` holds every team's (count, rate, Wilson interval), ``ties`` the
+ties', ``outcomes`` the count of each game outcome, ``returns_by_role`` each role's mean
+episode return.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from statistics import fmean
+from typing import Any
+
+import numpy as np
+
+from uavspec.algos.common.checkpoint import load_checkpoint
+from uavspec.algos.independent.checkpoint import game_members
+from uavspec.algos.independent.games import TIE, play_evaluation
+from uavspec.envs.multi_vector import GameVectorEnv
+from uavspec.study.evaluate import wilson_interval
+from uavspec.study.plan import PlannedScenario
+
+
+def is_game_checkpoint(path: Path) -> bool:
+    """Whether ``path`` holds the roles of a game (not one agent's policy)."""
+    return "roles" in load_checkpoint(Path(path))
+
+
+def primary_team(path: Path, env: GameVectorEnv) -> str:
+    """The team of the checkpoint's first learning role."""
+    payload = load_checkpoint(Path(path))
+    first = next(iter(payload["roles"]))
+    return env.teams[payload["agents"][first][0]]
+
+
+def count_record(winners: list[str], outcomes: list[str], teams: list[str]) -> dict[str, Any]:
+    """``wins`` (team -> count, rate, interval), ``ties`` and ``outcomes`` of finished games."""
+    n = len(winners)
+
+    def share(count: int) -> dict[str, Any]:
+        return {"count": count, "rate": count / n, "interval": list(wilson_interval(count, n))}
+
+    return {
+        "games": n,
+        "wins": {t: share(sum(w == t for w in winners)) for t in teams},
+        "ties": share(sum(w == TIE for w in winners)),
+        "outcomes": {o: outcomes.count(o) for o in sorted(set(outcomes))},
+    }
+
+
+def evaluate_game_scenario(
+    checkpoint: Path,
+    scenario: PlannedScenario,
+    *,
+    seed: int,
+    num_envs: int,
+    device: str = "cpu",
+) -> dict[str, Any]:
+    """The evaluation dict of a game checkpoint on ``scenario`` (see the module docstring):
+    ``scenario.episodes`` games, ``num_envs`` at a time, batch ``b`` seeded ``seed + b``."""
+    winners: list[str] = []
+    outcomes: list[str] = []
+    returns: dict[str, list[float]] = {}
+    lengths: list[float] = []
+    left, batch = scenario.episodes, 0
+    teams: list[str] = []
+    primary = ""
+    while left > 0:
+        n = min(num_envs, left)
+        env = GameVectorEnv(scenario.spec, n, seed=seed + batch)
+        teams = sorted(set(env.teams.values()))
+        primary = primary_team(checkpoint, env)
+        members = game_members(checkpoint, env, device=device, seed=seed)
+        played = play_evaluation(env, members, seed=seed + batch)
+        winners += played["winners"]
+        outcomes += played["outcomes"]
+        lengths += played["lengths"].tolist()
+        for member in members:
+            values = np.concatenate([played["returns"][a] for a in member.agents])
+            returns.setdefault(member.name, []).extend(values.tolist())
+        left -= n
+        batch += 1
+    counts = count_record(winners, outcomes, teams)
+    wins = counts["wins"][primary]
+    return {
+        "scenario": scenario.description,
+        "set": scenario.set,
+        "seed": seed,
+        "episodes": counts["games"],
+        "primary_team": primary,
+        "successes": wins["count"],
+        "success_rate": wins["rate"],
+        "success_interval": wins["interval"],
+        "interval_method": "wilson",
+        **{k: v for k, v in counts.items() if k != "games"},
+        "returns_by_role": {name: fmean(v) for name, v in returns.items()},
+        "mean_return": fmean(next(iter(returns.values()))),
+        "mean_length": fmean(lengths),
+    }
+
+
+__all__ = ["count_record", "evaluate_game_scenario", "is_game_checkpoint", "primary_team"]

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import replace
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -47,6 +47,9 @@ from uavspec.sim.world import (
     transition,
 )
 from uavspec.spec.models import Spec
+
+if TYPE_CHECKING:
+    from uavspec.policies.base import GameView
 
 _EVENT_NAMES = np.asarray(OUTCOMES, dtype=object)
 
@@ -260,6 +263,26 @@ class BatchedGame:
         if self.state is None:
             raise RuntimeError("call reset() before reading positions")
         return {n: b.position for n, b in bodies(self.world, self.state).items()}
+
+    def view(self, agent: str) -> GameView:
+        """What a policy of ``agent`` may read of the N games now: every body, the target, the
+        agent's action channels (its group's ``scene.action_names``) and the alive masks."""
+        from uavspec.policies.base import GameView
+        from uavspec.sim.world import bodies
+
+        if self.state is None:
+            raise RuntimeError("call reset() before reading a view")
+        if agent not in self.agents:
+            raise KeyError(f"no agent named {agent!r}; agents: {', '.join(self.agents)}")
+        group = self.world.groups[self.world.place(agent)[0]]
+        alive = {name: self.state.alive[:, i] for i, name in enumerate(self.agents)}
+        return GameView(
+            agent,
+            bodies(self.world, self.state),
+            self.state.target,
+            group.scene.action_names,
+            alive,
+        )
 
 
 class _Compiled(NamedTuple):

@@ -1,0 +1,58 @@
+"""What a policy source is built against: the static facts of every agent of a game.
+
+A script needs an agent's dynamics (which channels command what, at what scale) and the world's
+box; a checkpoint needs the agent's observation and action sizes. :func:`game_facts` reads them
+from a :class:`~uavspec.envs.game.BatchedGame` (or :func:`world_facts` from its parts), so
+nothing here steps a simulator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from uavspec.envs.spaces import AgentSpaces
+from uavspec.sim.types import SceneInfo
+
+if TYPE_CHECKING:
+    from uavspec.envs.game import BatchedGame
+    from uavspec.sim.world import World
+
+
+@dataclass(frozen=True)
+class AgentFacts:
+    """One agent of a game: ``name``, its ``dynamics`` config (a dynamics plugin's ``Config``),
+    its ``scene`` (world box, ground, ceiling, body radius, action channels) and ``spaces``."""
+
+    name: str
+    dynamics: Any
+    scene: SceneInfo
+    spaces: AgentSpaces
+
+    @property
+    def control(self) -> str:
+        """The dynamics' control mode (``velocity``, ``acceleration``, ``attitude``, ...)."""
+        return str(getattr(self.dynamics, "control", "?"))
+
+    @property
+    def kind(self) -> str:
+        """The dynamics' ``kind`` (``point_mass``, ``quadrotor``)."""
+        return str(getattr(self.dynamics, "kind", "?"))
+
+
+def world_facts(world: World, spaces: Mapping[str, AgentSpaces]) -> dict[str, AgentFacts]:
+    """Agent name -> :class:`AgentFacts` of a compiled ``world``, in scenario order."""
+    out = {}
+    for name in world.agents:
+        group = world.groups[world.place(name)[0]]
+        out[name] = AgentFacts(name, group.dynamics.config, group.scene, spaces[name])
+    return out
+
+
+def game_facts(game: BatchedGame) -> dict[str, AgentFacts]:
+    """Agent name -> :class:`AgentFacts` of every agent of ``game``."""
+    return world_facts(game.world, game.spaces)
+
+
+__all__ = ["AgentFacts", "game_facts", "world_facts"]

@@ -2,8 +2,8 @@
 
 A script needs an agent's dynamics (which channels command what, at what scale) and the world's
 box; a checkpoint needs the agent's observation and action sizes. :func:`game_facts` reads them
-from a :class:`~uavspec.envs.game.BatchedGame` (or :func:`world_facts` from its parts), so
-nothing here steps a simulator.
+from a :class:`~uavspec.envs.game.BatchedGame`, :func:`spec_facts` from a spec alone (before
+any game exists), :func:`world_facts` from a compiled world; nothing here steps a simulator.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ from uavspec.sim.types import SceneInfo
 if TYPE_CHECKING:
     from uavspec.envs.game import BatchedGame
     from uavspec.sim.world import World
+    from uavspec.spec.models import Spec
 
 
 @dataclass(frozen=True)
@@ -55,4 +56,15 @@ def game_facts(game: BatchedGame) -> dict[str, AgentFacts]:
     return world_facts(game.world, game.spaces)
 
 
-__all__ = ["AgentFacts", "game_facts", "world_facts"]
+def spec_facts(spec: Spec) -> dict[str, AgentFacts]:
+    """Agent name -> :class:`AgentFacts` of a game of ``spec``, compiled without a game (the
+    same facts as :func:`game_facts` of a ``BatchedGame(spec, ...)``)."""
+    from uavspec.envs.compiler import compile_world
+    from uavspec.envs.spaces import agent_spaces
+
+    world = compile_world(spec)
+    spaces = {a.name: agent_spaces(spec, i) for i, a in enumerate(spec.scenario.agents)}
+    return world_facts(world, spaces)
+
+
+__all__ = ["AgentFacts", "game_facts", "spec_facts", "world_facts"]

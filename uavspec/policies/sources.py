@@ -98,7 +98,7 @@ def policy_source(
         hint = did_you_mean(str(kind), _KINDS) if kind is not None else ""
         raise fail(("kind",), f"must be one of {', '.join(_KINDS)}, but got kind={kind!r}{hint}")
     try:
-        return model.model_validate(dict(data))  # type: ignore[return-value]
+        return model.model_validate(dict(data))
     except ValidationError as error:
         problems = problems_from(error, model, dict(data), SourceMap(), prefix=key)
         raise SpecError([replace(p, file=file) for p in problems]) from None

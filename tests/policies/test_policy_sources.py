@@ -73,6 +73,21 @@ def test_the_key_prefix_is_where_the_source_sits() -> None:
         )
 
 
+def test_the_union_embeds_in_a_model() -> None:
+    """``PolicySource`` as a field type: each kind validates to its model."""
+    from pydantic import TypeAdapter
+
+    from uavspec.policies.scripts.evade import EvadeConfig
+    from uavspec.policies.sources import PolicySource
+
+    adapter: TypeAdapter[Any] = TypeAdapter(PolicySource)
+    evade = adapter.validate_python({"kind": "scripted", "script": "evade", "other": "pursuer"})
+    assert isinstance(evade, EvadeConfig) and evade.margin == 4.0
+    assert isinstance(
+        adapter.validate_python({"kind": "checkpoint", "path": "a.pt"}), CheckpointSource
+    )
+
+
 def test_a_scripted_source_makes_its_script() -> None:
     spec = load_spec(PURSUIT, several_agents=True)
     source = policy_source(

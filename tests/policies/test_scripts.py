@@ -301,11 +301,18 @@ def test_a_scripted_pursuer_catches_a_holding_evader() -> None:
     assert not np.isin(events["pursuer"], ["crash_ground", "out_of_bounds"]).any()
 
 
-def test_a_scripted_evader_keeps_inside_the_world() -> None:
+@pytest.mark.parametrize(
+    "evader",
+    [None, {"kind": "quadrotor", "control": "velocity"}],
+    ids=["point_mass", "quadrotor"],
+)
+def test_a_scripted_evader_keeps_inside_the_world(evader: dict[str, Any] | None) -> None:
     """Evading a pursuer (or fleeing one that holds) for 20 s never crashes or leaves the box."""
+    overrides = {} if evader is None else {"scenario.agents.1.dynamics": evader}
+    spec = load_spec(PURSUIT, overrides, several_agents=True)
     for pursuer in ({"script": "pursue", "other": "evader"}, {"script": "hold"}):
         configs = {"pursuer": pursuer, "evader": {"script": "evade", "other": "pursuer"}}
-        _, events = _play(_spec(), configs, 32, 1)
+        _, events = _play(spec, configs, 32, 1)
         assert not np.isin(events["evader"], ["crash_ground", "out_of_bounds"]).any(), events
 
 

@@ -39,7 +39,8 @@ if TYPE_CHECKING:
 
 
 class CheckpointSource(StrictModel):
-    """A frozen one-agent checkpoint (``checkpoint.pt`` of ``uavspec run`` or ``train``)."""
+    """A frozen checkpoint (``checkpoint.pt`` of ``uavspec run`` or ``train``): a one-agent
+    policy, or one ``role`` of a game's."""
 
     kind: Literal["checkpoint"] = "checkpoint"
     path: str = Field(
@@ -48,8 +49,8 @@ class CheckpointSource(StrictModel):
     )
     role: str | None = Field(
         None,
-        description="The role to read from a checkpoint of several roles; not supported yet "
-        "(a one-agent checkpoint has one policy): leave it out.",
+        description="The role to read from a game's checkpoint (one of several roles); "
+        "null: a one-agent checkpoint, or a game checkpoint of one learned role.",
     )
 
 
@@ -159,22 +160,17 @@ def make_policy(
     path starts; ``seed``: the checkpoint's stochastic actions (scripts draw nothing).
 
     Raises :class:`~uavspec.errors.UavspecError` for an unknown agent, a script that cannot
-    drive the agent, or a ``role``; :class:`~uavspec.errors.CompatibilityError` for a
+    drive the agent, or a ``role`` the checkpoint lacks; :class:`~uavspec.errors.CompatibilityError` for a
     checkpoint whose sizes or bounds differ from the agent's.
     """
     if agent not in facts:
         raise UavspecError(f"no agent named {agent!r}; agents: {', '.join(facts)}")
     if isinstance(source, CheckpointSource):
-        if source.role is not None:
-            raise UavspecError(
-                f"agent {agent!r}: checkpoint role={source.role!r} is not supported yet (a"
-                " one-agent checkpoint has one policy); leave role out"
-            )
-        from uavspec.algos.common.policy import Policy as TrainedPolicy
+        from uavspec.algos.independent.checkpoint import load_role
 
         path = Path(source.path)
         path = path if path.is_absolute() else Path(base_dir) / path
-        return CheckpointPolicy(TrainedPolicy.load(path, seed=seed), facts[agent], path)
+        return CheckpointPolicy(load_role(path, source.role, seed=seed), facts[agent], path)
     script = str(getattr(source, "script"))  # noqa: B009
     return script_class(script)(source, facts[agent], facts)
 

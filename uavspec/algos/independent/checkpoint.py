@@ -91,7 +91,7 @@ def game_members(path: Path, env: Any, *, device: str = "cpu", seed: int = 0) ->
         agents = tuple(agents)
         if name in roles:
             policy = Policy.from_payload(roles[name], Path(path), device=device, seed=seed)
-            members.append(Fixed(name, agents, policy))
+            members.append(Fixed(name, agents, dict.fromkeys(agents, policy)))
             continue
         role = config.roles[name.split(".")[0]]
         assert role.policy is not None
@@ -99,11 +99,20 @@ def game_members(path: Path, env: Any, *, device: str = "cpu", seed: int = 0) ->
     return members
 
 
-def fixed_source_policy(source: dict[str, Any], agents: tuple[str, ...], env: Any, seed: int) -> Any:
-    from uavspec.policies.sources import make_policy
+def fixed_source_policy(
+    source: dict[str, Any], agents: tuple[str, ...], env: Any, seed: int
+) -> dict[str, Any]:
+    """Agent -> the policy a role's ``policy`` entry names for it in the games of ``env``
+    (a relative checkpoint path starts at the working folder)."""
+    from uavspec.policies.facts import game_facts
+    from uavspec.policies.sources import make_policy, policy_source
 
-    return make_policy(source, agents=agents, env=env, seed=seed)
-
+    parsed = policy_source(source, key="policy")
+    facts = game_facts(env.game)
+    return {
+        a: make_policy(parsed, agent=a, facts=facts, base_dir=Path.cwd(), seed=seed)
+        for a in agents
+    }
 
 __all__ = [
     "RolePolicy",

@@ -111,16 +111,16 @@ class Learner:
 
 @dataclass
 class Fixed:
-    """A role played by a fixed policy (a script or a frozen checkpoint), one call per agent."""
+    """A role played by fixed policies (scripts, frozen checkpoints): one per agent."""
 
     name: str
     agents: tuple[str, ...]
-    policy: Policy
+    policies: dict[str, Policy]
 
     @property
     def needs_view(self) -> bool:
-        """Whether the policy reads the games' state (scripts do; checkpoints do not)."""
-        return bool(getattr(self.policy, "needs_view", True))
+        """Whether a policy reads the games' state (scripts do; checkpoints do not)."""
+        return any(getattr(p, "needs_view", True) for p in self.policies.values())
 
     def act(self, obs: dict[str, np.ndarray], views: dict[str, GameView]) -> dict[str, np.ndarray]:
         return self.deterministic(obs, views)
@@ -130,7 +130,7 @@ class Fixed:
     ) -> dict[str, np.ndarray]:
         return {
             a: np.asarray(
-                self.policy.act(obs[a], deterministic=True, view=views.get(a)), np.float32
+                self.policies[a].act(obs[a], deterministic=True, view=views.get(a)), np.float32
             )
             for a in self.agents
         }

@@ -10,6 +10,8 @@ from uavspec.sim.outcomes import (
     BelowHeight,
     BelowHeightConfig,
     Bodies,
+    Collision,
+    CollisionConfig,
     Proximity,
     ProximityConfig,
     Separation,
@@ -17,18 +19,19 @@ from uavspec.sim.outcomes import (
     TimeLimit,
     TimeLimitConfig,
     build_outcomes,
+    elimination,
     first_outcome,
 )
 
 
 def _bodies(paths: dict[str, list], alive: dict[str, list[bool]] | None = None, step=(1, 1),
-            ground: float = 0.0) -> Bodies:  # fmt: skip
+            ground: float = 0.0, teams: dict | None = None) -> Bodies:  # fmt: skip
     """``paths``: name -> (R + 1, N, 3) as nested lists (the start, then each physics step)."""
     arrays = {k: np.asarray(v, dtype=float) for k, v in paths.items()}
     n = len(step)
     live = {k: np.ones(n, bool) for k in arrays}
     live.update({k: np.asarray(v) for k, v in (alive or {}).items()})
-    return Bodies(arrays, live, np.asarray(step), ground, max_steps=100)
+    return Bodies(arrays, live, np.asarray(step), ground, max_steps=100, teams=teams or {})
 
 
 # two envs, R = 2 physics steps: a at rest at the origin
@@ -82,6 +85,55 @@ def test_below_height_is_above_the_ground() -> None:
     np.testing.assert_array_equal(low.fired(_bodies({"a": a}, ground=1.0)), [False, False])
     a[2][1] = [0, 0, 1.4]  # ... and to 0.4 m at the end of the decision
     np.testing.assert_array_equal(low.fired(_bodies({"a": a}, ground=1.0)), [False, True])
+
+
+def test_collision_between_two_agents_crashes_both() -> None:
+    b = [[[5, 0, 0], [5, 0, 0]], [[0.6, 0, 0], [2, 0, 0]], [[2, 0, 0], [0.4, 0.4, 0.3]]]
+    hit = Collision(CollisionConfig(between=("a", "b"), within=0.6, winner="tie"))
+    # env 0: 0.6 m after the first physics step (at the bound); env 1: |(0.4, 0.4, 0.3)| = 0.64 m
+    bodies = _bodies({"a": A, "b": b})
+    np.testing.assert_array_equal(hit.fired(bodies), [True, False])
+    crashed = hit.crashed(bodies)
+    assert crashed.keys() == {"a", "b"}
+    np.testing.assert_array_equal(crashed["a"], [True, False])
+    np.testing.assert_array_equal(crashed["b"], [True, False])
+    dead = _bodies({"a": A, "b": b}, alive={"a": [False, True]})
+    np.testing.assert_array_equal(hit.fired(dead), [False, False])
+    np.testing.assert_array_equal(hit.holds(dead), [True, False])
+
+
+def test_collision_between_teams_tests_every_pair_and_names_the_colliders() -> None:
+    near = [[[0.5, 0, 0], [9, 0, 0]]] * 3  # env 0: 0.5 m from the origin
+    far = [[[9, 0, 0], [0, 0.2, 0]]] * 3  # env 1: 0.2 m from the origin
+    teams = {"red": ("a",), "blue": ("b", "c")}
+    hit = Collision(CollisionConfig(between=("red", "blue"), within=1.0, winner="red"))
+    bodies = _bodies({"a": A, "b": near, "c": far}, teams=teams)
+    assert hit.pairs(bodies) == [("a", "b"), ("a", "c")]
+    np.testing.assert_array_equal(hit.fired(bodies), [True, True])
+    crashed = hit.crashed(bodies)
+    np.testing.assert_array_equal(crashed["a"], [True, True])
+    np.testing.assert_array_equal(crashed["b"], [True, False])
+    np.testing.assert_array_equal(crashed["c"], [False, True])
+    # b and c are 9 m apart: a team with itself pairs its agents, never an agent with itself
+    own = Collision(CollisionConfig(between=("blue", "blue"), within=1.0, winner="tie"))
+    assert own.pairs(bodies) == [("b", "c"), ("c", "b")]
+    np.testing.assert_array_equal(own.fired(bodies), [False, False])
+
+
+def test_elimination_leaves_one_team_or_a_tie() -> None:
+    teams = ["red", "blue", "blue", "green"]
+    in_play = np.array([
+        [True, True, True, True],      # everyone: goes on
+        [False, True, False, True],    # red out; blue and green left: a tie
+        [False, False, True, False],   # blue alone
+        [True, False, False, False],   # red alone
+        [False, False, False, False],  # nobody (all ended, not an elimination)
+    ])  # fmt: skip
+    ended, winner = elimination(in_play, teams)
+    np.testing.assert_array_equal(ended, [False, True, True, True, False])
+    assert winner.tolist() == ["", "tie", "blue", "red", ""]
+    ended, winner = elimination(np.array([[True, False]]), ["one", "one"])  # one team: never
+    assert ended.tolist() == [False] and winner.tolist() == [""]
 
 
 def test_time_limit_truncates_at_its_steps_or_the_episode_limit() -> None:

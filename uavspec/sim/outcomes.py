@@ -6,13 +6,16 @@ outcomes of a spec in order after every decision step, and the first that fires 
 game (:func:`first_outcome`). Spatial conditions are tested at the end of every physics step of
 the decision (both bodies at the same instants), so a capture is not flown through between two
 decisions; a condition that reads a dead agent does not fire.
+
+Besides the spec's outcomes, :func:`elimination` ends a game of several teams when a team has
+no agent left in play (``termination.elimination``, :mod:`uavspec.sim.world`).
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from typing import ClassVar, Literal
 
 import numpy as np
@@ -32,6 +35,7 @@ class Bodies:
     ``paths``: body name -> (R + 1, N, 3) positions [m] at the decision's start and after
     each of its R physics steps (the target: (1, N, 3), at rest). ``alive``: name -> (N,)
     whether the body was in play during the step. ``step``: (N,) decisions since reset.
+    ``teams``: team name -> its agents' names (what ``collision`` resolves a team name by).
     """
 
     paths: Mapping[str, np.ndarray]
@@ -39,6 +43,7 @@ class Bodies:
     step: np.ndarray
     ground: float
     max_steps: int
+    teams: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
 
 class OutcomeConfig(StrictModel):
@@ -75,6 +80,11 @@ class Outcome(ABC):
         for name in self.bodies():
             out = out & bodies.alive[name]
         return out
+
+    def crashed(self, bodies: Bodies) -> dict[str, np.ndarray]:
+        """Agent name -> (N,) bool: the agent crashed into another one where this outcome
+        fires (only ``collision`` names any)."""
+        return {}
 
 
 OUTCOME_KINDS: Registry[type[Outcome]] = Registry("outcome kind")
@@ -159,6 +169,61 @@ class BelowHeight(Outcome):
         return np.any(z - bodies.ground < self.config.height, axis=0)
 
 
+class CollisionConfig(OutcomeConfig):
+    kind: Literal["collision"] = "collision"
+    between: tuple[str, str] = Field(
+        description="Two agents or teams (a team stands for each of its agents): every pair of "
+        "an agent of the first with another agent of the second is tested."
+    )
+    within: PositiveFloat = Field(
+        description="Euclidean distance [m] between two agents' centres at or below which "
+        "they collide (e.g. the sum of their body radii); both agents crash."
+    )
+
+
+@OUTCOME_KINDS.register("collision")
+class Collision(Outcome):
+    """``|p_b - p_a| <= within`` (Euclidean) for some pair of live agents ``a`` of
+    ``between[0]`` and ``b`` of ``between[1]`` (agents, or every agent of a team), at the end
+    of some physics step of the decision; the agents of such pairs crash (their event is
+    ``crash_agent``)."""
+
+    Config = CollisionConfig
+    config: CollisionConfig
+
+    def pairs(self, bodies: Bodies) -> list[tuple[str, str]]:
+        """The agent pairs tested, in order (an agent is never paired with itself)."""
+        first, second = (bodies.teams.get(name, (name,)) for name in self.config.between)
+        return [(a, b) for a in first for b in second if a != b]
+
+    def _hits(self, bodies: Bodies) -> list[tuple[str, str, np.ndarray]]:
+        out = []
+        for a, b in self.pairs(bodies):
+            d = np.linalg.norm(_offsets(bodies, (a, b)), axis=-1)
+            out.append((a, b, np.any(d <= self.config.within, axis=0)))
+        return out
+
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        out = np.zeros(np.shape(bodies.step), dtype=bool)
+        for _, _, close in self._hits(bodies):
+            out = out | close
+        return out
+
+    def fired(self, bodies: Bodies) -> np.ndarray:
+        out = np.zeros(np.shape(bodies.step), dtype=bool)
+        for hit in self.crashed(bodies).values():
+            out = out | hit
+        return out
+
+    def crashed(self, bodies: Bodies) -> dict[str, np.ndarray]:
+        out: dict[str, np.ndarray] = {}
+        for a, b, close in self._hits(bodies):
+            hit = close & bodies.alive[a] & bodies.alive[b]
+            for name in (a, b):
+                out[name] = out[name] | hit if name in out else hit
+        return out
+
+
 class TimeLimitConfig(OutcomeConfig):
     kind: Literal["time_limit"] = "time_limit"
     max_steps: int | None = Field(
@@ -197,12 +262,35 @@ def first_outcome(outcomes: list[Outcome], bodies: Bodies) -> np.ndarray:
     return code
 
 
+def elimination(in_play: np.ndarray, teams: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Whether a game ends by elimination, and who wins, for N games of M agents.
+
+    ``in_play`` (N, M): the agent is still in play after the step (alive, and its own events
+    did not end its episode); ``teams`` (M,): each agent's team. The game ends where some team
+    has no agent in play while another team has one; the winner is the only team left in play,
+    or ``tie`` when several are. Returns ``(ended (N,) bool, winner (N,) object)``, the winner
+    ``""`` where the game does not end so.
+    """
+    names = list(dict.fromkeys(teams))
+    member = np.asarray([[t == name for t in teams] for name in names], dtype=bool)  # (T, M)
+    left = (np.asarray(in_play, bool)[:, None, :] & member[None]).any(axis=2)  # (N, T)
+    count = left.sum(axis=1)
+    ended = (count >= 1) & (count < len(names))
+    winner = np.full(left.shape[0], "", dtype=object)
+    winner[ended & (count > 1)] = TIE
+    alone = ended & (count == 1)
+    winner[alone] = np.asarray(names, dtype=object)[left[alone].argmax(axis=1)]
+    return ended, winner
+
+
 __all__ = [
     "OUTCOME_KINDS",
     "TIE",
     "Bodies",
+    "Collision",
     "Outcome",
     "OutcomeConfig",
     "build_outcomes",
+    "elimination",
     "first_outcome",
 ]

@@ -196,3 +196,99 @@ def test_actions_must_name_every_agent_and_no_other() -> None:
         game.step({"pursuer": np.zeros((1, 4))})
     with pytest.raises(KeyError, match="unknown agents"):
         game.step({"pursuer": np.zeros((1, 4)), "evader": np.zeros((1, 4)), "x": np.zeros(4)})
+
+
+def test_a_team_out_of_play_loses_the_game_by_elimination(tmp_path: Path) -> None:
+    """The hunter (red, alone) flies into the ground: blue, the team left, wins."""
+    low = {"scenario.agents.0.spawn": {"kind": "fixed", "position": [0, 0, 0.6]}}
+    game = BatchedGame(three_agents(tmp_path, low), 2, seed=4)
+    game.reset()
+    down = {a: np.zeros((2, 4)) for a in game.agents}
+    down["hunter"] = np.tile([0.0, 0.0, -1.0, 0.0], (2, 1))
+    for _ in range(10):
+        _, _, terminated, truncated, infos = game.step(down)
+        if game.done.any():
+            break
+    assert game.done.all()
+    assert infos["blue_1"]["outcome"].tolist() == ["eliminated"] * 2
+    assert infos["hunter"]["winner"].tolist() == ["blue"] * 2
+    assert infos["hunter"]["event"].tolist() == ["crash_ground"] * 2
+    assert infos["blue_2"]["event"].tolist() == ["running"] * 2  # the game ended it
+    assert all(terminated[a].all() for a in game.agents)
+    assert not any(truncated[a].any() for a in game.agents)
+
+
+def test_elimination_is_switched_off_by_the_termination_key(tmp_path: Path) -> None:
+    over = {
+        "scenario.agents.0.spawn": {"kind": "fixed", "position": [0, 0, 0.6]},
+        "termination.elimination": False,
+    }
+    game = BatchedGame(three_agents(tmp_path, over), 2, seed=4)
+    game.reset()
+    down = {a: np.zeros((2, 4)) for a in game.agents}
+    down["hunter"] = np.tile([0.0, 0.0, -1.0, 0.0], (2, 1))
+    for _ in range(10):
+        infos = game.step(down).infos
+    assert not game.done.any()  # the blues play on alone
+    assert game.state is not None and game.state.alive.tolist() == [[False, True, True]] * 2
+    assert infos["blue_1"]["outcome"].tolist() == ["running"] * 2
+
+
+_FACE_TO_FACE = {
+    "scenario.agents.0.spawn": {"kind": "fixed", "position": [0, 0, 4]},
+    "scenario.agents.1.spawn": {"kind": "fixed", "position": [3, 3, 4]},
+}
+
+
+def test_a_collision_crashes_both_agents_and_pays_the_game_terms() -> None:
+    terms = [
+        {"kind": "capture", "name": "crashed", "outcome": "crash", "weight": -4.0},
+        {"kind": "team_outcome", "tie": 0.25},
+    ]
+    crash = {"kind": "collision", "name": "crash", "between": ["pursuers", "evaders"]}
+    over = {
+        **_FACE_TO_FACE,
+        "outcomes": [{**crash, "within": 0.6, "winner": "tie"}],
+        "scenario.agents.0.rewards.terms": terms,
+        "scenario.agents.1.rewards.terms": terms,
+    }
+    game = BatchedGame(pursuit(over), 2, seed=0)
+    game.reset()
+    paid = []
+    for _ in range(40):
+        _, reward, terminated, _, infos = game.step(_approach(2))
+        paid.append(reward["pursuer"].copy())
+        if game.done.any():
+            break
+    assert game.done.all()
+    for name in game.agents:
+        assert infos[name]["outcome"].tolist() == ["crash"] * 2
+        assert infos[name]["winner"].tolist() == ["tie"] * 2
+        assert infos[name]["event"].tolist() == ["crash_agent"] * 2
+        assert terminated[name].all()
+        np.testing.assert_array_equal(infos[name]["reward_terms"]["crashed"], [-4.0, -4.0])
+        np.testing.assert_array_equal(infos[name]["reward_terms"]["team_outcome"], [0.25, 0.25])
+    np.testing.assert_array_equal(paid[-1], [-3.75, -3.75])
+    assert all(np.all(r == 0.0) for r in paid[:-1])  # nothing before the end
+
+
+def test_capture_and_team_outcome_reward_the_capturer_and_charge_the_captured() -> None:
+    def terms(sign: float) -> list[dict]:
+        return [{"kind": "capture", "outcome": "capture", "weight": 10.0 * sign},
+                {"kind": "team_outcome", "win": 1.0, "loss": -2.0}]  # fmt: skip
+
+    over = {
+        **_FACE_TO_FACE,
+        "scenario.agents.0.rewards.terms": terms(1.0),
+        "scenario.agents.1.rewards.terms": terms(-1.0),
+    }
+    game = BatchedGame(pursuit(over), 1, seed=0)
+    game.reset()
+    for _ in range(30):
+        _, reward, _, _, infos = game.step(_approach(1))
+        if game.done.any():
+            break
+        assert reward["pursuer"].tolist() == [0.0] and reward["evader"].tolist() == [0.0]
+    assert infos["pursuer"]["outcome"].tolist() == ["capture"]
+    assert reward["pursuer"].tolist() == [11.0]  # 10 for the capture, 1 for the win
+    assert reward["evader"].tolist() == [-12.0]  # -10 captured, -2 for the loss

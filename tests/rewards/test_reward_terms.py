@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import re
 import typing
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +14,15 @@ import pytest
 from uavspec.errors import CompatibilityError
 from uavspec.rewards import REWARD_TERMS, RewardTermConfig
 from uavspec.sim.rotation import quat_from_yaw
-from uavspec.sim.types import BodyState, Events, Frame, ObstacleArrays, SceneInfo, Transition
+from uavspec.sim.types import (
+    BodyState,
+    Events,
+    Frame,
+    GameResult,
+    ObstacleArrays,
+    SceneInfo,
+    Transition,
+)
 from uavspec.spec.loader import load_spec
 
 ACTIONS = ("throttle", "roll", "pitch", "yaw")
@@ -332,8 +341,10 @@ def test_time_penalty() -> None:
 
 
 def _random_transition(n: int, rng: np.random.Generator) -> Transition:
+    """A random step of a game: another agent ``b`` in the frames and the game's outcome."""
+
     def frame() -> Frame:
-        return make_frame(
+        own = make_frame(
             position=rng.uniform(-40, 40, (n, 3)).tolist(),
             target=rng.uniform(-40, 40, (n, 3)).tolist(),
             action=rng.uniform(-1, 1, (n, len(ACTIONS))).tolist(),
@@ -342,15 +353,31 @@ def _random_transition(n: int, rng: np.random.Generator) -> Transition:
             velocity=rng.normal(0, 5, (n, 3)).tolist(),
             omega=rng.normal(0, 1, (n, 3)).tolist(),
         )
+        other = make_frame(position=rng.uniform(-40, 40, (n, 3)).tolist()).body
+        return replace(own, others={"b": other})
 
     flags = {f: (rng.random(n) < 0.5).tolist() for f in EVENT_FIELDS}
-    return make_transition(frame(), frame(), make_events(n, **flags))
+    game = GameResult(
+        "a",
+        rng.choice(np.array(["running", "capture", "timeout"], dtype=object), n),
+        rng.choice(np.array(["", "a", "b", "tie"], dtype=object), n),
+        rng.random(n) < 0.5,
+    )
+    before, after = frame(), frame()
+    return Transition(before, after, make_events(n, **flags), 0.1, 100, game)
+
+
+REQUIRED: dict[str, dict[str, object]] = {
+    "agent_distance": {"other": "b"},
+    "capture": {"outcome": "capture"},
+}
+"""The fields without a default of the kinds that have some."""
 
 
 @pytest.mark.parametrize("kind", REWARD_TERMS.names())
 def test_every_kind_builds_from_defaults_and_returns_finite_n_values(kind: str) -> None:
     cls = REWARD_TERMS.get(kind)
-    config = cls.Config()
+    config = cls.Config(**REQUIRED.get(kind, {}))
     assert config.model_dump()["kind"] == kind
     term = cls(config, make_scene())
     assert term.name == kind

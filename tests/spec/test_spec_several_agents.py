@@ -70,3 +70,49 @@ def test_unknown_bodies_winners_and_self_references_are_located() -> None:
 def test_one_agent_specs_dump_without_outcomes() -> None:
     """So a one-agent spec's hash (the study's and the goldens') is unchanged."""
     assert "outcomes" not in load_spec(SPECS / "quickstart.yaml").model_dump(mode="json")
+
+
+def test_game_reward_terms_are_refused_for_the_one_agent_env() -> None:
+    over = {"rewards.terms": [{"kind": "team_outcome"}, {"kind": "time_penalty"}]}
+    assert _messages(SPECS / "quickstart.yaml", over, several=False) == [
+        "rewards.terms.0.kind: reward term 'team_outcome' reads the game's outcome, which only "
+        "the multi-agent game has (uavspec.envs.game.BatchedGame, a spec loaded with "
+        "several_agents=True); the one-agent env has none"
+    ]
+
+
+def test_capture_names_an_outcome_and_agent_distance_another_agent() -> None:
+    over = {
+        "scenario.agents.0.rewards.terms": [
+            {"kind": "capture", "outcome": "captur"},
+            {"kind": "capture", "name": "won", "outcome": "eliminated"},
+            {"kind": "agent_distance", "other": "target"},
+        ],
+    }
+    assert _messages(PURSUIT, over) == [  # by line
+        "scenario.agents.0.rewards.terms.0.outcome: outcome (of agent 'pursuer') must be one of "
+        "'capture', 'escape', 'eliminated', 'all_ended', 'timeout', but got 'captur'; did you "
+        "mean 'capture'?",
+        "scenario.agents.0.rewards.terms.2.other: other (of agent 'pursuer') must be one of "
+        "'evader', but got 'target'",
+    ]
+    over["termination.elimination"] = False  # no `eliminated` outcome then
+    assert "got 'eliminated'" in _messages(PURSUIT, over)[1]
+
+
+def test_a_collision_names_agents_or_teams() -> None:
+    crash = {"kind": "collision", "between": ["pursuers", "evadr"], "within": 0.5, "winner": "tie"}
+    assert _messages(PURSUIT, {"outcomes": [crash]}) == [
+        "outcomes.0.between.1: an agent or team must be one of 'pursuer', 'evader', 'pursuers', "
+        "'evaders', but got 'evadr'; did you mean 'evader'?"
+    ]
+    crash["between"] = ["pursuers", "evader"]
+    assert load_spec(PURSUIT, {"outcomes": [crash]}, several_agents=True).outcomes[0].within == 0.5
+
+
+def test_elimination_is_on_by_default_and_dumped_only_when_off() -> None:
+    spec = load_spec(PURSUIT, several_agents=True)
+    assert spec.termination.elimination
+    assert "elimination" not in spec.model_dump(mode="json")["termination"]
+    off = load_spec(PURSUIT, {"termination.elimination": False}, several_agents=True)
+    assert off.model_dump(mode="json")["termination"]["elimination"] is False

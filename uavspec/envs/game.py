@@ -32,8 +32,9 @@ from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
 from uavspec.sim import _jit
 from uavspec.sim._jit import Backend
-from uavspec.sim.types import OUTCOMES, Frame, Transition
+from uavspec.sim.types import OUTCOMES, Frame, GameResult, Transition
 from uavspec.sim.world import (
+    GAME_EVENTS,
     Draws,
     Streams,
     Terminal,
@@ -48,7 +49,8 @@ from uavspec.sim.world import (
 )
 from uavspec.spec.models import Spec
 
-_EVENT_NAMES = np.asarray(OUTCOMES, dtype=object)
+_EVENT_NAMES = np.asarray(GAME_EVENTS, dtype=object)
+_CRASH_AGENT = len(OUTCOMES)  # the code of crash_agent in GAME_EVENTS
 
 Obs = dict[str, np.ndarray]
 
@@ -59,7 +61,7 @@ class GameStep(NamedTuple):
     ``observation`` (N, D) float32; ``reward`` (N,) float64 (0 after the agent's death
     step); ``terminated`` / ``truncated`` (N,) bool (the step that ended the agent's episode);
     ``infos[name]``: ``reward_terms`` (term -> (N,)), ``reward_vector`` (N, K), ``event`` (N,)
-    the agent's own event (:data:`~uavspec.sim.types.OUTCOMES`), ``alive`` (N,), and the
+    the agent's own event (:data:`~uavspec.sim.world.GAME_EVENTS`), ``alive`` (N,), and the
     game's ``outcome`` (N,) names (:attr:`World.outcome_names`) and ``winner`` (N,) team,
     ``tie`` or ``""``.
     """
@@ -190,9 +192,9 @@ class BatchedGame:
         self.state = replace(after, alive=end.alive)
         self.frames = frames
         self.done = self.done | end.done
-        rewards, infos = self._rewards(frames_before, frames, end, before.alive)
-        observation = self._observe(None)
         outcome = np.asarray(self.world.outcome_names, dtype=object)[end.outcome]
+        rewards, infos = self._rewards(frames_before, frames, end, outcome, before.alive)
+        observation = self._observe(None)
         terminated, truncated = {}, {}
         for i, name in enumerate(self.agents):
             terminated[name], truncated[name] = end.terminated[:, i], end.truncated[:, i]
@@ -200,9 +202,15 @@ class BatchedGame:
         return GameStep(observation, rewards, terminated, truncated, infos)
 
     def _rewards(
-        self, before: tuple[Frame, ...], after: tuple[Frame, ...], end: Terminal, alive: np.ndarray
+        self,
+        before: tuple[Frame, ...],
+        after: tuple[Frame, ...],
+        end: Terminal,
+        outcome: np.ndarray,
+        alive: np.ndarray,
     ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
-        """Each agent's reward from its rows' transition; 0 after its death step."""
+        """Each agent's reward from its rows' transition (with the game's ``outcome`` names);
+        0 after its death step."""
         physics, max_steps = self.spec.scenario.physics, self.spec.termination.max_steps
         rewards, infos = {}, {}
         for g, group in enumerate(self.world.groups):
@@ -214,6 +222,7 @@ class BatchedGame:
                     events,
                     physics.control_period,
                     max_steps,
+                    GameResult(self.teams[name], outcome, end.winner, end.collided[:, i]),
                 )
                 out = self.rewards[name](transition_k)
                 live = alive[:, i]
@@ -225,6 +234,7 @@ class BatchedGame:
                 code = np.where(
                     end.terminated[:, i] | end.truncated[:, i], events.outcome_codes(), 0
                 )
+                code = np.where(end.collided[:, i] & (code == 0), _CRASH_AGENT, code)
                 rewards[name] = reward
                 infos[name] = {
                     "reward_terms": terms,

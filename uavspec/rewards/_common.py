@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from uavspec.errors import CompatibilityError, did_you_mean
-from uavspec.sim.types import Frame, SceneInfo
+from uavspec.sim.types import BodyState, Frame, GameResult, SceneInfo, Transition
 
 
 def target_distance(frame: Frame) -> np.ndarray:
@@ -42,3 +42,20 @@ def channel_index(scene: SceneInfo, channel: str, term: str) -> int:
 def event_penalty(event: np.ndarray) -> np.ndarray:
     """(N,) float64: ``-1`` where the (N,) bool ``event`` holds, else ``0``."""
     return np.where(event, -1.0, 0.0)
+
+
+def game_result(transition: Transition, term: str) -> GameResult:
+    """The game's outcome of ``transition``; a ``ValueError`` in the one-agent simulator."""
+    if transition.game is None:
+        raise ValueError(
+            f"reward term {term!r} reads the game's outcome, which only the multi-agent game "
+            "has (uavspec.envs.game.BatchedGame); the one-agent simulator gives none"
+        )
+    return transition.game
+
+
+def other_agent(frame: Frame, other: str, term: str) -> BodyState:
+    """The body of agent ``other`` in ``frame``; a ``ValueError`` when the frame lacks it."""
+    if frame.others is None or other not in frame.others:
+        raise ValueError(f"{term} reads agent {other!r}, but the frame does not hold it")
+    return frame.others[other]

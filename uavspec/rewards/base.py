@@ -28,9 +28,12 @@ class RewardTerm(ABC):
     """Computes the *unweighted* value of one term for N envs; the formula is in the docstring.
 
     Stateful terms (e.g. accumulated rotation) keep (N,) arrays and clear them in ``reset``.
+    A term with ``needs_game`` reads ``transition.game`` (the multi-agent game's outcome):
+    a spec loaded for the one-agent env refuses it.
     """
 
     Config: ClassVar[type[RewardTermConfig]]
+    needs_game: ClassVar[bool] = False
 
     def __init__(self, config: RewardTermConfig, scene: SceneInfo) -> None:
         self.config = config

@@ -193,14 +193,41 @@ class Events:
 
 
 @dataclass(frozen=True)
+class GameResult:
+    """The game's side of one decision step for one agent of N games (several agents only).
+
+    ``team``: the agent's team. ``outcome`` (N,) object: the name of the game outcome this
+    step decided (:attr:`uavspec.sim.world.World.outcome_names`), ``"running"`` where the
+    game goes on. ``winner`` (N,) object: the winning team, ``"tie"``, or ``""`` (no winner:
+    running, ``all_ended``, ``timeout``). ``collided`` (N,) bool: the agent crashed into
+    another (a ``collision`` outcome fired).
+    """
+
+    team: str
+    outcome: np.ndarray
+    winner: np.ndarray
+    collided: np.ndarray
+
+    @property
+    def ended(self) -> np.ndarray:
+        """(N,) bool: the game ended on this step."""
+        return self.outcome != "running"
+
+
+@dataclass(frozen=True)
 class Transition:
-    """One decision step, what a reward term sees: the frame before, the frame after, events."""
+    """One decision step, what a reward term sees: the frame before, the frame after, events.
+
+    ``game``: the game's outcome for this agent (filled by the multi-agent game,
+    :class:`uavspec.envs.game.BatchedGame`); ``None`` in the one-agent simulator.
+    """
 
     before: Frame
     after: Frame
     events: Events
     control_period: float  # s between decisions
     max_steps: int
+    game: GameResult | None = None
 
 
 @dataclass(frozen=True)

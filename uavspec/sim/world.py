@@ -19,8 +19,8 @@ Observations and rewards read the frames through the sensors' pipelines and the 
 functions (:mod:`uavspec.envs.game`), which keep the per-env memory that frame stacks, noise
 and stateful reward terms need. Generators are passed explicitly (``Streams``); nothing here
 keeps state. A dead agent is frozen where it died, its action is zero and it earns nothing
-after its death step; a game ends when an outcome fires, every agent is dead, or at
-``termination.max_steps``.
+after its death step; a game ends when an outcome fires, a team is eliminated
+(``termination.elimination``), every agent is dead, or at ``termination.max_steps``.
 
 With one agent (one group, M_g = 1) every array and draw is the one-agent simulator's
 (:class:`uavspec.envs.core.BatchedSim`), in the same order: the same seed gives the same
@@ -42,7 +42,7 @@ from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
 from uavspec.sim.layout import sample_obstacles
-from uavspec.sim.outcomes import Bodies, Outcome, first_outcome
+from uavspec.sim.outcomes import Bodies, Outcome, elimination, first_outcome
 from uavspec.sim.placement import (
     OBSTACLE_FIELDS,
     clear_of_obstacles,
@@ -50,16 +50,35 @@ from uavspec.sim.placement import (
     size_fixed_obstacles,
 )
 from uavspec.sim.spawn import sample_spawn
-from uavspec.sim.types import BodyState, Events, Frame, ObstacleArrays, SceneInfo, State, take_body
+from uavspec.sim.types import (
+    OUTCOMES,
+    BodyState,
+    Events,
+    Frame,
+    ObstacleArrays,
+    SceneInfo,
+    State,
+    take_body,
+)
 from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
 from uavspec.spec.models import Spec
 
+ELIMINATED = "eliminated"
+"""The game outcome when no outcome fired and every agent of some team is out of play (its
+own events ended its episode, now or before) while another team has an agent in play
+(``termination.elimination``, on by default); the winner is the only team left in play, or
+``tie`` when several are (:func:`uavspec.sim.outcomes.elimination`)."""
 ALL_ENDED = "all_ended"
 """The game outcome when every agent's episode ended by its own events (success, a crash,
 leaving the world: each agent's ``event``) and no outcome fired."""
 TIMEOUT = "timeout"
 """The game outcome at ``termination.max_steps`` when no outcome fired."""
 RUNNING = "running"
+CRASH_AGENT = "crash_agent"
+"""An agent's own ``event`` (game infos only, after :data:`~uavspec.sim.types.OUTCOMES`) when a
+``collision`` outcome fired with the agent in a colliding pair: it crashed into another."""
+GAME_EVENTS: tuple[str, ...] = (*OUTCOMES, CRASH_AGENT)
+"""The names of an agent's ``event`` in a game: the one-agent outcomes, then ``crash_agent``."""
 
 
 @dataclass(frozen=True)
@@ -105,9 +124,15 @@ class World:
         raise KeyError(f"no agent named {name!r}; agents: {', '.join(self.agents)}")
 
     @property
+    def teams(self) -> tuple[str, ...]:
+        """Every agent's team (its ``team``, else its own name), in scenario order."""
+        return tuple(a.team or a.name for a in self.spec.scenario.agents)
+
+    @property
     def outcome_names(self) -> tuple[str, ...]:
-        """Game outcome codes: running, the spec's outcomes in order, all_ended, timeout."""
-        return (RUNNING, *(o.name for o in self.outcomes), ALL_ENDED, TIMEOUT)
+        """Game outcome codes: running, the spec's outcomes in order, eliminated, all_ended,
+        timeout."""
+        return (RUNNING, *(o.name for o in self.outcomes), ELIMINATED, ALL_ENDED, TIMEOUT)
 
 
 @dataclass(frozen=True)
@@ -155,6 +180,7 @@ class Terminal:
     (N, M): this step ended the agent's episode (its own event, or the game's end); each holds
     once per agent and episode. ``alive`` (N, M) after the step. ``outcome`` (N,) index into
     :attr:`World.outcome_names`; ``winner`` (N,) the winning team, ``tie``, or ``""``.
+    ``collided`` (N, M): the agent crashed into another (a ``collision`` outcome that fired).
     """
 
     events: tuple[Events, ...]
@@ -163,6 +189,7 @@ class Terminal:
     alive: np.ndarray
     outcome: np.ndarray
     winner: np.ndarray
+    collided: np.ndarray
 
     @property
     def done(self) -> np.ndarray:
@@ -469,20 +496,40 @@ def terminal(
     own_end = _agent_columns(world, [e.terminated for e in events], n)
     alive = state.alive
     code = np.zeros(n, dtype=np.int64)
+    collided = np.zeros_like(alive)
+    k = len(world.outcomes)
     if world.outcomes:
-        code = first_outcome(list(world.outcomes), _outcome_bodies(world, state, paths))
-    terminates = np.array([False, *(o.terminates for o in world.outcomes)])
+        outcome_bodies = _outcome_bodies(world, state, paths)
+        code = first_outcome(list(world.outcomes), outcome_bodies)
+        collided = _collided(world, outcome_bodies, code)
+    last = None
+    if spec.termination.elimination and len(set(world.teams)) > 1:
+        gone, last = elimination(alive & ~own_end, world.teams)
+        code = np.where((code == 0) & gone, k + 1, code)
+    terminates = np.array([False, *(o.terminates for o in world.outcomes), True])
     terminated = alive & (own_end | terminates[code][:, None])
     timeout = state.steps >= spec.termination.max_steps
     cut = timeout | ((code > 0) & ~terminates[code])
     truncated = alive & ~terminated & cut[:, None]
     left = alive & ~terminated & ~truncated
     survivors = (alive & ~own_end).any(axis=1)
-    k = len(world.outcomes)
-    outcome = np.where(code > 0, code, np.where(~survivors, k + 1, np.where(timeout, k + 2, 0)))
+    outcome = np.where(code > 0, code, np.where(~survivors, k + 2, np.where(timeout, k + 3, 0)))
     outcome = np.where(alive.any(axis=1), outcome, 0)  # a game already over stays as it was
-    winners = np.array(["", *(o.config.winner for o in world.outcomes), "", ""], dtype=object)
-    return Terminal(events, terminated, truncated, left, outcome, winners[outcome])
+    winners = np.array(["", *(o.config.winner for o in world.outcomes), "", "", ""], dtype=object)
+    winner = winners[outcome]
+    if last is not None:
+        winner = np.where(outcome == k + 1, last, winner)
+    return Terminal(events, terminated, truncated, left, outcome, winner, collided)
+
+
+def _collided(world: World, bodies: Bodies, code: np.ndarray) -> np.ndarray:
+    """(N, M) the agents a fired ``collision`` outcome (the game's, ``code``) crashed."""
+    out = np.zeros((code.shape[0], len(world.agents)), dtype=bool)
+    for j, outcome in enumerate(world.outcomes):
+        for name, hit in outcome.crashed(bodies).items():
+            i = world.agents.index(name)
+            out[:, i] |= hit & (code == j + 1)
+    return out
 
 
 def _outcome_bodies(world: World, state: WorldState, paths: Sequence[np.ndarray]) -> Bodies:
@@ -499,11 +546,23 @@ def _outcome_bodies(world: World, state: WorldState, paths: Sequence[np.ndarray]
         step=state.steps,
         ground=world.groups[0].scene.ground,
         max_steps=world.spec.termination.max_steps,
+        teams=_team_members(world),
     )
+
+
+def _team_members(world: World) -> dict[str, tuple[str, ...]]:
+    """Team name -> its agents' names, in scenario order."""
+    out: dict[str, tuple[str, ...]] = {}
+    for name, team in zip(world.agents, world.teams, strict=True):
+        out[team] = (*out.get(team, ()), name)
+    return out
 
 
 __all__ = [
     "ALL_ENDED",
+    "CRASH_AGENT",
+    "ELIMINATED",
+    "GAME_EVENTS",
     "RUNNING",
     "TIMEOUT",
     "Draws",

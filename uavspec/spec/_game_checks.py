@@ -46,9 +46,13 @@ def outcome_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
     for i, outcome in enumerate(spec.outcomes):
         path: KeyPath = ("outcomes", i)
         if hasattr(outcome, "between"):
+            if getattr(outcome, "kind", None) == "collision":
+                known, what = list(dict.fromkeys([*agents, *teams(spec)])), "an agent or team"
+            else:
+                known, what = [*agents, TARGET], "a body"
             for k, body in enumerate(outcome.between):
                 where = (*path, "between", k)
-                problems += _name_problem(body, [*agents, TARGET], "a body", where, sources)
+                problems += _name_problem(body, known, what, where, sources)
             if outcome.between[0] == outcome.between[1]:
                 message = f"between must name two different bodies, but got {outcome.between}"
                 problems.append(sources.problem((*path, "between"), message))
@@ -81,17 +85,52 @@ def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
             ("rewards",) if agent.rewards is None else ("scenario", "agents", j, "rewards")
         )
         for k, term in enumerate(spec.agent_rewards(j).terms):
-            if getattr(term, "kind", None) == "closing_speed":
+            kind = getattr(term, "kind", None)
+            if kind in ("closing_speed", "agent_distance"):
                 what = f"other (of agent {agent.name!r})"
                 where = (*terms, "terms", k, "other")
                 other = str(getattr(term, "other", ""))
-                problems += _name_problem(other, others, what, where, sources)
+                known = others if kind == "closing_speed" else others[:-1]  # no target
+                problems += _name_problem(other, known, what, where, sources)
+    return problems
+
+
+def game_term_problems(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
+    """Terms that read the game's outcome (``needs_game``) are the multi-agent game's; a
+    ``capture`` term names an outcome the game has."""
+    from uavspec.rewards.registry import REWARD_TERMS
+    from uavspec.sim.world import ALL_ENDED, ELIMINATED, TIMEOUT
+
+    outcomes = [o.name or str(getattr(o, "kind", "")) for o in spec.outcomes]
+    outcomes += [*([ELIMINATED] if spec.termination.elimination else []), ALL_ENDED, TIMEOUT]
+    problems: list[Problem] = []
+    for j, agent in enumerate(spec.scenario.agents):
+        terms: KeyPath = (
+            ("rewards",) if agent.rewards is None else ("scenario", "agents", j, "rewards")
+        )
+        for k, term in enumerate(spec.agent_rewards(j).terms):
+            kind = str(getattr(term, "kind", ""))
+            if kind not in REWARD_TERMS.names() or not REWARD_TERMS.get(kind).needs_game:
+                continue
+            where: KeyPath = (*terms, "terms", k)
+            if not several_agents:
+                message = (
+                    f"reward term {kind!r} reads the game's outcome, which only the multi-agent "
+                    "game has (uavspec.envs.game.BatchedGame, a spec loaded with "
+                    "several_agents=True); the one-agent env has none"
+                )
+                problems.append(sources.problem((*where, "kind"), message, at_value=True))
+            elif kind == "capture":
+                name = str(getattr(term, "outcome", ""))
+                what = f"outcome (of agent {agent.name!r})"
+                problems += _name_problem(name, outcomes, what, (*where, "outcome"), sources)
     return problems
 
 
 def game_checks(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
     """The checks of this module; without ``several_agents``, ``outcomes`` are refused."""
     problems = outcome_problems(spec, sources) + relative_sensor_problems(spec, sources)
+    problems += game_term_problems(spec, sources, several_agents=several_agents)
     if spec.outcomes and not several_agents:
         message = (
             "outcomes are played by the multi-agent game only (uavspec.envs.game.BatchedGame, "

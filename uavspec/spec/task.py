@@ -63,6 +63,13 @@ class Termination(StrictModel):
     crash_ground: bool = Field(True, description="End the episode on ground contact.")
     crash_obstacle: bool = Field(True, description="End the episode on obstacle contact.")
     out_of_bounds: bool = Field(True, description="End the episode on leaving the world.")
+    elimination: bool = Field(
+        True,
+        description="Games of several teams: end the game (outcome `eliminated`) when every "
+        "agent of a team is out of play (crashed, out of bounds, ...) while another team has "
+        "one in play; the winner is the only team left, or `tie`. Tested after `outcomes`.",
+        exclude_if=lambda value: value,  # specs that keep the default dump (and hash) as before
+    )
 
 
 __all__ = ["Actions", "Rewards", "Scalarisation", "SensorSpec", "Termination"]

@@ -153,3 +153,64 @@ def test_cast_radius_zero_reads_as_plain_rays() -> None:
     np.testing.assert_array_equal(Rays(plain, scene).read(fr), Rays(zero, scene).read(fr))
     with pytest.raises(ValidationError):
         RaysConfig(cast_radius=-0.1)
+
+
+def _with_agents(frame, **positions):
+    """``frame`` of a game: itself (``me``) and other agents at ``positions`` (N, 3)."""
+    from dataclasses import replace
+
+    others = {"me": frame.body}
+    for name, p in positions.items():
+        others[name] = make_frame(p).body
+    return replace(frame, others=others)
+
+
+AGENT_TAGS = ["ground", "obstacle", "agent"]
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_a_ray_at_another_agent_reads_its_sphere_with_tag_agent(backend: str) -> None:
+    """Straight at an agent d = 6 m ahead: d - r = 5.7 m; the agent itself is not seen."""
+    cfg = RaysConfig(angles_deg=[0.0, 90.0, 180.0], tags=AGENT_TAGS, max_length=10.0)
+    fr = _with_agents(make_frame([0.0, 0.0, 3.0]), b=[6.0, 0.0, 3.0], c=[0.0, 0.0, 20.0])
+    with _jit.use_backend(backend):
+        got = Rays(cfg, make_scene()).read(fr).reshape(3, 5)
+    expect = np.array([
+        [0, 0, 1, 0, 0.57],  # forward: agent b's surface at 6 - 0.3 m
+        [0, 0, 0, 1, 1.0],   # left: nothing (c is far above)
+        [0, 0, 0, 1, 1.0],   # back: nothing
+    ], dtype=np.float32)  # fmt: skip
+    np.testing.assert_allclose(got, expect, rtol=1e-6)
+
+
+def test_the_nearest_of_agents_and_scene_wins_and_the_cast_radius_grows_agents() -> None:
+    obs = cylinders([(4.0, 0.0, 0.5, 10.0)], n=2)  # trunk surface 3.5 m ahead
+    fr = _with_agents(make_frame([[0.0, 0.0, 3.0], [0.0, 0.0, 3.0]], obstacles=obs),
+                      b=[[6.0, 0.0, 3.0], [2.0, 0.0, 3.0]])  # fmt: skip
+    cfg = RaysConfig(angles_deg=[0.0], tags=AGENT_TAGS, max_length=10.0, agent_radius=0.5)
+    got = Rays(cfg, make_scene()).read(fr).reshape(2, 5)
+    # env 0: the trunk hides b (3.5 m < 5.5 m); env 1: b in front of it at 1.5 m
+    np.testing.assert_allclose(got, [[0, 1, 0, 0, 0.35], [0, 0, 1, 0, 0.15]], rtol=1e-6)
+    wide = RaysConfig(angles_deg=[0.0], tags=AGENT_TAGS, max_length=10.0, agent_radius=0.5,
+                      cast_radius=0.25)  # fmt: skip
+    got = Rays(wide, make_scene()).read(fr).reshape(2, 5)
+    np.testing.assert_allclose(got[:, 4], [0.325, 0.125], rtol=1e-6)  # both grown by 0.25 m
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_without_other_agents_the_agent_tag_changes_nothing(backend: str) -> None:
+    """A one-agent frame reads bit for bit as without the tag, the agent channel at 0; an
+    agent not listed in ``tags`` is not seen."""
+    obs = cylinders([(6.0, 0.0, 1.0, 10.0)])
+    fr = make_frame([0.0, 0.0, 3.0], yaw=[0.3], obstacles=obs)
+    scene = make_scene()
+    fan = {"rays_per_direction": 3, "elevations_deg": [0.0, -30.0], "max_length": 10.0}
+    with _jit.use_backend(backend):
+        plain = Rays(RaysConfig(tags=["ground", "obstacle"], **fan), scene).read(fr)
+        tagged = Rays(RaysConfig(tags=AGENT_TAGS, **fan), scene).read(fr).reshape(-1, 5)
+        blind = Rays(RaysConfig(tags=["ground", "obstacle"], **fan), scene).read(
+            _with_agents(fr, b=[2.0, 0.6, 3.0])
+        )
+    np.testing.assert_array_equal(np.delete(tagged, 2, axis=1).reshape(1, -1), plain)
+    assert not tagged[:, 2].any()
+    np.testing.assert_array_equal(blind, plain)

@@ -18,6 +18,12 @@ whose tag is not listed blocks the ray and reads as a miss (ML-Agents would repo
 fraction with no tag). The world boundary (ceiling and walls) is virtual: it is cast, and
 blocks rays, only when ``"boundary"`` is listed in ``tags``.
 
+In a game of several agents, listing ``"agent"`` in ``tags`` makes every other agent a sphere
+of ``agent_radius`` (grown by ``cast_radius``) that the rays see: the tag reads ``agent`` where
+one is the nearest hit. The agent itself (the body at the ray origin) is not seen; an agent out
+of play stays where it was and is still seen. One-agent frames have no other agents, and their
+readings are unchanged.
+
 With the ``numba`` backend (:mod:`uavspec.sim._jit`) a reading is one compiled call
 (:mod:`uavspec.sensors._rays_kernel`: directions, casts and encoding per env); the numpy path
 below is the reference.
@@ -26,6 +32,7 @@ below is the reference.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from typing import Literal
 
 import numpy as np
@@ -36,12 +43,12 @@ from uavspec.sensors._frames import yaw_of
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim import _geometry_kernel, _jit
-from uavspec.sim.geometry import TAG_NAMES, Walls, cast_rays
+from uavspec.sim.geometry import TAG_AGENT, TAG_NAMES, Walls, cast_rays, sphere_distances
 from uavspec.sim.rotation import quat_to_matrix
-from uavspec.sim.types import Frame, SceneInfo
+from uavspec.sim.types import BodyState, Frame, SceneInfo
 from uavspec.spec.base import PositiveFloat
 
-RayTag = Literal["ground", "obstacle", "target", "boundary"]
+RayTag = Literal["ground", "obstacle", "target", "boundary", "agent"]
 
 
 def _default_tags() -> list[RayTag]:
@@ -68,7 +75,11 @@ class RaysConfig(SensorConfig):
     tags: list[RayTag] = Field(
         default_factory=_default_tags,
         min_length=1,
-        description="What the rays detect, in one-hot order.",
+        description="What the rays detect, in one-hot order; `agent`: the other agents of a "
+        "game (spheres of `agent_radius`).",
+    )
+    agent_radius: PositiveFloat = Field(
+        0.3, description="Radius [m] of the sphere an other agent is to the rays (tag `agent`)."
     )
     frame: Literal["heading", "body"] = Field(
         "heading", description="Rays turn with the heading only (level) or the full attitude."
@@ -163,7 +174,8 @@ class Rays(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         cfg = self.config
-        if _jit.backend() == "numba":
+        others = frame.others if TAG_AGENT in self.codes else None  # None: one agent
+        if _jit.backend() == "numba" and others is None:
             obs = frame.obstacles
             return _rays_kernel.read_rays(
                 frame.body.position,
@@ -189,9 +201,10 @@ class Rays(Sensor):
                 boxes=self._grown(obs.boxes, 3, 6),
                 spheres=self._grown(obs.spheres, 3, 4),
             )
+        directions = self.directions(frame)
         dist, tag = cast_rays(
             frame.body.position,
-            self.directions(frame),
+            directions,
             cfg.max_length,
             self.ground,
             obs,
@@ -200,6 +213,8 @@ class Rays(Sensor):
             ceiling=self.ceiling,
             walls=self.walls,
         )
+        if others is not None:
+            dist, tag = self._with_agents(frame.body.position, others, directions, dist, tag)
         t = len(self.codes)
         out = np.empty((*tag.shape, t + 2), dtype=np.float32)
         for i, code in enumerate(self.codes):
@@ -208,6 +223,24 @@ class Rays(Sensor):
         out[..., t] = ~seen
         out[..., t + 1] = np.where(seen, dist / cfg.max_length, 1.0)
         return out.reshape(tag.shape[0], -1)
+
+    def _with_agents(
+        self,
+        origin: np.ndarray,
+        others: Mapping[str, BodyState],
+        directions: np.ndarray,
+        dist: np.ndarray,
+        tag: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``(dist, tag)`` with the agents ``others`` as spheres of ``agent_radius +
+        cast_radius``: tag ``agent`` where one is hit strictly nearer than the scene (and within
+        ``max_length``). A body at the ray ``origin`` is the agent itself, and left out."""
+        centers = np.stack([b.position for b in others.values()], axis=1)  # (N, S, 3)
+        own = np.all(centers == origin[:, None], axis=2)
+        radius = self.config.agent_radius + self.config.cast_radius
+        t = sphere_distances(origin, directions, centers, radius, skip=own)
+        hit = (t < dist) & (t <= self.config.max_length)
+        return np.where(hit, t, dist), np.where(hit, TAG_AGENT, tag).astype(tag.dtype)
 
     def _grown(self, solids: np.ndarray, first: int, stop: int) -> np.ndarray:
         """``solids`` with the size columns ``first:stop`` (a radius, or a box's half extents)

@@ -30,8 +30,10 @@ TAG_GROUND = 1
 TAG_OBSTACLE = 2
 TAG_TARGET = 3
 TAG_BOUNDARY = 4
-TAG_NAMES: tuple[str, ...] = ("none", "ground", "obstacle", "target", "boundary")
-"""Names of the tag codes returned by :func:`cast_rays`, indexed by code."""
+TAG_AGENT = 5
+TAG_NAMES: tuple[str, ...] = ("none", "ground", "obstacle", "target", "boundary", "agent")
+"""Names of the tag codes returned by :func:`cast_rays`, indexed by code (``agent``: another
+agent of a game, cast by the ray sensor with :func:`sphere_distances`)."""
 
 _EPS = 1e-12
 
@@ -127,6 +129,29 @@ def _sphere_t(o: np.ndarray, d: np.ndarray, center: np.ndarray, radius: np.ndarr
     sq = np.sqrt(np.maximum(disc, 0.0))
     hit = (disc >= 0) & (sq - b >= 0)
     return np.where(hit, np.maximum(-b - sq, 0.0), np.inf)
+
+
+def sphere_distances(
+    origins: np.ndarray,
+    directions: np.ndarray,
+    centers: np.ndarray,
+    radius: float,
+    skip: np.ndarray | None = None,
+) -> np.ndarray:
+    """(N, R) distance [m] along rays ``directions`` (N, R, 3) from ``origins`` (N, 3) to the
+    nearest of S spheres of ``radius`` [m] per env, ``centers`` (N, S, 3), leaving out those
+    where ``skip`` (N, S) holds; ``inf`` where none is hit, 0 from inside one (the sphere
+    equation of :func:`cast_rays`)."""
+    origins = np.asarray(origins, dtype=np.float64)
+    directions = np.asarray(directions, dtype=np.float64)
+    best = np.full(directions.shape[:2], np.inf)
+    r = np.full(origins.shape[0], float(radius))
+    for k in range(centers.shape[1]):
+        t = _sphere_t(origins, directions, centers[:, k], r)
+        if skip is not None:
+            t = np.where(skip[:, k, None], np.inf, t)
+        np.minimum(best, t, out=best)
+    return best
 
 
 class _Rays:
@@ -362,6 +387,7 @@ def _masked_min(values: np.ndarray, mask: np.ndarray) -> np.ndarray:
 
 
 __all__ = [
+    "TAG_AGENT",
     "TAG_BOUNDARY",
     "TAG_GROUND",
     "TAG_NAMES",
@@ -371,4 +397,5 @@ __all__ = [
     "Walls",
     "cast_rays",
     "obstacle_clearance",
+    "sphere_distances",
 ]

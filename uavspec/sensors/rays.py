@@ -51,6 +51,10 @@ from uavspec.spec.base import PositiveFloat
 RayTag = Literal["ground", "obstacle", "target", "boundary", "agent"]
 
 
+AGENT_RADIUS = 0.3
+"""The default ``agent_radius`` [m]."""
+
+
 def _default_tags() -> list[RayTag]:
     return ["ground", "obstacle", "target"]
 
@@ -79,7 +83,9 @@ class RaysConfig(SensorConfig):
         "game (spheres of `agent_radius`).",
     )
     agent_radius: PositiveFloat = Field(
-        0.3, description="Radius [m] of the sphere an other agent is to the rays (tag `agent`)."
+        AGENT_RADIUS,
+        description="Radius [m] of the sphere another agent is to the rays (tag `agent`).",
+        exclude_if=lambda value: value == AGENT_RADIUS,  # specs dump (and hash) as before
     )
     frame: Literal["heading", "body"] = Field(
         "heading", description="Rays turn with the heading only (level) or the full attitude."

@@ -84,4 +84,4 @@ def test_the_parallel_env_gives_the_batched_games_numbers() -> None:
             assert truncations[agent] == batched.truncated[agent][0]
             assert infos[agent]["outcome"] == batched.infos[agent]["outcome"][0]
     assert game.done.all()
-    assert infos[next(iter(infos))]["outcome"] in ("capture", "escape", "all_ended")
+    assert infos[next(iter(infos))]["outcome"] in ("capture", "escape", "eliminated", "all_ended")

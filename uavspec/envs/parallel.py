@@ -9,9 +9,9 @@
 ``possible_agents`` are the spec's agents in scenario order; ``agents`` those still in play
 (an agent leaves on the step that ends its episode: its own event, or the game's outcome).
 ``infos[agent]`` holds ``reward_terms`` (name -> float, they sum to the reward), ``event``
-(the agent's own: success, crash_ground, ...; ``running``), ``team``, and the game's
-``outcome`` (an outcome's name, ``all_ended``, ``timeout`` or ``running``) and ``winner`` (a
-team, ``tie``, or ``""``). Every quantity comes from :class:`~uavspec.envs.game.BatchedGame`
+(the agent's own: success, crash_ground, ..., crash_agent; ``running``), ``team``, and the
+game's ``outcome`` (an outcome's name, ``eliminated``, ``all_ended``, ``timeout`` or
+``running``) and ``winner`` (a team, ``tie``, or ``""``). Every quantity comes from :class:`~uavspec.envs.game.BatchedGame`
 with N = 1, so this env and the batched game give the same numbers for the same seed.
 """
 

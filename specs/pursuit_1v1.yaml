@@ -1,5 +1,6 @@
 # 1-vs-1 pursuit and evasion with point masses: the pursuer (6 m/s) must come within 1 m of the
-# evader (5 m/s) before the time limit; otherwise the evader's team wins.
+# evader (5 m/s) before the time limit; otherwise the evader's team wins. An agent that crashes
+# or leaves the world loses the game for its team (`eliminated`, termination.elimination).
 # A game of several agents: load it with load_spec(path, several_agents=True) and play it with
 # uavspec.envs.game.BatchedGame (N games at once) or uavspec.envs.parallel.UavParallelEnv
 # (PettingZoo). `uavspec run` does not train it yet (it trains one agent).
@@ -24,6 +25,7 @@ scenario:
       rewards:
         terms:
           - {kind: closing_speed, other: evader, max_speed: 11.0, weight: 1.0}
+          - {kind: capture, outcome: capture, weight: 10.0}
           - {kind: time_penalty, weight: 0.01}
     - name: evader
       team: evaders
@@ -36,6 +38,7 @@ scenario:
       rewards:
         terms:
           - {kind: closing_speed, other: pursuer, max_speed: 11.0, weight: -1.0}
+          - {kind: capture, outcome: capture, weight: -10.0}
           - {kind: ground_collision, weight: 10.0}
           - {kind: out_of_bounds, weight: 10.0}
 

@@ -29,11 +29,13 @@ def test_the_game_path_accepts_several_agents_teams_and_outcomes() -> None:
 def test_the_one_agent_path_still_refuses_them_naming_the_keys() -> None:
     messages = _messages(PURSUIT, several=False)  # sorted by line
     assert [m.split(":")[0] for m in messages] == [
-        "scenario.agents.0.team", "scenario.agents.1", "scenario.agents.1.team", "outcomes",
+        "scenario.agents.0.team", "scenario.agents.0.rewards.terms.1.kind", "scenario.agents.1",
+        "scenario.agents.1.team", "scenario.agents.1.rewards.terms.1.kind", "outcomes",
     ]  # fmt: skip
-    assert "several agents are not supported yet" in messages[1]
     assert "teams are not supported yet" in messages[0]
-    assert "outcomes are played by the multi-agent game only" in messages[3]
+    assert "reward term 'capture' reads the game's outcome" in messages[1]
+    assert "several agents are not supported yet" in messages[2]
+    assert "outcomes are played by the multi-agent game only" in messages[5]
 
 
 def test_outcomes_of_a_one_agent_spec_are_refused_unless_for_the_game() -> None:
@@ -102,12 +104,15 @@ def test_capture_names_an_outcome_and_agent_distance_another_agent() -> None:
 
 def test_a_collision_names_agents_or_teams() -> None:
     crash = {"kind": "collision", "between": ["pursuers", "evadr"], "within": 0.5, "winner": "tie"}
-    assert _messages(PURSUIT, {"outcomes": [crash]}) == [
+    capture = {"kind": "proximity", "name": "capture", "between": ["pursuer", "evader"],
+               "within": 1.0, "winner": "pursuers"}  # fmt: skip
+    assert _messages(PURSUIT, {"outcomes": [crash, capture]}) == [
         "outcomes.0.between.1: an agent or team must be one of 'pursuer', 'evader', 'pursuers', "
         "'evaders', but got 'evadr'; did you mean 'evader'?"
     ]
     crash["between"] = ["pursuers", "evader"]
-    assert load_spec(PURSUIT, {"outcomes": [crash]}, several_agents=True).outcomes[0].within == 0.5
+    spec = load_spec(PURSUIT, {"outcomes": [crash, capture]}, several_agents=True)
+    assert spec.outcomes[0].within == 0.5
 
 
 def test_elimination_is_on_by_default_and_dumped_only_when_off() -> None:

@@ -292,3 +292,21 @@ def test_capture_and_team_outcome_reward_the_capturer_and_charge_the_captured() 
     assert infos["pursuer"]["outcome"].tolist() == ["capture"]
     assert reward["pursuer"].tolist() == [11.0]  # 10 for the capture, 1 for the win
     assert reward["evader"].tolist() == [-12.0]  # -10 captured, -2 for the loss
+
+
+def test_rays_of_a_group_see_the_other_agents_not_themselves(tmp_path: Path) -> None:
+    """blue_1 and blue_2 share a group (rows of one frame): each ray reads the nearest other
+    agent, 10 m - 0.5 m away, and the hunter between them hides the far blue."""
+    rays = {"kind": "rays", "angles_deg": [0.0, 180.0], "tags": ["agent"], "max_length": 40.0}
+    over = {
+        "sensors": [{**rays, "agent_radius": 0.5}],
+        "scenario.agents.0.spawn": {"kind": "fixed", "position": [0, 0, 4]},
+        "scenario.agents.1.spawn": {"kind": "fixed", "position": [10, 0, 4]},
+        "scenario.agents.2.spawn": {"kind": "fixed", "position": [-10, 0, 4]},
+        "scenario.agents.2.yaw_deg": [0.0, 0.0],
+    }
+    game = BatchedGame(three_agents(tmp_path, over), 2, seed=0)
+    obs = game.reset()
+    hit, miss = [1.0, 0.0, 9.5 / 40.0], [0.0, 1.0, 1.0]  # [agent, miss, distance]
+    np.testing.assert_allclose(obs["blue_1"], [miss + hit] * 2, rtol=1e-6)  # hunter behind
+    np.testing.assert_allclose(obs["blue_2"], [hit + miss] * 2, rtol=1e-6)  # hunter ahead

@@ -1,9 +1,10 @@
-"""Cross-field checks of several agents: teams, game outcomes and relative sensors.
+"""Cross-field checks of several agents: teams, game outcomes, relative sensors, game terms.
 
 The one-agent env (``BatchedSim``, ``uavspec run``) refuses several agents and teams
-(:func:`uavspec.spec._checks.single_agent`) and outcomes; a spec loaded for the multi-agent
-game (``several_agents=True``) accepts them. Both check that every body an outcome or a
-relative sensor names exists.
+(:func:`uavspec.spec._checks.single_agent`), outcomes and the reward terms that read the
+game's outcome (``needs_game``: capture, team_outcome); a spec loaded for the multi-agent game
+(``several_agents=True``) accepts them. Both check that every body an outcome, a relative
+sensor or a term between agents names exists, and a ``capture`` term's outcome.
 """
 
 from __future__ import annotations

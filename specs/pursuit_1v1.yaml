@@ -1,5 +1,6 @@
 # 1-vs-1 pursuit and evasion with point masses: the pursuer (6 m/s) must come within 1 m of the
-# evader (5 m/s) before the time limit; otherwise the evader's team wins.
+# evader (5 m/s) before the time limit; otherwise the evader's team wins. An agent that crashes
+# or leaves the world loses the game for its team (`eliminated`, termination.elimination).
 # Study: uavspec run specs/pursuit_1v1.yaml  (both sides learn with PPO at the same time, in the
 # same games; 2 trials, about a minute on 2 cores). Play it with uavspec.envs.game.BatchedGame
 # (N games at once), uavspec.envs.multi_vector.GameVectorEnv (autoreset) or
@@ -25,6 +26,7 @@ scenario:
       rewards:
         terms:
           - {kind: closing_speed, other: evader, max_speed: 11.0, weight: 1.0}
+          - {kind: capture, outcome: capture, weight: 10.0}
           - {kind: time_penalty, weight: 0.01}
     - name: evader
       team: evaders
@@ -37,6 +39,7 @@ scenario:
       rewards:
         terms:
           - {kind: closing_speed, other: pursuer, max_speed: 11.0, weight: -1.0}
+          - {kind: capture, outcome: capture, weight: -10.0}
           - {kind: ground_collision, weight: 10.0}
           - {kind: out_of_bounds, weight: 10.0}
 

@@ -1,5 +1,5 @@
-# 1-vs-1 pursuit and evasion with point masses: the pursuer (6 m/s) must come within 1 m of the
-# evader (5 m/s) before the time limit; otherwise the evader's team wins. An agent that crashes
+# 1-vs-1 pursuit and evasion with point masses: the pursuer (6 m/s) must come within 2 m of the
+# evader (4.5 m/s) before the time limit; otherwise the evader's team wins. An agent that crashes
 # or leaves the world loses the game for its team (`eliminated`, termination.elimination).
 # Study: uavspec run specs/pursuit_1v1.yaml  (both sides learn with PPO at the same time, in the
 # same games; 2 trials, about a minute on 2 cores). Play it with uavspec.envs.game.BatchedGame
@@ -25,12 +25,13 @@ scenario:
         - {kind: velocity_world}
       rewards:
         terms:
-          - {kind: closing_speed, other: evader, max_speed: 11.0, weight: 1.0}
-          - {kind: capture, outcome: capture, weight: 10.0}
-          - {kind: time_penalty, weight: 0.01}
+          - {kind: team_outcome, win: 1.0, loss: -1.0, tie: 0.0, weight: 10.0}
+          - {kind: closing_speed, other: evader, max_speed: 10.5, weight: 0.5}
+          - {kind: ground_collision, weight: 10.0}
+          - {kind: out_of_bounds, weight: 10.0}
     - name: evader
       team: evaders
-      dynamics: {kind: point_mass, control: velocity, frame: world, max_speed: 5.0}
+      dynamics: {kind: point_mass, control: velocity, frame: world, max_speed: 4.5}
       spawn: {kind: uniform_box, low: [10, 10, 3], high: [15, 15, 6]}
       sensors:
         - {kind: relative, other: pursuer, quantities: [position, velocity], frame: world}
@@ -38,8 +39,8 @@ scenario:
         - {kind: velocity_world}
       rewards:
         terms:
-          - {kind: closing_speed, other: pursuer, max_speed: 11.0, weight: -1.0}
-          - {kind: capture, outcome: capture, weight: -10.0}
+          - {kind: team_outcome, win: 1.0, loss: -1.0, tie: 0.0, weight: 10.0}
+          - {kind: closing_speed, other: pursuer, max_speed: 10.5, weight: -0.5}
           - {kind: ground_collision, weight: 10.0}
           - {kind: out_of_bounds, weight: 10.0}
 
@@ -53,7 +54,7 @@ rewards:
 termination: {max_steps: 200}                    # 20 s
 
 outcomes:
-  - {kind: proximity, name: capture, between: [pursuer, evader], within: 1.0, winner: pursuers}
+  - {kind: proximity, name: capture, between: [pursuer, evader], within: 2.0, winner: pursuers}
   - {kind: time_limit, name: escape, winner: evaders}
 
 # Independent learners: each role is a PPO learner of its own; both train at the same time in
@@ -66,10 +67,10 @@ algorithms:
     roles:
       pursuer:
         agents: [pursuer]
-        algorithm: {kind: ppo, num_steps: 32, num_minibatches: 4, update_epochs: 4}
+        algorithm: &ppo {kind: ppo, num_steps: 32, num_minibatches: 4, update_epochs: 8, log_std_init: -0.5}
       evader:
         agents: [evader]
-        algorithm: {kind: ppo, num_steps: 32, num_minibatches: 4, update_epochs: 4}
+        algorithm: *ppo
 
 curriculum:
   stages:
@@ -77,8 +78,8 @@ curriculum:
       trials: 2
       search:
         ppo_vs_ppo:
-          roles.pursuer.algorithm.learning_rate: {kind: log_uniform, low: 3.0e-4, high: 1.0e-3}
-          roles.evader.algorithm.learning_rate: {kind: log_uniform, low: 3.0e-4, high: 1.0e-3}
+          roles.pursuer.algorithm.learning_rate: {kind: log_uniform, low: 1.0e-3, high: 3.0e-3}
+          roles.evader.algorithm.learning_rate: {kind: log_uniform, low: 1.0e-3, high: 3.0e-3}
       eval_every: 20000
       eval_episodes: 64
       select: {metric: eval/win_rate/pursuers, mode: max, last_k: 2}

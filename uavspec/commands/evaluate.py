@@ -6,6 +6,12 @@ both observation layouts. ``--set`` overrides apply last, over a stage's or a sc
 ``--scenario NAME`` evaluates one scenario of the study spec's evaluation set exactly as
 ``uavspec run`` does: the run's evaluation seed, episodes, layouts, envs and action mode
 (each can still be changed by its option), so a run's checkpoint gives its results.json entry.
+
+A game's checkpoint (several roles) plays K games of a spec of several agents: every team's
+wins with a Wilson interval, ties, outcome counts and each role's mean return. ``--play
+AGENT=SOURCE`` gives an agent another policy: a checkpoint (``path``, or ``path#role`` for a
+role of a game checkpoint) or a script (``script:evade,other=pursuer``), so checkpoints of
+different runs (one per role) meet in the same games.
 """
 
 from __future__ import annotations
@@ -47,6 +53,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--num-envs", type=int, default=None, help="envs stepped at once (default min(N, 100))"
     )
     p.add_argument("--stochastic", action="store_true", help="sample actions (default: mean)")
+    p.add_argument(
+        "--play",
+        action="append",
+        default=[],
+        metavar="AGENT=SOURCE",
+        help="a game's agent played by SOURCE: a checkpoint path (path#role for a role of a "
+        "game checkpoint) or script:NAME[,key=value...]; repeatable",
+    )
     add_set_argument(p)
     p.add_argument("--json", default=None, metavar="FILE", help="also save the table as JSON")
     p.set_defaults(func=run)
@@ -180,6 +194,108 @@ def _spec_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[st
     return record
 
 
+def parse_play(entries: Sequence[str]) -> dict[str, dict[str, Any]]:
+    """``--play`` entries as agent -> policy source mapping (see the module docstring)."""
+    import yaml
+
+    out: dict[str, dict[str, Any]] = {}
+    for entry in entries:
+        agent, sep, source = entry.partition("=")
+        if not sep or not agent or not source:
+            raise UavspecError(f"--play needs AGENT=SOURCE, but got {entry!r}")
+        if source.startswith("script:"):
+            name, *pairs = source[len("script:") :].split(",")
+            mapping: dict[str, Any] = {"kind": "scripted", "script": name}
+            for pair in pairs:
+                key, eq, value = pair.partition("=")
+                if not eq:
+                    raise UavspecError(f"--play {entry!r}: {pair!r} is not key=value")
+                mapping[key] = yaml.safe_load(value)
+        else:
+            path, _, role = source.partition("#")
+            mapping = {"kind": "checkpoint", "path": path, "role": role or None}
+        out[agent] = mapping
+    return out
+
+
+def _game_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[str, Any]:
+    """K games of the spec (or its ``--stage`` / ``--scenario``) played by the checkpoint's
+    roles, ``--play`` sources replacing an agent's."""
+    from uavspec.algos.independent.checkpoint import fixed_source_policy, game_members
+    from uavspec.algos.independent.members import Fixed
+    from uavspec.commands._scenario import evaluation_scenario, evaluation_seed, stage_spec
+    from uavspec.study.game_scenarios import evaluate_games, is_game_checkpoint
+
+    play = parse_play(args.play)
+    if args.scenario is not None:
+        plan, scenario = evaluation_scenario(args.spec, args.scenario, overrides, quick=args.quick)
+        spec, name = scenario.spec, scenario.description
+        episodes = scenario.episodes if args.episodes is None else args.episodes
+        seed = evaluation_seed(plan) if args.seed is None else args.seed
+    else:
+        spec = stage_spec(args.spec, args.stage, overrides)
+        name = spec.name if args.stage is None else f"{spec.name}:{args.stage}"
+        episodes = 100 if args.episodes is None else args.episodes
+        seed = spec.seed if args.seed is None else args.seed
+    checkpoint = Path(args.checkpoint)
+    from_game = is_game_checkpoint(checkpoint)
+
+    def members_of(env: Any) -> list[Any]:
+        unknown = [a for a in play if a not in env.agents]
+        if unknown:
+            raise UavspecError(f"--play names {unknown}, not agents of {spec.name!r}")
+        members: list[Any] = []
+        if from_game:
+            for member in game_members(checkpoint, env, seed=seed):
+                kept = tuple(a for a in member.agents if a not in play)
+                if kept:
+                    policies = {a: member.policies[a] for a in kept}
+                    members.append(Fixed(member.name, kept, policies))
+        else:  # a one-agent checkpoint plays every agent --play does not name
+            rest = tuple(a for a in env.agents if a not in play)
+            source = {"kind": "checkpoint", "path": str(checkpoint)}
+            if rest:
+                members.append(Fixed("checkpoint", rest, fixed_source_policy(source, rest, env, seed)))
+        for agent, source in play.items():
+            members.append(Fixed(agent, (agent,), fixed_source_policy(source, (agent,), env, seed)))
+        missing = [a for a in env.agents if not any(a in m.agents for m in members)]
+        if missing:
+            raise UavspecError(f"agents {missing} have no policy: give them --play AGENT=SOURCE")
+        return members
+
+    num_envs = args.num_envs if args.num_envs is not None else min(episodes, 100)
+    record = evaluate_games(spec, members_of, episodes=episodes, seed=seed, num_envs=num_envs)
+    record.update(scenario=name, checkpoint=str(checkpoint), play=args.play)
+    return record
+
+
+def print_game_evaluation(record: dict[str, Any], title: str) -> None:
+    """Games, each team's wins with intervals, ties, outcomes and returns, with rich."""
+    from rich.table import Table
+
+    from uavspec._console import console
+
+    table = Table(title=title, show_header=True)
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    n = record["episodes"]
+    table.add_row("games", str(n))
+
+    def share(entry: dict[str, Any]) -> str:
+        low, high = entry["interval"]
+        return f"{entry['count']}/{n} ({entry['rate']:.0%}) [{low:.2f}, {high:.2f}]"
+
+    for team, entry in record["wins"].items():
+        table.add_row(f"wins: {team}", share(entry))
+    table.add_row("ties", share(record["ties"]))
+    for outcome, count in record["outcomes"].items():
+        table.add_row(f"outcome: {outcome}", str(count))
+    for role, value in record["returns_by_role"].items():
+        table.add_row(f"mean return: {role}", f"{value:.2f}")
+    table.add_row("mean length [steps]", f"{record['mean_length']:.1f}")
+    console().print(table)
+
+
 def run(args: argparse.Namespace) -> int:
     from uavspec.commands._options import parse_overrides
 
@@ -188,6 +304,17 @@ def run(args: argparse.Namespace) -> int:
     if args.num_envs is not None and args.num_envs < 1:
         raise UavspecError(f"--num-envs must be >= 1, but got --num-envs={args.num_envs}")
     overrides = parse_overrides(args.overrides)
+    from uavspec.study.game_scenarios import is_game_checkpoint
+
+    if is_game_checkpoint(Path(args.checkpoint)) or args.play:
+        record = _game_record(args, overrides)
+        print_game_evaluation(record, f"uavspec evaluate: {Path(args.checkpoint).name} on "
+                              f"{record['scenario']}")  # fmt: skip
+        if args.json:
+            out = Path(args.json)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8")
+        return 0
     if args.scenario is not None:
         record = _scenario_record(args, overrides)
     else:

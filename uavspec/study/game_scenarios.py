@@ -10,6 +10,7 @@ episode return.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from statistics import fmean
 from typing import Any
@@ -21,6 +22,7 @@ from uavspec.algos.independent.checkpoint import game_members
 from uavspec.algos.independent.games import TIE, play_evaluation
 from uavspec.envs.multi_vector import GameVectorEnv
 from uavspec.study.evaluate import wilson_interval
+from uavspec.spec.models import Spec
 from uavspec.study.plan import PlannedScenario
 
 
@@ -51,29 +53,32 @@ def count_record(winners: list[str], outcomes: list[str], teams: list[str]) -> d
     }
 
 
-def evaluate_game_scenario(
-    checkpoint: Path,
-    scenario: PlannedScenario,
+def evaluate_games(
+    spec: Spec,
+    members_of: Callable[[GameVectorEnv], list[Any]],
     *,
+    episodes: int,
     seed: int,
     num_envs: int,
-    device: str = "cpu",
+    primary: str | None = None,
 ) -> dict[str, Any]:
-    """The evaluation dict of a game checkpoint on ``scenario`` (see the module docstring):
-    ``scenario.episodes`` games, ``num_envs`` at a time, batch ``b`` seeded ``seed + b``."""
+    """``episodes`` games of ``spec``, ``num_envs`` at a time (batch ``b`` seeded ``seed + b``),
+    played by ``members_of(env)`` (each acting deterministically for its agents). The record
+    of the module docstring; ``primary``: the team whose wins are ``successes`` (default: the
+    first member's)."""
     winners: list[str] = []
     outcomes: list[str] = []
     returns: dict[str, list[float]] = {}
     lengths: list[float] = []
-    left, batch = scenario.episodes, 0
+    left, batch = episodes, 0
     teams: list[str] = []
-    primary = ""
     while left > 0:
         n = min(num_envs, left)
-        env = GameVectorEnv(scenario.spec, n, seed=seed + batch)
+        env = GameVectorEnv(spec, n, seed=seed + batch)
         teams = sorted(set(env.teams.values()))
-        primary = primary_team(checkpoint, env)
-        members = game_members(checkpoint, env, device=device, seed=seed)
+        members = members_of(env)
+        if primary is None:
+            primary = env.teams[members[0].agents[0]]
         played = play_evaluation(env, members, seed=seed + batch)
         winners += played["winners"]
         outcomes += played["outcomes"]
@@ -83,11 +88,10 @@ def evaluate_game_scenario(
             returns.setdefault(member.name, []).extend(values.tolist())
         left -= n
         batch += 1
+    assert primary is not None
     counts = count_record(winners, outcomes, teams)
     wins = counts["wins"][primary]
     return {
-        "scenario": scenario.description,
-        "set": scenario.set,
         "seed": seed,
         "episodes": counts["games"],
         "primary_team": primary,
@@ -102,4 +106,31 @@ def evaluate_game_scenario(
     }
 
 
-__all__ = ["count_record", "evaluate_game_scenario", "is_game_checkpoint", "primary_team"]
+def evaluate_game_scenario(
+    checkpoint: Path,
+    scenario: PlannedScenario,
+    *,
+    seed: int,
+    num_envs: int,
+    device: str = "cpu",
+) -> dict[str, Any]:
+    """The evaluation dict of a game checkpoint on ``scenario`` (the final test of a game)."""
+    probe = GameVectorEnv(scenario.spec, 1, seed=seed)
+    record = evaluate_games(
+        scenario.spec,
+        lambda env: game_members(checkpoint, env, device=device, seed=seed),
+        episodes=scenario.episodes,
+        seed=seed,
+        num_envs=num_envs,
+        primary=primary_team(checkpoint, probe),
+    )
+    return {"scenario": scenario.description, "set": scenario.set, **record}
+
+
+__all__ = [
+    "count_record",
+    "evaluate_game_scenario",
+    "evaluate_games",
+    "is_game_checkpoint",
+    "primary_team",
+]

@@ -175,6 +175,13 @@ def test_a_role_of_a_game_checkpoint_can_drive_an_agent(spec: Any, tmp_path: Pat
         load_role(result.checkpoint, "nobody")
     with pytest.raises(Exception, match="name one with `role`"):
         load_role(result.checkpoint, None)
+    from uavspec.policies.facts import spec_facts
+    from uavspec.policies.sources import CheckpointSource, make_policy
+
+    source = CheckpointSource(path=result.checkpoint.name, role="evader")
+    facts = spec_facts(spec)
+    policy = make_policy(source, agent="evader", facts=facts, base_dir=tmp_path, seed=0)
+    assert policy.act(np.zeros((2, 13), np.float32)).shape == (2, 4)
 
 
 # --- configuration errors -------------------------------------------------------------------

@@ -169,8 +169,9 @@ def test_capture_ends_the_game_for_the_pursuers() -> None:
         if game.done.any():
             break
     assert game.done.all() and len(gaps) < 30
-    # not before: the pursuer was more than 1 m away at the end of the decision before
-    assert np.all(gaps[-2] > 1.0) and np.all(gaps[-1] < 1.6)
+    # not before: the pursuer was more than `within` away at the end of the decision before
+    within = game.spec.outcomes[0].within
+    assert np.all(gaps[-2] > within) and np.all(gaps[-1] < within + 0.6)
     assert infos["pursuer"]["outcome"].tolist() == ["capture"] * 3
     assert infos["evader"]["winner"].tolist() == ["pursuers"] * 3
     assert terminated["pursuer"].all() and terminated["evader"].all()

@@ -102,15 +102,6 @@ def test_a_scripted_source_makes_its_script() -> None:
         make_policy(source, agent="nobody", facts=spec_facts(spec), base_dir=Path("."), seed=0)
 
 
-def test_a_checkpoint_role_is_not_supported_yet() -> None:
-    spec = load_spec(PURSUIT, several_agents=True)
-    source = CheckpointSource(path="policy.pt", role="pursuer")
-    with pytest.raises(
-        UavspecError, match=r"agent 'evader': checkpoint role='pursuer' is not supported"
-    ):
-        make_policy(source, agent="evader", facts=spec_facts(spec), base_dir=Path("."), seed=0)
-
-
 def test_a_checkpoint_drives_an_agent_of_its_sizes_and_refuses_others(tmp_path: Path) -> None:
     """A PPO checkpoint trained on the evader's view drives the evader (relative path from
     base_dir); one trained on a one-agent quadrotor spec has other sizes and is refused."""

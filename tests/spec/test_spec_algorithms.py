@@ -44,7 +44,8 @@ def test_schema_has_every_field_of_each_algorithm_described(
     properties = entry["properties"]
     assert set(properties) == {*config.model_fields, "enabled"}
     assert entry["additionalProperties"] is False
-    assert entry["required"] == ["kind"]
+    required = [n for n, f in config.model_fields.items() if f.is_required() and n != "kind"]
+    assert entry["required"] == ["kind", *required]  # roles: a game's algorithm names them
     assert properties["kind"]["const"] == kind
     undocumented = [name for name, field in properties.items() if not field.get("description")]
     assert undocumented == []

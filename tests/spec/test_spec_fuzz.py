@@ -14,13 +14,16 @@ import shutil
 import traceback
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 import yaml
 
 from uavspec.envs.factory import make_env
+from uavspec.envs.parallel import UavParallelEnv
 from uavspec.errors import SpecError
+from uavspec.spec._game_checks import is_game
 from uavspec.spec.loader import load_spec
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -137,6 +140,9 @@ def _run_mutant(spec_path: Path, tree: Path, text: str) -> str | None:
     except Exception:
         return f"load_spec raised outside SpecError:\n{traceback.format_exc()}"
     try:
+        if is_game(spec):
+            _play_game(spec)
+            return None
         env = make_env(spec, seed=0)
         env.reset(seed=0)
         env.action_space.seed(0)
@@ -148,6 +154,19 @@ def _run_mutant(spec_path: Path, tree: Path, text: str) -> str | None:
     except Exception:
         return f"a spec that loads fails in its env:\n{traceback.format_exc()}"
     return None
+
+
+def _play_game(spec: Any) -> None:
+    """A few steps of random actions in one game of a spec of several agents."""
+    game = UavParallelEnv(spec, seed=0)
+    game.reset(seed=0)
+    rng = np.random.default_rng(0)
+    for _ in range(STEPS):
+        if not game.agents:
+            game.reset()
+        actions = {a: rng.uniform(-1, 1, game.action_space(a).shape) for a in game.agents}
+        game.step(actions)
+    game.close()
 
 
 def _ids() -> list[str]:

@@ -27,13 +27,14 @@ def test_the_game_path_accepts_several_agents_teams_and_outcomes() -> None:
 
 
 def test_the_one_agent_path_still_refuses_them_naming_the_keys() -> None:
-    messages = _messages(PURSUIT, several=False)  # sorted by line
+    one_agent_study = {"algorithms": [], "curriculum": None, "evaluation": None}
+    messages = _messages(PURSUIT, one_agent_study, several=False)  # sorted by line
     assert [m.split(":")[0] for m in messages] == [
-        "scenario.agents.0.team", "scenario.agents.0.rewards.terms.1.kind", "scenario.agents.1",
-        "scenario.agents.1.team", "scenario.agents.1.rewards.terms.1.kind", "outcomes",
+        "scenario.agents.0.team", "scenario.agents.0.rewards.terms.0.kind", "scenario.agents.1",
+        "scenario.agents.1.team", "scenario.agents.1.rewards.terms.0.kind", "outcomes",
     ]  # fmt: skip
     assert "teams are not supported yet" in messages[0]
-    assert "reward term 'capture' reads the game's outcome" in messages[1]
+    assert "reward term 'team_outcome' reads the game's outcome" in messages[1]
     assert "several agents are not supported yet" in messages[2]
     assert "outcomes are played by the multi-agent game only" in messages[5]
 
@@ -55,7 +56,7 @@ def test_unknown_bodies_winners_and_self_references_are_located() -> None:
         "outcomes.0.between": ["pursuer", "evadr"],
         "outcomes.1.winner": "evaders_team",
         "scenario.agents.0.sensors.0.other": "pursuer",
-        "scenario.agents.1.rewards.terms.0.other": "nobody",
+        "scenario.agents.1.rewards.terms.1.other": "nobody",
     }
     assert _messages(PURSUIT, over) == [  # in the order of the overrides
         "outcomes.0.between.1: a body must be one of 'pursuer', 'evader', 'target', but got "
@@ -64,7 +65,7 @@ def test_unknown_bodies_winners_and_self_references_are_located() -> None:
         "'evaders_team'; did you mean 'evaders'?",
         "scenario.agents.0.sensors.0.other: other (of agent 'pursuer') must be one of 'evader', "
         "'target', but got 'pursuer'",
-        "scenario.agents.1.rewards.terms.0.other: other (of agent 'evader') must be one of "
+        "scenario.agents.1.rewards.terms.1.other: other (of agent 'evader') must be one of "
         "'pursuer', 'target', but got 'nobody'",
     ]
 

@@ -157,7 +157,8 @@ def role_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
         if algorithm.kind not in ALGORITHM_CONFIGS:
             continue  # reported by algorithm_configs
         if not getattr(ALGORITHM_CONFIGS.get(algorithm.kind), "plays_games", False):
-            if is_game(spec) and algorithm.enabled:
+            several = len(agents) > 1 or any(a.team for a in spec.scenario.agents)
+            if several and algorithm.enabled:
                 message = (
                     f"{algorithm.kind} trains one agent, but this scenario is a game of "
                     f"{len(agents)} agents: train them in roles (kind: independent, roles: ...)"

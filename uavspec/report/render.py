@@ -24,6 +24,8 @@ from uavspec.report.scenarios import scenario_section
 from uavspec.report.table import TIMING_MARK, Table, to_csv, to_latex, to_markdown
 from uavspec.report.tables import (
     effectiveness_table,
+    game_table,
+    is_game_evaluation,
     resolved_hyperparameter_tables,
     seed_repeats_table,
     stage_tables,
@@ -126,6 +128,9 @@ def _evaluation_sections(run_dir: Path, results: Results, out: Path) -> list[str
     scenarios = scenario_table(results)
     if scenarios is not None:
         lines += ["## Evaluation scenarios", "", _write_table(scenarios, out), ""]
+    games = game_table(results)
+    if games is not None:
+        lines += ["## Games", "", _write_table(games, out), ""]
     table = effectiveness_table(results)
     if table is not None:
         heading = "## Evaluation" if scenarios is None else "## Headline scenario in detail"
@@ -133,7 +138,7 @@ def _evaluation_sections(run_dir: Path, results: Results, out: Path) -> list[str
         figure = plot_outcomes(results, out / "plots" / "outcomes.png")
         lines += [_figure(figure, out, "episodes by outcome"), ""]
         for label, algo in results["algorithms"].items():
-            if algo.get("evaluation"):
+            if algo.get("evaluation") and not is_game_evaluation(algo["evaluation"]):
                 path = out / "plots" / f"{table_key('trajectories', label)}.png"
                 plot_trajectories(algo["evaluation"], label, path)
                 lines += [_figure(path, out, f"evaluation trajectories, {label}"), ""]

@@ -317,9 +317,63 @@ def evaluation_values(evaluation: Mapping[str, Any]) -> dict[str, Cell]:
     return values
 
 
+def is_game_evaluation(evaluation: Mapping[str, Any] | None) -> bool:
+    """Whether an evaluation dict is a game's (team wins, ties), not one agent's."""
+    return bool(evaluation) and "wins" in evaluation  # type: ignore[operator]
+
+
+def game_table(results: Results) -> Table | None:
+    """The final games of each game algorithm's selected roles: every team's wins with its
+    Wilson interval, ties, each outcome's count and each role's mean return (None if no
+    algorithm plays games)."""
+    labels = [
+        a for a, r in results["algorithms"].items() if is_game_evaluation(r.get("evaluation"))
+    ]
+    if not labels:
+        return None
+    records = [results["algorithms"][a]["evaluation"] for a in labels]
+    teams = sorted({t for r in records for t in r["wins"]})
+    outcomes = sorted({o for r in records for o in r["outcomes"]})
+    roles = sorted({name for r in records for name in r["returns_by_role"]})
+
+    def share(entry: Mapping[str, Any] | None) -> Cell:
+        if entry is None:
+            return None
+        low, high = entry["interval"]
+        return f"{entry['count']} ({entry['rate']:.1%}, [{low:.3f}, {high:.3f}])"
+
+    rows: list[tuple[Cell, ...]] = [
+        ("Scenario", *(r.get("scenario") for r in records)),
+        ("Games", *(r["episodes"] for r in records)),
+    ]
+    rows += [(f"Wins: {t}", *(share(r["wins"].get(t)) for r in records)) for t in teams]
+    rows.append(("Ties", *(share(r["ties"]) for r in records)))
+    rows += [(f"Outcome: {o}", *(r["outcomes"].get(o, 0) for r in records)) for o in outcomes]
+    rows += [
+        (f"Mean return: {name}", *(r["returns_by_role"].get(name) for r in records))
+        for name in roles
+    ]
+    rows.append(("Mean game length (steps)", *(r.get("mean_length") for r in records)))
+    return Table(
+        key="games",
+        title="Games of the selected roles in the evaluation scenario",
+        header=("Metric", *labels),
+        rows=tuple(rows),
+        notes=(
+            "Every role acts deterministically (learned roles: the last stage's selected "
+            "trial; fixed roles: their script or checkpoint); wins and ties: count (rate, "
+            "Wilson 95 % interval over the games).",
+        ),
+    )
+
+
 def effectiveness_table(results: Results) -> Table | None:
     """The final test of each algorithm's selected policy (None if nothing was evaluated)."""
-    labels = [a for a, r in results["algorithms"].items() if r.get("evaluation")]
+    labels = [
+        a
+        for a, r in results["algorithms"].items()
+        if r.get("evaluation") and not is_game_evaluation(r["evaluation"])
+    ]
     if not labels:
         return None
     values = [evaluation_values(results["algorithms"][a]["evaluation"]) for a in labels]

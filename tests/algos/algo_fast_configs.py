@@ -6,6 +6,10 @@ from typing import Any
 
 SMALL_NET = {"hidden": [16, 16], "activation": "tanh"}
 
+ONE_AGENT_KINDS = ["ddpg", "ppo", "reinforce", "sac"]
+"""The algorithms that train one agent on a vector env (``independent`` plays games: its
+tests are ``test_independent.py``)."""
+
 FAST: dict[str, dict[str, Any]] = {
     "ppo": {"num_envs": 2, "num_steps": 64, "num_minibatches": 4, "update_epochs": 2},
     "reinforce": {"num_envs": 4, "max_steps": 50, "std_schedule": "linear"},

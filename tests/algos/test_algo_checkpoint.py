@@ -12,6 +12,7 @@ from algo_envs import make_pendulum
 from algo_fast_configs import fast_config
 from gymnasium.vector import VectorEnv
 
+from tests.algos.algo_fast_configs import ONE_AGENT_KINDS
 from uavspec.algos import ALGORITHM_CONFIGS, algorithm_config, load_policy, train
 from uavspec.algos.common.checkpoint import load_checkpoint, save_checkpoint
 from uavspec.errors import CompatibilityError
@@ -36,7 +37,7 @@ def _trainer(kind: str, make_env: Callable[[int, int], VectorEnv], logdir: Path,
     )
 
 
-@pytest.mark.parametrize("kind", ALGORITHM_CONFIGS.names())
+@pytest.mark.parametrize("kind", ONE_AGENT_KINDS)
 def test_round_trip_gives_identical_actions(kind: str, tmp_path: Path) -> None:
     trainer = _trainer(kind, make_pendulum, tmp_path, total_timesteps=256)
     result = trainer.train()

@@ -7,11 +7,12 @@ import sys
 
 import pytest
 
+from tests.algos.algo_fast_configs import ONE_AGENT_KINDS
 from uavspec.algos import ALGORITHM_CONFIGS, algorithm_config
 from uavspec.errors import UavspecError, UnknownKindError
 from uavspec.spec.models import AlgorithmSpec
 
-KINDS = ALGORITHM_CONFIGS.names()
+KINDS = ONE_AGENT_KINDS
 
 
 def test_the_four_algorithms_are_registered() -> None:
@@ -60,3 +61,13 @@ def test_ppo_dual_clip_must_exceed_one_and_minibatches_must_fit() -> None:
 def test_importing_the_configs_does_not_import_torch() -> None:
     code = "import sys, uavspec.algos; assert 'torch' not in sys.modules, 'torch imported'"
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_every_registered_kind_is_tested_as_one_agent_or_as_a_game() -> None:
+    games = {
+        k
+        for k in ALGORITHM_CONFIGS.names()
+        if getattr(ALGORITHM_CONFIGS.get(k), "plays_games", False)
+    }
+    assert games == {"independent"}
+    assert sorted(set(ALGORITHM_CONFIGS.names()) - games) == ONE_AGENT_KINDS

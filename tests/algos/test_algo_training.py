@@ -14,11 +14,12 @@ from algo_fast_configs import fast_config
 from gymnasium.vector import VectorEnv, VectorWrapper
 from gymnasium.wrappers.vector import TransformReward
 
+from tests.algos.algo_fast_configs import ONE_AGENT_KINDS
 from uavspec.algos import ALGORITHM_CONFIGS, TrainResult, train
 from uavspec.errors import DivergenceError
 from uavspec.spec.models import AlgorithmSpec
 
-KINDS = ALGORITHM_CONFIGS.names()
+KINDS = ONE_AGENT_KINDS
 LOSSES = {
     "ddpg": {"policy_loss", "qf_values", "value_loss"},
     "ppo": {"approx_kl", "clipfrac", "entropy", "explained_variance", "policy_loss", "std",

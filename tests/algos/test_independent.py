@@ -125,7 +125,9 @@ def test_two_learners_train_in_the_same_games_deterministically(spec: Any, tmp_p
         assert any("losses/policy_loss" in line for line in lines)
     final = first.final_metrics
     assert final["eval/games"] == 8
-    total = final["eval/win_rate/pursuers"] + final["eval/win_rate/evaders"] + final["eval/tie_rate"]
+    total = (
+        final["eval/win_rate/pursuers"] + final["eval/win_rate/evaders"] + final["eval/tie_rate"]
+    )
     assert total == pytest.approx(1.0)
     roles = load_roles(first.checkpoint)
     assert set(roles) == {"pursuer", "evader"}
@@ -265,3 +267,26 @@ def test_evaluate_plays_a_game_checkpoint_and_a_script_in_its_place(
     assert sum(w["count"] for w in record["wins"].values()) + record["ties"]["count"] <= 12
     assert set(record["returns_by_role"]) == {"pursuer", "evader"}
     assert main(["evaluate", str(result.checkpoint), str(PURSUIT), "--play", "x=script:hold"]) == 2
+
+
+def test_a_learner_freezes_into_a_policy_that_training_does_not_change(
+    spec: Any, tmp_path: Path
+) -> None:
+    from uavspec.algos.common.policy import Policy
+    from uavspec.algos.independent.trainer import Trainer
+
+    config = _config(pursuer={"agents": ["pursuer"], "algorithm": PPO},
+                     evader={"agents": ["evader"], "algorithm": PPO})  # fmt: skip
+    trainer = Trainer(
+        config, lambda n, s: GameVectorEnv(spec, n, seed=s), seed=1, logdir=tmp_path,
+        total_timesteps=None, device="cpu", eval_every=None, on_eval=None, progress=False,
+    )  # fmt: skip
+    frozen = trainer.learners[0].trainer.freeze()
+    obs = np.random.default_rng(0).normal(size=(5, 13)).astype(np.float32)
+    before = frozen.act(obs)
+    trainer.train()
+    assert np.array_equal(frozen.act(obs), before)
+    assert not np.array_equal(trainer.learners[0].trainer.freeze().act(obs), before)
+    again = Policy.load(frozen.save(tmp_path / "frozen.pt"))
+    assert np.array_equal(again.act(obs), before)
+    trainer.close()

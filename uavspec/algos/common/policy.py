@@ -50,6 +50,7 @@ class Policy:
         self.metadata = metadata
         self.device = device
         self.generator = torch.Generator(device=device).manual_seed(seed)
+        self.payload: dict[str, Any] | None = None  # the checkpoint dict it was built from
 
     @classmethod
     def load(cls, path: Path, *, device: str = "cpu", seed: int = 0) -> Policy:
@@ -86,7 +87,7 @@ class Policy:
             "observation_layout": payload["observation_layout"],
             "global_step": payload["global_step"],
         }
-        return cls(
+        policy = cls(
             actor,
             normalizer=normalizer,
             action_low=np.asarray(payload["action_low"], dtype=np.float64),
@@ -96,6 +97,17 @@ class Policy:
             device=torch.device(device),
             seed=seed,
         )
+        policy.payload = payload
+        return policy
+
+    def save(self, path: Path) -> Path:
+        """Write the policy as a one-agent checkpoint (``Policy.load`` reads it back)."""
+        from uavspec.algos.common.checkpoint import save_checkpoint
+
+        if self.payload is None:
+            raise UavspecError("this policy was not built from a checkpoint: nothing to save")
+        payload = {k: v for k, v in self.payload.items() if k != "format"}
+        return save_checkpoint(Path(path), payload)
 
     @torch.no_grad()
     def act(self, obs: np.ndarray, deterministic: bool = True, view: Any = None) -> np.ndarray:

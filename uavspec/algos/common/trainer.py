@@ -4,6 +4,7 @@ supplies ``build`` (networks, optimisers) and ``iteration`` (one rollout and upd
 from __future__ import annotations
 
 import contextlib
+import copy
 import math
 import time
 from abc import ABC, abstractmethod
@@ -32,7 +33,7 @@ from uavspec.algos.common.evaluate import evaluate_episodes
 from uavspec.algos.common.logger import RunLogger
 from uavspec.algos.common.nets import Actor
 from uavspec.algos.common.normalize import ObsNormalizer
-from uavspec.algos.common.policy import to_env_action
+from uavspec.algos.common.policy import Policy, to_env_action
 from uavspec.algos.common.seeding import (
     EVAL_SEED_OFFSET,
     make_generators,
@@ -170,6 +171,12 @@ class BaseTrainer(ABC):
 
     def learn(self) -> dict[str, float]:
         raise NotImplementedError(f"{type(self).__module__} has no step interface")
+
+    def freeze(self, *, seed: int = 0) -> Policy:
+        """A frozen copy of the current policy (weights and observation statistics copied;
+        later training does not change it): an opponent, a pool member, a teacher."""
+        payload = copy.deepcopy(self.payload())
+        return Policy.from_payload(payload, self.logdir, device=str(self.device), seed=seed)
 
     @torch.no_grad()
     def deterministic_action(self, obs: np.ndarray) -> np.ndarray:
@@ -309,17 +316,17 @@ class BaseTrainer(ABC):
     def payload(self) -> dict[str, Any]:
         """What a checkpoint of this trainer holds (see :mod:`~uavspec.algos.common.checkpoint`)."""
         return {
-                "algorithm": str(getattr(self.config, "kind")),  # noqa: B009
-                "config": self.config.model_dump(mode="json"),
-                "observation_size": self.obs_size,
-                "action_size": self.act_size,
-                "action_low": self.action_low.tolist(),
-                "action_high": self.action_high.tolist(),
-                "observation_layout": observation_layout(self.env),
-                "actor_spec": self.actor_spec(),
-                "modules": {name: m.state_dict() for name, m in self.modules().items()},
-                "obs_normalizer": self.normalizer.state_dict() if self.normalizer else None,
-                "global_step": self.global_step,
+            "algorithm": str(getattr(self.config, "kind")),  # noqa: B009
+            "config": self.config.model_dump(mode="json"),
+            "observation_size": self.obs_size,
+            "action_size": self.act_size,
+            "action_low": self.action_low.tolist(),
+            "action_high": self.action_high.tolist(),
+            "observation_layout": observation_layout(self.env),
+            "actor_spec": self.actor_spec(),
+            "modules": {name: m.state_dict() for name, m in self.modules().items()},
+            "obs_normalizer": self.normalizer.state_dict() if self.normalizer else None,
+            "global_step": self.global_step,
         }
 
     def load_initial(self, path: Path) -> None:

@@ -53,7 +53,9 @@ def load_role(path: Path, role: str | None, *, device: str = "cpu", seed: int = 
     payload = load_checkpoint(Path(path))
     if "roles" not in payload:
         if role is not None:
-            raise UavspecError(f"checkpoint {str(path)!r} is a one-agent checkpoint: no role {role!r}")
+            raise UavspecError(
+                f"checkpoint {str(path)!r} is a one-agent checkpoint: no role {role!r}"
+            )
         return Policy.from_payload(payload, Path(path), device=device, seed=seed)
     roles = payload["roles"]
     if role is None:
@@ -72,8 +74,6 @@ def load_role(path: Path, role: str | None, *, device: str = "cpu", seed: int = 
 def fixed_policy(source: dict[str, Any], agents: tuple[str, ...], env: Any, trainer: Any) -> Any:
     """The fixed policy a role's ``policy`` entry names, for ``agents`` of ``env``."""
     return fixed_source_policy(source, agents, env, trainer.seed)
-
-
 
 
 def game_members(path: Path, env: Any, *, device: str = "cpu", seed: int = 0) -> list[Any]:
@@ -110,9 +110,9 @@ def fixed_source_policy(
     parsed = policy_source(source, key="policy")
     facts = game_facts(env.game)
     return {
-        a: make_policy(parsed, agent=a, facts=facts, base_dir=Path.cwd(), seed=seed)
-        for a in agents
+        a: make_policy(parsed, agent=a, facts=facts, base_dir=Path.cwd(), seed=seed) for a in agents
     }
+
 
 __all__ = [
     "RolePolicy",

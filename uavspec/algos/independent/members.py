@@ -160,7 +160,10 @@ def build_learner(
             )
     rows = env.num_envs * len(agents)
     slot = RoleSlot(
-        env.observation_spaces[first], env.action_spaces[first], rows, env.observation_layouts[first]
+        env.observation_spaces[first],
+        env.action_spaces[first],
+        rows,
+        env.observation_layouts[first],
     )
     module = importlib.import_module(f"uavspec.algos.{getattr(config, 'kind')}.trainer")
     trainer: BaseTrainer = module.Trainer(
@@ -177,4 +180,12 @@ def build_learner(
     return Learner(name, agents, trainer, {})
 
 
-__all__ = ["Fixed", "Learner", "RoleSlot", "build_learner", "split_rows", "stack_infos", "stack_rows"]
+__all__ = [
+    "Fixed",
+    "Learner",
+    "RoleSlot",
+    "build_learner",
+    "split_rows",
+    "stack_infos",
+    "stack_rows",
+]

@@ -254,9 +254,7 @@ class Trainer:
     def _recent(self) -> dict[str, float]:
         """The game metrics of the last 100 finished games and each role's recent episodes."""
         recent = self.finished_games[-100:]
-        out = game_metrics(
-            [w for w, _ in recent], [o for _, o in recent], self.teams, "charts/"
-        )
+        out = game_metrics([w for w, _ in recent], [o for _, o in recent], self.teams, "charts/")
         for learner in self.learners:
             for name, value in learner.trainer.tracker.recent_metrics().items():
                 if name in ("charts/episodic_return", "charts/success_rate"):

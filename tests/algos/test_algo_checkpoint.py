@@ -13,7 +13,7 @@ from algo_fast_configs import fast_config
 from gymnasium.vector import VectorEnv
 
 from tests.algos.algo_fast_configs import ONE_AGENT_KINDS
-from uavspec.algos import ALGORITHM_CONFIGS, algorithm_config, load_policy, train
+from uavspec.algos import algorithm_config, load_policy, train
 from uavspec.algos.common.checkpoint import load_checkpoint, save_checkpoint
 from uavspec.errors import CompatibilityError
 from uavspec.spec.models import AlgorithmSpec

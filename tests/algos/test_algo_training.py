@@ -15,7 +15,7 @@ from gymnasium.vector import VectorEnv, VectorWrapper
 from gymnasium.wrappers.vector import TransformReward
 
 from tests.algos.algo_fast_configs import ONE_AGENT_KINDS
-from uavspec.algos import ALGORITHM_CONFIGS, TrainResult, train
+from uavspec.algos import TrainResult, train
 from uavspec.errors import DivergenceError
 from uavspec.spec.models import AlgorithmSpec
 

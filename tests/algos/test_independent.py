@@ -60,8 +60,7 @@ def test_the_game_env_resets_ended_games_at_once_and_keeps_their_last_observatio
     seen_end = False
     for _ in range(400):
         actions = {a: rng.uniform(-1, 1, (16, 4)).astype(np.float32) for a in env.agents}
-        before = env.game.frames
-        obs, rewards, terminated, truncated, infos = env.step(actions)
+        obs, _, terminated, truncated, infos = env.step(actions)
         done = infos[GAME]["done"]
         if done.any():
             seen_end = True
@@ -74,7 +73,6 @@ def test_the_game_env_resets_ended_games_at_once_and_keeps_their_last_observatio
                 }  # fmt: skip
             assert all(w in ("pursuers", "evaders", "tie", "") for w in infos[GAME]["winner"][done])
             assert not np.array_equal(obs["pursuer"][done], infos["pursuer"]["final_obs"][done])
-        del before
     assert seen_end
 
 

@@ -59,7 +59,9 @@ def test_the_next_stage_starts_from_the_selected_roles(twice: tuple[Path, Path])
 def test_the_search_sets_a_roles_hyperparameter(twice: tuple[Path, Path]) -> None:
     trials = read_results(twice[0])["algorithms"]["ppo_vs_sac"]["stages"][0]["trials"]
     rates = [t["params"]["roles.pursuer.algorithm.learning_rate"] for t in trials]
-    resolved = [t["hyperparameters"]["roles"]["pursuer"]["algorithm"]["learning_rate"] for t in trials]
+    resolved = [
+        t["hyperparameters"]["roles"]["pursuer"]["algorithm"]["learning_rate"] for t in trials
+    ]
     assert rates == resolved and rates[0] != rates[1]
 
 

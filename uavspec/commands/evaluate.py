@@ -255,7 +255,9 @@ def _game_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[st
             rest = tuple(a for a in env.agents if a not in play)
             source = {"kind": "checkpoint", "path": str(checkpoint)}
             if rest:
-                members.append(Fixed("checkpoint", rest, fixed_source_policy(source, rest, env, seed)))
+                members.append(
+                    Fixed("checkpoint", rest, fixed_source_policy(source, rest, env, seed))
+                )
         for agent, source in play.items():
             members.append(Fixed(agent, (agent,), fixed_source_policy(source, (agent,), env, seed)))
         missing = [a for a in env.agents if not any(a in m.agents for m in members)]

@@ -21,8 +21,8 @@ from uavspec.algos.common.checkpoint import load_checkpoint
 from uavspec.algos.independent.checkpoint import game_members
 from uavspec.algos.independent.games import TIE, play_evaluation
 from uavspec.envs.multi_vector import GameVectorEnv
-from uavspec.study.evaluate import wilson_interval
 from uavspec.spec.models import Spec
+from uavspec.study.evaluate import wilson_interval
 from uavspec.study.plan import PlannedScenario
 
 

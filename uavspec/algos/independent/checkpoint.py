@@ -107,7 +107,7 @@ def fixed_source_policy(
     from uavspec.policies.facts import game_facts
     from uavspec.policies.sources import make_policy, policy_source
 
-    parsed = policy_source(source, key="policy")
+    parsed = policy_source(source, key=("policy",))
     facts = game_facts(env.game)
     return {
         a: make_policy(parsed, agent=a, facts=facts, base_dir=Path.cwd(), seed=seed) for a in agents

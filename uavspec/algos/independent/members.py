@@ -63,7 +63,7 @@ def _blank(info: dict[str, Any], key: str, n: int) -> np.ndarray:
     return np.zeros(n, dtype=object if key in ("outcome", "winner") else float)
 
 
-class RoleSlot(gymnasium.vector.VectorEnv):  # type: ignore[misc]
+class RoleSlot(gymnasium.vector.VectorEnv):
     """What a learner's trainer sees as its env: the spaces of its rows, nothing to step (the
     game's coordinator steps the games and feeds the learner)."""
 
@@ -165,7 +165,8 @@ def build_learner(
         rows,
         env.observation_layouts[first],
     )
-    module = importlib.import_module(f"uavspec.algos.{getattr(config, 'kind')}.trainer")
+    kind = str(getattr(config, "kind"))  # noqa: B009 - every algorithm config has one
+    module = importlib.import_module(f"uavspec.algos.{kind}.trainer")
     trainer: BaseTrainer = module.Trainer(
         config,
         lambda num_envs, seed: slot,

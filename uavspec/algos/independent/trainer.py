@@ -99,7 +99,8 @@ class Trainer:
     # --- members ------------------------------------------------------------------------
 
     def _members(self) -> list[Learner | Fixed]:
-        env, out = self.env, []
+        env = self.env
+        out: list[Learner | Fixed] = []
         claimed: dict[str, str] = {}
         for role_name, role in self.config.roles.items():
             agents = role.agents or tuple(a for a in env.agents if env.teams[a] == role.team)

@@ -288,3 +288,12 @@ def test_a_learner_freezes_into_a_policy_that_training_does_not_change(
     again = Policy.load(frozen.save(tmp_path / "frozen.pt"))
     assert np.array_equal(again.act(obs), before)
     trainer.close()
+
+
+def test_uavspec_train_trains_a_games_roles(tmp_path: Path) -> None:
+    from uavspec.cli import main
+
+    out = tmp_path / "run"
+    code = main(["train", str(PURSUIT), "--timesteps", "512", "--out", str(out), "--no-progress"])
+    assert code == 0
+    assert set(load_roles(out / "checkpoint.pt")) == {"pursuer", "evader"}

@@ -51,6 +51,9 @@ def run(args: argparse.Namespace) -> int:
 
     from uavspec.algos import algorithm_config, train
     from uavspec.envs.factory import make_vec_env
+    from uavspec.envs.multi_vector import GameVectorEnv, make_game_vec_env
+    from uavspec.envs.stages import spec_for_stage
+    from uavspec.spec._game_checks import is_game
     from uavspec.spec.loader import load_spec
 
     spec = load_spec(args.spec)
@@ -60,7 +63,11 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else Path("runs") / spec.name / entry.label / f"seed{seed}"
     stage = args.stage
 
-    def make_env(num_envs: int, env_seed: int) -> VectorEnv:
+    game = is_game(spec)
+
+    def make_env(num_envs: int, env_seed: int) -> VectorEnv | GameVectorEnv:
+        if game:  # the roles of an `independent` entry play N games
+            return make_game_vec_env(spec_for_stage(spec, stage), num_envs, seed=env_seed)
         return make_vec_env(
             spec, num_envs, seed=env_seed, stage=stage, autoreset_mode=AutoresetMode.SAME_STEP
         )

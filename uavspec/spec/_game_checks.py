@@ -200,10 +200,25 @@ def role_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
     return problems
 
 
+def game_stage_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """A game's stages end at their budget: ``advance`` reads one agent's training episodes."""
+    if not plays_games(spec) or spec.curriculum is None:
+        return []
+    return [
+        sources.problem(
+            ("curriculum", "stages", i, "advance"),
+            "advance reads one agent's training episodes; the stages of a game end at their "
+            "budget (leave advance out)",
+        )
+        for i, stage in enumerate(spec.curriculum.stages)
+        if stage.advance is not None
+    ]
+
+
 def game_checks(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
     """The checks of this module; without ``several_agents``, ``outcomes`` are refused."""
     problems = outcome_problems(spec, sources) + relative_sensor_problems(spec, sources)
-    problems += role_problems(spec, sources)
+    problems += role_problems(spec, sources) + game_stage_problems(spec, sources)
     problems += game_term_problems(spec, sources, several_agents=several_agents)
     if spec.outcomes and not several_agents:
         message = (

@@ -41,7 +41,10 @@ def test_each_algorithm_plays_its_final_games_with_every_teams_wins(
         assert total <= 16 and sum(evaluation["outcomes"].values()) == 16
         assert evaluation["primary_team"] == "pursuers"
         assert evaluation["successes"] == wins["pursuers"]["count"]
-    assert "## Games" in (twice[0] / "report" / "report.md").read_text()
+    report = (twice[0] / "report" / "report.md").read_text()
+    assert "## Games" in report and "plots/games_s1_near.png" in report
+    assert "plots/curves_s1_near.png" not in report  # no one-agent algorithm ran
+    assert (twice[0] / "report" / "plots" / "games_s2_full.png").is_file()
 
 
 def test_the_next_stage_starts_from_the_selected_roles(twice: tuple[Path, Path]) -> None:

@@ -5,7 +5,9 @@
   success rate at each evaluation with the selection window and the carried step-0 point;
 - :func:`plot_trajectories`: evaluation episodes from above (x-y) and from the side (x-z) with
   the obstacles and the targets;
-- :func:`plot_outcomes`: episodes by outcome, one bar per algorithm.
+- :func:`plot_outcomes`: episodes by outcome, one bar per algorithm;
+- :func:`plot_game_curves`: per stage and game algorithm, the win rate of every team while
+  training and at the evaluations, and each role's return.
 """
 
 from __future__ import annotations
@@ -113,12 +115,86 @@ def _select_note(ax: Axes, stage: Mapping[str, Any]) -> None:
         ax.text(0.99, 0.02, f"selected on {metric}", ha="right", transform=ax.transAxes, **style)
 
 
+WIN_RATE = "charts/win_rate/"
+EVAL_WIN_RATE = "eval/win_rate/"
+ROLE_RETURN = "/charts/episodic_return"
+
+
+def plays_games(run_dir: Path, results: Results, label: str, stage_name: str) -> bool:
+    """Whether ``label``'s trials of the stage logged game metrics (team win rates)."""
+    stage = stage_of(results["algorithms"][label], stage_name) or {}
+    return any(
+        any(k.startswith(WIN_RATE) for k in trial_curves(run_dir, t))
+        for t in stage.get("trials", [])
+    )
+
+
+def game_curves_figure(run_dir: Path, results: Results, stage_name: str) -> Figure:
+    """One row per game algorithm, its selected trial: every team's win rate over the last
+    100 training games, each role's training return, and every team's win rate (and the
+    ties) at the evaluations, against the game steps."""
+    labels = [
+        a
+        for a, r in results["algorithms"].items()
+        if stage_of(r, stage_name) and plays_games(run_dir, results, a, stage_name)
+    ]
+    figure = Figure(figsize=(15, 3.2 * max(len(labels), 1)), layout="constrained")
+    axes = figure.subplots(max(len(labels), 1), 3, squeeze=False)
+    figure.suptitle(f"Games, stage {stage_name} (selected trial)")
+    for row, label in enumerate(labels):
+        stage = stage_of(results["algorithms"][label], stage_name) or {}
+        trials = {t["slot"]: t for t in stage.get("trials", [])}
+        trial = trials.get(stage.get("selected_slot")) or next(iter(trials.values()))
+        curves = trial_curves(run_dir, trial)
+        panels = (
+            ("training win rate (last 100 games)", lambda k: k.startswith(WIN_RATE), WIN_RATE, "-"),
+            ("training return per role", lambda k: k.endswith(ROLE_RETURN), "", "-"),
+            ("win rate at evaluations", lambda k: k.startswith(EVAL_WIN_RATE)
+             or k == "eval/tie_rate", EVAL_WIN_RATE, "o-"),
+        )  # fmt: skip
+        for col, (title, wanted, prefix, style) in enumerate(panels):
+            ax = axes[row][col]
+            shown = {_curve_name(k, prefix): k for k in curves if wanted(k)}
+            for name in sorted(shown, key=lambda n: (n == "ties", n)):  # same colours per row
+                steps, values = zip(*curves[shown[name]], strict=True)
+                ax.plot(steps, values, style, mfc="none", label=name)
+            ax.set_title(f"{label}: {title}", fontsize="medium")
+            ax.set_xlabel("game step")
+            ax.grid(alpha=0.3)
+            if col != 1:
+                ax.set_ylim(-0.05, 1.05)
+            if ax.lines:
+                ax.legend(fontsize="small")
+            else:
+                _empty(ax, "no curve recorded")
+    if not labels:
+        _empty(axes[0][0], "no game was played in this stage")
+    return figure
+
+
+def _curve_name(metric: str, prefix: str) -> str:
+    """A team or role name of a game curve (``ties`` for the tie rate)."""
+    if metric.endswith("tie_rate"):
+        return "ties"
+    return metric.removeprefix(prefix).removesuffix(ROLE_RETURN)
+
+
+def plot_game_curves(run_dir: Path, results: Results, stage_name: str, out: Path) -> Path:
+    """:func:`game_curves_figure` as a PNG at ``out``."""
+    return _save(game_curves_figure(run_dir, results, stage_name), out)
+
+
 def learning_curves_figure(run_dir: Path, results: Results, stage_name: str) -> Figure:
     """One row per algorithm: the :data:`CURVES` of every trial (the selected one bold),
     then its success rate at each evaluation with the selection window (the last
     ``select.last_k`` evaluations: filled points, shaded for the selected trial) and the
-    carried policy's step-0 evaluation (a hollow square) where there is one."""
-    labels = [a for a, r in results["algorithms"].items() if stage_of(r, stage_name)]
+    carried policy's step-0 evaluation (a hollow square) where there is one. Game
+    algorithms have their own figure (:func:`game_curves_figure`)."""
+    labels = [
+        a
+        for a, r in results["algorithms"].items()
+        if stage_of(r, stage_name) and not plays_games(run_dir, results, a, stage_name)
+    ]
     columns = len(CURVES) + 1
     figure = Figure(figsize=(15, 3.2 * max(len(labels), 1)), layout="constrained")
     axes = figure.subplots(max(len(labels), 1), columns, squeeze=False)

@@ -11,7 +11,13 @@ from pathlib import Path
 from typing import Any
 
 from uavspec.report.paper import paper_table
-from uavspec.report.plots import plot_learning_curves, plot_outcomes, plot_trajectories
+from uavspec.report.plots import (
+    plot_game_curves,
+    plot_learning_curves,
+    plot_outcomes,
+    plot_trajectories,
+    plays_games,
+)
 from uavspec.report.results import (
     Results,
     load_results,
@@ -93,9 +99,16 @@ def _stage_sections(run_dir: Path, results: Results, out: Path) -> list[str]:
     lines: list[str] = []
     for index, name in enumerate(stage_names(results)):
         lines += [f"## Stage {index + 1}: {name}", ""]
-        figure = out / "plots" / f"{table_key('curves', f's{index + 1}', name)}.png"
-        plot_learning_curves(run_dir, results, name, figure)
-        lines += [_figure(figure, out, f"learning curves, stage {name}"), ""]
+        labels = list(results["algorithms"])
+        games = [a for a in labels if plays_games(run_dir, results, a, name)]
+        if len(games) < len(labels):
+            figure = out / "plots" / f"{table_key('curves', f's{index + 1}', name)}.png"
+            plot_learning_curves(run_dir, results, name, figure)
+            lines += [_figure(figure, out, f"learning curves, stage {name}"), ""]
+        if games:
+            figure = out / "plots" / f"{table_key('games', f's{index + 1}', name)}.png"
+            plot_game_curves(run_dir, results, name, figure)
+            lines += [_figure(figure, out, f"games, stage {name}"), ""]
         for table in stage_tables(run_dir, results, name):
             lines += [_write_table(table, out), ""]
         lines += _transfer_section(results, name, out)

@@ -12,11 +12,11 @@ from typing import Any
 
 from uavspec.report.paper import paper_table
 from uavspec.report.plots import (
+    plays_games,
     plot_game_curves,
     plot_learning_curves,
     plot_outcomes,
     plot_trajectories,
-    plays_games,
 )
 from uavspec.report.results import (
     Results,

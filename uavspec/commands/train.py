@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 from pathlib import Path
 
 from uavspec.errors import UavspecError, did_you_mean
@@ -51,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
 
     from uavspec.algos import algorithm_config, train
     from uavspec.envs.factory import make_vec_env
-    from uavspec.envs.multi_vector import GameVectorEnv, make_game_vec_env
+    from uavspec.envs.multi_vector import make_game_vec_env
     from uavspec.envs.stages import spec_for_stage
     from uavspec.spec._game_checks import is_game
     from uavspec.spec.loader import load_spec
@@ -65,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
 
     game = is_game(spec)
 
-    def make_env(num_envs: int, env_seed: int) -> VectorEnv | GameVectorEnv:
+    def make_env(num_envs: int, env_seed: int) -> Any:  # a VectorEnv, or a game's
         if game:  # the roles of an `independent` entry play N games
             return make_game_vec_env(spec_for_stage(spec, stage), num_envs, seed=env_seed)
         return make_vec_env(

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 from uavspec.errors import UavspecError, did_you_mean
 from uavspec.spec.models import AlgorithmSpec
@@ -48,7 +48,7 @@ def pick_algorithm(algorithms: list[AlgorithmSpec], name: str | None) -> Algorit
 
 
 def run(args: argparse.Namespace) -> int:
-    from gymnasium.vector import AutoresetMode, VectorEnv
+    from gymnasium.vector import AutoresetMode
 
     from uavspec.algos import algorithm_config, train
     from uavspec.envs.factory import make_vec_env

@@ -302,4 +302,22 @@ class _Compiled(NamedTuple):
     action_names: tuple[str, ...]
 
 
-__all__ = ["BatchedGame", "GameStep", "teams_of"]
+def gymnasium_spaces(
+    spaces: Mapping[str, AgentSpaces],
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Agent -> its gymnasium observation Box and action Box (each channel in [-1, 1])."""
+    import gymnasium
+
+    observations = {
+        a: gymnasium.spaces.Box(
+            s.observation_low, s.observation_high, (s.observation_size,), np.float32
+        )
+        for a, s in spaces.items()
+    }
+    actions = {
+        a: gymnasium.spaces.Box(-1.0, 1.0, (s.action_size,), np.float32) for a, s in spaces.items()
+    }
+    return observations, actions
+
+
+__all__ = ["BatchedGame", "GameStep", "gymnasium_spaces", "teams_of"]

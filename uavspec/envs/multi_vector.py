@@ -25,11 +25,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import gymnasium
 import numpy as np
 from gymnasium.vector import AutoresetMode
 
-from uavspec.envs.game import BatchedGame, teams_of
+from uavspec.envs.game import BatchedGame, gymnasium_spaces, teams_of
 from uavspec.spec.models import Spec
 
 Obs = dict[str, np.ndarray]
@@ -51,16 +50,7 @@ class GameVectorEnv:
         if GAME in self.agents:
             raise ValueError(f"no agent may be named {GAME!r} (the game's infos key)")
         self.teams = teams_of(spec)
-        self.observation_spaces = {
-            a: gymnasium.spaces.Box(
-                s.observation_low, s.observation_high, (s.observation_size,), np.float32
-            )
-            for a, s in self.game.spaces.items()
-        }
-        self.action_spaces = {
-            a: gymnasium.spaces.Box(-1.0, 1.0, (s.action_size,), np.float32)
-            for a, s in self.game.spaces.items()
-        }
+        self.observation_spaces, self.action_spaces = gymnasium_spaces(self.game.spaces)
         self.observation_layouts = {
             a: [name for name, _ in s.observation_layout] for a, s in self.game.spaces.items()
         }

@@ -23,7 +23,7 @@ import gymnasium
 import numpy as np
 from pettingzoo import ParallelEnv
 
-from uavspec.envs.game import BatchedGame
+from uavspec.envs.game import BatchedGame, gymnasium_spaces
 from uavspec.spec.models import Spec
 
 
@@ -39,16 +39,7 @@ class UavParallelEnv(ParallelEnv[str, np.ndarray, np.ndarray]):
         self.possible_agents: list[str] = list(self.game.agents)
         self.agents: list[str] = []
         self.render_mode = None
-        self._observation_spaces = {
-            a: gymnasium.spaces.Box(
-                s.observation_low, s.observation_high, (s.observation_size,), np.float32
-            )
-            for a, s in self.game.spaces.items()
-        }
-        self._action_spaces = {
-            a: gymnasium.spaces.Box(-1.0, 1.0, (s.action_size,), np.float32)
-            for a, s in self.game.spaces.items()
-        }
+        self._observation_spaces, self._action_spaces = gymnasium_spaces(self.game.spaces)
 
     def observation_space(self, agent: str) -> gymnasium.spaces.Box:
         """The agent's observation space (the same object every call)."""

@@ -297,3 +297,30 @@ def test_uavspec_train_trains_a_games_roles(tmp_path: Path) -> None:
     code = main(["train", str(PURSUIT), "--timesteps", "512", "--out", str(out), "--no-progress"])
     assert code == 0
     assert set(load_roles(out / "checkpoint.pt")) == {"pursuer", "evader"}
+
+
+def test_a_ppo_pursuer_learns_to_catch_a_hovering_evader(spec: Any, tmp_path: Path) -> None:
+    """Learning, not plumbing: from no captures at step 0 to most games in 40k game steps."""
+    ppo = {"kind": "ppo", "num_steps": 32, "num_minibatches": 4, "update_epochs": 8,
+           "log_std_init": -0.5, "learning_rate": 2e-3}  # fmt: skip
+    config = IndependentConfig(
+        num_envs=64,
+        total_timesteps=40_000,
+        eval_episodes=64,
+        roles={
+            "pursuer": {"agents": ["pursuer"], "algorithm": ppo},
+            "evader": {"agents": ["evader"], "policy": {"kind": "scripted", "script": "hold"}},
+        },
+    )
+    rates: list[float] = []
+    train(
+        config,
+        lambda n, s: GameVectorEnv(spec, n, seed=s),
+        seed=0,
+        logdir=tmp_path,
+        eval_every=8_000,
+        eval_at_start=True,
+        on_eval=lambda step, m: rates.append(m["eval/win_rate/pursuers"]) is None,
+    )
+    assert rates[0] < 0.1
+    assert max(rates[1:]) >= 0.4, rates

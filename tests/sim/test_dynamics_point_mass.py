@@ -6,7 +6,9 @@ import math
 from typing import Any
 
 import numpy as np
+import pytest
 
+from uavspec.sim import _jit
 from uavspec.sim.dynamics.point_mass import GRAVITY, PointMass, PointMassConfig
 from uavspec.sim.types import State
 
@@ -77,3 +79,32 @@ def test_yaw_wraps_to_pi() -> None:
     final = run(model, start(model), np.array([[0.0, 0.0, 0.0, 1.0]]), 150)[-1]  # 270°
     np.testing.assert_allclose(final["yaw"], [-math.pi / 2], atol=1e-12)
     np.testing.assert_allclose(final["yaw_rate"], [math.pi / 2])
+
+
+@pytest.mark.parametrize("control", ["acceleration", "velocity"])
+@pytest.mark.parametrize("frame", ["heading", "world"])
+@pytest.mark.parametrize("gravity_compensation", [True, False])
+def test_kernel_path_bit_identical_to_numpy_steps(
+    control: str, frame: str, gravity_compensation: bool
+) -> None:
+    # The numba step_path (all physics steps in one kernel call) against as many numpy step
+    # calls: every state entry and the path, bit for bit, wind and yaw wrap included.
+    rng = np.random.default_rng(7)
+    n, steps = 257, 4
+    model = make(control=control, frame=frame, gravity_compensation=gravity_compensation)
+    state = model.initial_state(rng.uniform(-5, 5, (n, 3)), rng.uniform(-4, 4, n))
+    state["velocity"] = rng.normal(0.0, 4.0, (n, 3))
+    action = rng.uniform(-1, 1, (n, 4))
+    action[:3] = 0.0  # a commanded stop: the velocity loop's norm at its smallest
+    winds = rng.normal(0.0, 2.0, (steps, n, 3))
+    expected = state
+    path = np.empty((steps, n, 3))
+    for k in range(steps):
+        expected = model.step(expected, action, winds[k], DT)
+        path[k] = expected["position"]
+    with _jit.use_backend("numba"):
+        got, got_path = model.step_path(state, action, winds, DT)
+    assert sorted(got) == sorted(expected)
+    for key, value in expected.items():
+        np.testing.assert_array_equal(got[key], value, strict=True)
+    np.testing.assert_array_equal(got_path, path, strict=True)

@@ -360,7 +360,7 @@ def transition(
     for g, group in enumerate(world.groups):
         action = _group_action(group, actions, state.alive, n)
         old = state.dynamics[g]
-        start = group.dynamics.body(old).position
+        start = group.dynamics.position(old)
         wind_rows = winds if group.size == 1 else np.repeat(winds, group.size, axis=1)
         new, flown = group.dynamics.step_path(old, action, wind_rows, physics.dt)
         alive = state.alive[:, list(group.indices)].reshape(-1)

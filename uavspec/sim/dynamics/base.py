@@ -70,11 +70,16 @@ class Dynamics(ABC, Generic[ConfigT]):
         """:meth:`step_repeated` and the path it flew: the positions (R, N, 3) after each of
         the ``R = winds.shape[0]`` steps (what swept collision tests read). Models may override
         it with a fused version that gives the same numbers."""
-        path = np.empty((winds.shape[0], *np.shape(self.body(state).position)))
+        path = np.empty((winds.shape[0], *np.shape(self.position(state))))
         for k, wind in enumerate(winds):
             state = self.step(state, action, wind, dt)
-            path[k] = self.body(state).position
+            path[k] = self.position(state)
         return state, path
+
+    def position(self, state: State) -> np.ndarray:
+        """(N, 3) position [m] of ``state``: ``body(state).position`` without the rest of the
+        body (models whose state holds it override this)."""
+        return self.body(state).position
 
     @abstractmethod
     def body(self, state: State) -> BodyState:

@@ -18,6 +18,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
+from uavspec.sim.dynamics import _point_mass_kernel
 from uavspec.sim.dynamics.base import Dynamics
 from uavspec.sim.dynamics.registry import DYNAMICS
 from uavspec.sim.rotation import quat_from_yaw, rotate_by_yaw
@@ -91,6 +92,36 @@ class PointMass(Dynamics[PointMassConfig]):
             "yaw": np.mod(yaw + yaw_rate * dt + np.pi, 2 * np.pi) - np.pi,
             "yaw_rate": yaw_rate,
         }
+
+    def step_path(
+        self, state: State, action: np.ndarray, winds: np.ndarray, dt: float
+    ) -> tuple[State, np.ndarray]:
+        """Every step of ``winds`` in one kernel call (numba backend): the numbers of as many
+        :meth:`step` calls, bit for bit."""
+        if self.backend != "numba":
+            return super().step_path(state, action, winds, dt)
+        c = self.config
+        position, velocity, yaw, yaw_rate, path = _point_mass_kernel.point_mass_path(
+            np.ascontiguousarray(state["position"], dtype=np.float64),
+            np.ascontiguousarray(state["velocity"], dtype=np.float64),
+            np.ascontiguousarray(state["yaw"], dtype=np.float64),
+            np.ascontiguousarray(action, dtype=np.float64),
+            np.ascontiguousarray(winds, dtype=np.float64),
+            float(dt),
+            c.frame == "heading",
+            c.control == "velocity",
+            float(c.max_accel),
+            float(c.max_speed),
+            float(c.velocity_gain),
+            c.drag / c.mass,
+            0.0 if c.gravity_compensation else GRAVITY,
+            float(np.deg2rad(c.max_yaw_rate_deg)),
+        )
+        new = {"position": position, "velocity": velocity, "yaw": yaw, "yaw_rate": yaw_rate}
+        return new, path
+
+    def position(self, state: State) -> np.ndarray:
+        return state["position"]
 
     def body(self, state: State) -> BodyState:
         n = state["yaw"].shape[0]

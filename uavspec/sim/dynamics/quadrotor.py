@@ -302,6 +302,9 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
             self._kernel_params, self.config.control, state, action, wind, n_inner, h, decay
         )
 
+    def position(self, state: State) -> np.ndarray:
+        return state["position"]
+
     def body(self, state: State) -> BodyState:
         return BodyState(
             position=state["position"],

@@ -110,9 +110,11 @@ class BatchedGame:
             self.rewards[name] = RewardFunction(rewards, group.scene, num_envs, rng_reward)
             compiled = _Compiled(group.sensors, group.scene.action_names)
             self.spaces[name] = compiled_spaces(compiled, rewards)  # type: ignore[arg-type]
+        self._outcome_names = np.asarray(self.world.outcome_names, dtype=object)
         self.state: WorldState | None = None
         self.frames: tuple[Frame, ...] = ()
         self.done = np.zeros(num_envs, dtype=bool)
+        self._zeros = np.zeros(num_envs, dtype=np.int64)
 
     # --- reset ----------------------------------------------------------------------------
 
@@ -133,8 +135,8 @@ class BatchedGame:
             for reward in self.rewards.values():
                 reward.reset(mask)
             self.done = self.done & ~mask
+            self.frames = frames_of(self.world, self.state)
         assert self.state is not None  # set by the first reset (mask all true)
-        self.frames = frames_of(self.world, self.state)
         return self._observe(mask)
 
     def _apply_levels(self, mask: np.ndarray) -> None:
@@ -192,7 +194,7 @@ class BatchedGame:
         self.done = self.done | end.done
         rewards, infos = self._rewards(frames_before, frames, end, before.alive)
         observation = self._observe(None)
-        outcome = np.asarray(self.world.outcome_names, dtype=object)[end.outcome]
+        outcome = self._outcome_names[end.outcome]
         terminated, truncated = {}, {}
         for i, name in enumerate(self.agents):
             terminated[name], truncated[name] = end.terminated[:, i], end.truncated[:, i]
@@ -222,9 +224,8 @@ class BatchedGame:
                     reward = np.where(live, reward, 0.0)
                     terms = {t: np.where(live, v, 0.0) for t, v in terms.items()}
                     vector = np.where(live[:, None], vector, 0.0)
-                code = np.where(
-                    end.terminated[:, i] | end.truncated[:, i], events.outcome_codes(), 0
-                )
+                ended = end.terminated[:, i] | end.truncated[:, i]
+                code = np.where(ended, events.outcome_codes(), 0) if ended.any() else self._zeros
                 rewards[name] = reward
                 infos[name] = {
                     "reward_terms": terms,

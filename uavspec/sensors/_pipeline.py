@@ -112,21 +112,27 @@ class ObservationPipeline:
         self.noise_std[:, mask] = noise_std
         self.dropout[:, mask] = dropout
 
-    def _reading(self, sensor: Sensor, frame: Frame, rows: np.ndarray | None = None) -> np.ndarray:
-        """(N, width) corrupted reading of one sensor; (M, width) of the envs ``rows`` (M,).
+    def _reading(
+        self, sensor: Sensor, frame: Frame, rows: np.ndarray | None = None, sub: Frame | None = None
+    ) -> np.ndarray:
+        """(N, width) corrupted reading of one sensor; (M, width) of the envs ``rows`` (M,),
+        whose frame ``sub`` is (``take_frame(frame, rows)`` when not given).
 
         For a subset only those envs are read, but the noise and dropout draws are still taken
         for all N envs (and the rows kept), so the generator advances exactly as a full read.
         """
-        sub = frame if rows is None else take_frame(frame, rows)
+        if rows is not None and sub is None:
+            sub = take_frame(frame, rows)
         m = self.num_envs if rows is None else rows.shape[0]
-        x = np.asarray(sensor.read(sub), dtype=np.float32)
         width = self._widths[sensor.name]
+        k = self._index[sensor.name]
+        if m == 0 and not (self._noisy[k] or self._lossy[k]):
+            return np.zeros((0, width), dtype=np.float32)  # nothing to read, nothing to draw
+        x = np.asarray(sensor.read(frame if sub is None else sub), dtype=np.float32)
         if x.shape != (m, width):
             raise ValueError(
                 f"sensor {sensor.name!r} must read shape {(m, width)}, but got {x.shape}"
             )
-        k = self._index[sensor.name]
         full = (self.num_envs, width)
         if self._noisy[k]:  # std * N(0, 1): the same numbers as rng.normal(0, std) for one std
             noise = self.noise_std[k][:, None] * self.rng.standard_normal(full)
@@ -145,11 +151,12 @@ class ObservationPipeline:
         reading; return the (N, size) observation (other envs keep their history)."""
         mask = np.asarray(mask, dtype=bool)
         rows = None if mask.all() else np.flatnonzero(mask)
+        sub = None if rows is None or not rows.size else take_frame(frame, rows)
         for sensor, hist in zip(self.sensors, self._history, strict=True):
-            x = self._reading(sensor, frame, rows)
+            x = self._reading(sensor, frame, rows, sub)
             if rows is None:
                 hist[:] = x[:, None, :]
-            else:
+            elif rows.size:
                 hist[rows] = x[:, None, :]
         return self._assemble()
 
@@ -157,7 +164,8 @@ class ObservationPipeline:
         """Take a reading of every env, push it into the history; (N, size) float32."""
         for sensor, hist in zip(self.sensors, self._history, strict=True):
             x = self._reading(sensor, frame)
-            hist[:, 1:] = hist[:, :-1].copy()
+            if hist.shape[1] > 1:
+                hist[:, 1:] = hist[:, :-1].copy()
             hist[:, 0] = x
         return self._assemble()
 

@@ -7,8 +7,10 @@ from typing import Literal
 
 import numpy as np
 
+from uavspec.sensors._world_kernel import position_reading
 from uavspec.sensors.base import Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim import _jit
 from uavspec.sim.types import Frame
 
 LIMIT = 2.0
@@ -33,6 +35,11 @@ class Position(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         p, s = frame.body.position, self.scene
+        if s.world_shape == "box" and _jit.backend() == "numba":
+            lo = np.array([s.world_x[0], s.world_y[0]])
+            span = np.array([s.world_x[1] - s.world_x[0], s.world_y[1] - s.world_y[0]])
+            p = np.ascontiguousarray(p, dtype=np.float64)
+            return position_reading(p, lo, span, float(s.ground), float(s.ceiling), LIMIT)
         if s.world_shape == "box":
             lo = np.array([s.world_x[0], s.world_y[0]])
             span = np.array([s.world_x[1] - s.world_x[0], s.world_y[1] - s.world_y[0]])

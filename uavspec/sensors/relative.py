@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
 from pydantic import Field
 
 from uavspec.sensors._frames import to_frame
+from uavspec.sensors._world_kernel import relative_world_reading
 from uavspec.sensors.base import PHYSICAL_LIMIT, Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim import _jit
 from uavspec.sim.types import Frame
 from uavspec.spec.base import PositiveFloat
 
@@ -68,6 +71,11 @@ class Relative(Sensor):
         widths = {"position": [("offset", 3), ("distance", 1)], "velocity": [("velocity", 3)]}
         return [c for q in self.config.quantities for c in widths[q]]
 
+    @cached_property
+    def _quantity_codes(self) -> np.ndarray:
+        """The quantities as the kernel takes them: 0 position, 1 velocity."""
+        return np.array([0 if q == "position" else 1 for q in self.config.quantities], np.int64)
+
     def _other(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
         if self.config.other == TARGET:
             return frame.target, np.zeros_like(frame.body.velocity)
@@ -82,6 +90,12 @@ class Relative(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         position, velocity = self._other(frame)
+        if self.config.frame == "world" and _jit.backend() == "numba":
+            return relative_world_reading(
+                _f64(frame.body.position), _f64(frame.body.velocity), _f64(position),
+                _f64(velocity), self._quantity_codes, float(self.position_scale),
+                float(self.config.velocity_scale), PHYSICAL_LIMIT,
+            )  # fmt: skip
         attitude, which = frame.body.attitude, self.config.frame
         parts = []
         for quantity in self.config.quantities:
@@ -110,3 +124,7 @@ class Relative(Sensor):
                 low += [-PHYSICAL_LIMIT] * 3
                 high += [PHYSICAL_LIMIT] * 3
         return np.array(low, np.float32), np.array(high, np.float32)
+
+
+def _f64(x: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(x, dtype=np.float64)

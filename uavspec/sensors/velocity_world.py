@@ -7,8 +7,10 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
+from uavspec.sensors._world_kernel import scaled_reading
 from uavspec.sensors.base import PHYSICAL_LIMIT, Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim import _jit
 from uavspec.sim.types import Frame
 from uavspec.spec.base import PositiveFloat
 
@@ -30,6 +32,9 @@ class VelocityWorld(Sensor):
         return [("x", 1), ("y", 1), ("z", 1)]
 
     def read(self, frame: Frame) -> np.ndarray:
+        if _jit.backend() == "numba":
+            v = np.ascontiguousarray(frame.body.velocity, dtype=np.float64)
+            return scaled_reading(v, float(self.config.velocity_scale), PHYSICAL_LIMIT)
         v = frame.body.velocity / self.config.velocity_scale
         return np.clip(v, -PHYSICAL_LIMIT, PHYSICAL_LIMIT).astype(np.float32)
 

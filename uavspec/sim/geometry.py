@@ -325,6 +325,8 @@ def obstacle_clearance(
     ``q = (|p_xy - axis| - r, |z - z_mid| - height / 2)``. ``ground`` [m] is the ground height
     the cylinders stand on.
     """
+    if not (obstacles.cylinders.shape[1] or obstacles.boxes.shape[1] or obstacles.spheres.shape[1]):
+        return np.full(np.shape(points)[0], np.inf)  # an open field
     if _jit.backend() == "numba":
         return _geometry_kernel.obstacle_clearance(points, _arrays(obstacles), ground)  # type: ignore[arg-type]
     p = np.asarray(points, dtype=np.float64)[:, None, :]

@@ -92,6 +92,8 @@ def swept_obstacle_contact(
 ) -> np.ndarray:
     """(R, N) whether segment ``k`` of each env's path (R + 1, N, 3) came within ``radius``
     [m] of one of the env's real obstacles (signed distance <= radius)."""
+    if not (obstacles.cylinders.shape[1] or obstacles.boxes.shape[1] or obstacles.spheres.shape[1]):
+        return np.zeros((path.shape[0] - 1, path.shape[1]), dtype=bool)  # an open field
     path = np.ascontiguousarray(path, dtype=np.float64)
     box = oriented_boxes(obstacles.boxes)
     if _jit.backend() == "numba":

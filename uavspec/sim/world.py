@@ -259,8 +259,11 @@ def initial(
         previous = None if state is None else state.action[g]
         actions.append(_assign(previous, rows, np.zeros((int(rows.sum()), a)), width))
     world_obstacles = _replace_rows(None if state is None else state.world_obstacles, mask, layout)
-    for group in world.groups:
-        obstacles.append(world_obstacles.take(np.repeat(np.arange(n), group.size)))
+    for group in world.groups:  # each row its env's (never written in place: shared at M_g = 1)
+        size = group.size
+        obstacles.append(
+            world_obstacles if size == 1 else world_obstacles.take(np.repeat(np.arange(n), size))
+        )
     wind_cfg = world.spec.scenario.wind
     values = draws.values
     wind = WindParams.from_values(

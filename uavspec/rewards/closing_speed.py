@@ -25,10 +25,16 @@ class ClosingSpeedConfig(RewardTermConfig):
 
 def _distance(frame: Frame, other: str) -> np.ndarray:
     if other == "target":
-        return np.linalg.norm(frame.body.position - frame.target, axis=1)
+        return _norm(frame.body.position - frame.target)
     if frame.others is None or other not in frame.others:
         raise ValueError(f"closing_speed reads agent {other!r}, but the frame does not hold it")
-    return np.linalg.norm(frame.body.position - frame.others[other].position, axis=1)
+    return _norm(frame.body.position - frame.others[other].position)
+
+
+def _norm(d: np.ndarray) -> np.ndarray:
+    """``np.linalg.norm(d, axis=1)`` of (N, 3) offsets, the same sum in the same order, without
+    numpy's cost of reducing a short axis."""
+    return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
 
 
 @REWARD_TERMS.register("closing_speed")

@@ -113,7 +113,7 @@ class Proximity(Outcome):
         if isinstance(within, tuple):
             close = np.all(np.abs(d) <= np.asarray(within), axis=-1)
         else:
-            close = np.linalg.norm(d, axis=-1) <= within
+            close = np.sqrt(d[..., 0] ** 2 + d[..., 1] ** 2 + d[..., 2] ** 2) <= within  # |d|
         return np.any(close, axis=0)
 
 

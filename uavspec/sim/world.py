@@ -167,7 +167,16 @@ class Terminal:
     @property
     def done(self) -> np.ndarray:
         """(N,) the game is over (every agent's episode has ended)."""
-        return ~self.alive.any(axis=1)
+        return ~_any_agent(self.alive)
+
+
+def _any_agent(flags: np.ndarray) -> np.ndarray:
+    """(N,) ``flags.any(axis=1)`` of (N, M) bools, column by column (numpy reduces a short
+    axis slowly)."""
+    out = flags[:, 0].copy()
+    for j in range(1, flags.shape[1]):
+        out |= flags[:, j]
+    return out
 
 
 # --- reset ------------------------------------------------------------------------------
@@ -480,10 +489,10 @@ def terminal(
     cut = timeout | ((code > 0) & ~terminates[code])
     truncated = alive & ~terminated & cut[:, None]
     left = alive & ~terminated & ~truncated
-    survivors = (alive & ~own_end).any(axis=1)
+    survivors = _any_agent(alive & ~own_end)
     k = len(world.outcomes)
     outcome = np.where(code > 0, code, np.where(~survivors, k + 1, np.where(timeout, k + 2, 0)))
-    outcome = np.where(alive.any(axis=1), outcome, 0)  # a game already over stays as it was
+    outcome = np.where(_any_agent(alive), outcome, 0)  # a game already over stays as it was
     winners = np.array(["", *(o.config.winner for o in world.outcomes), "", ""], dtype=object)
     return Terminal(events, terminated, truncated, left, outcome, winners[outcome])
 

@@ -108,3 +108,16 @@ def test_kernel_path_bit_identical_to_numpy_steps(
     for key, value in expected.items():
         np.testing.assert_array_equal(got[key], value, strict=True)
     np.testing.assert_array_equal(got_path, path, strict=True)
+
+
+def test_kernel_body_matches_numpy_body() -> None:
+    rng = np.random.default_rng(3)
+    model = make()
+    state = model.initial_state(rng.uniform(-5, 5, (301, 3)), rng.uniform(-7, 7, 301))
+    state["yaw_rate"] = rng.normal(0.0, 1.0, 301)
+    with _jit.use_backend("numpy"):
+        expected = model.body(state)
+    with _jit.use_backend("numba"):
+        got = model.body(state)
+    for field in ("position", "velocity", "attitude", "angular_velocity"):
+        np.testing.assert_array_equal(getattr(got, field), getattr(expected, field), strict=True)

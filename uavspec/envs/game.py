@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import replace
+from functools import cached_property
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -142,20 +143,34 @@ class BatchedGame:
     def _apply_levels(self, mask: np.ndarray) -> None:
         """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws)."""
         values = self.randomiser.values
-        for group, pipeline in zip(self.world.groups, self.pipelines, strict=True):
-            noise, dropout = [], []
-            for i in group.indices:
-                agent = self.spec.scenario.agents[i]
-                prefix = "sensors" if agent.sensors is None else f"scenario.agents.{i}.sensors"
-                count = len(group.sensors)
-                noise.append([values[f"{prefix}.{k}.noise_std"][mask] for k in range(count)])
-                dropout.append([values[f"{prefix}.{k}.dropout"][mask] for k in range(count)])
+        for group, pipeline, keys in zip(
+            self.world.groups, self.pipelines, self._level_keys, strict=True
+        ):
+            noise = [[values[p][mask] for p in agent_noise] for agent_noise, _ in keys]
+            dropout = [[values[p][mask] for p in agent_dropout] for _, agent_dropout in keys]
             s = len(group.sensors)
             pipeline.set_levels(
                 np.repeat(mask, group.size),
                 np.stack([np.reshape(x, (s, -1)) for x in noise], axis=2).reshape(s, -1),
                 np.stack([np.reshape(x, (s, -1)) for x in dropout], axis=2).reshape(s, -1),
             )
+
+    @cached_property
+    def _level_keys(self) -> list[list[tuple[list[str], list[str]]]]:
+        """Per group and agent, the randomiser paths of its sensors' noise std and dropout."""
+        out = []
+        for group in self.world.groups:
+            per_agent = []
+            for i in group.indices:
+                agent = self.spec.scenario.agents[i]
+                prefix = "sensors" if agent.sensors is None else f"scenario.agents.{i}.sensors"
+                count = range(len(group.sensors))
+                per_agent.append(
+                    ([f"{prefix}.{k}.noise_std" for k in count],
+                     [f"{prefix}.{k}.dropout" for k in count])
+                )  # fmt: skip
+            out.append(per_agent)
+        return out
 
     def _check_plant_factors(self) -> None:
         """Airframe factors other than 1 need dynamics that carry them (the quadrotor)."""

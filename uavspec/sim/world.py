@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -92,7 +93,7 @@ class World:
     outcomes: tuple[Outcome, ...]
     obstacle_widths: tuple[int, int, int]
 
-    @property
+    @cached_property
     def agents(self) -> tuple[str, ...]:
         """Every agent's name, in scenario order (the columns of ``alive``)."""
         return tuple(a.name for a in self.spec.scenario.agents)
@@ -375,7 +376,11 @@ def transition(
         start = group.dynamics.position(old)
         wind_rows = winds if group.size == 1 else np.repeat(winds, group.size, axis=1)
         new, flown = group.dynamics.step_path(old, action, wind_rows, physics.dt)
-        alive = state.alive[:, list(group.indices)].reshape(-1)
+        alive = (
+            state.alive[:, group.indices[0]]
+            if group.size == 1
+            else state.alive[:, list(group.indices)].reshape(-1)
+        )
         if not alive.all():  # the dead are frozen where they died
             new = {k: np.where(_column(alive, v), v, old[k]) for k, v in new.items()}
             flown = np.where(alive[None, :, None], flown, start[None])

@@ -86,3 +86,18 @@ def point_mass_path(
         yaw_out[i] = psi
         rate_out[i] = rate
     return p_out, v_out, yaw_out, rate_out, path
+
+
+@njit()
+def point_mass_attitude(yaw: np.ndarray, yaw_rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(N, 4) quaternions of pure yaw rotations, ``(cos(yaw / 2), 0, 0, sin(yaw / 2))``
+    (:func:`~uavspec.sim.rotation.quat_from_yaw`), and (N, 3) body rates ``(0, 0, yaw_rate)``."""
+    n = yaw.shape[0]
+    q = np.zeros((n, 4))
+    omega = np.zeros((n, 3))
+    for i in range(n):
+        half = 0.5 * yaw[i]
+        q[i, 0] = math.cos(half)
+        q[i, 3] = math.sin(half)
+        omega[i, 2] = yaw_rate[i]
+    return q, omega

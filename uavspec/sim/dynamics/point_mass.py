@@ -124,6 +124,12 @@ class PointMass(Dynamics[PointMassConfig]):
         return state["position"]
 
     def body(self, state: State) -> BodyState:
+        if self.backend == "numba":
+            attitude, omega = _point_mass_kernel.point_mass_attitude(
+                np.ascontiguousarray(state["yaw"], dtype=np.float64),
+                np.ascontiguousarray(state["yaw_rate"], dtype=np.float64),
+            )
+            return BodyState(state["position"], state["velocity"], attitude, omega)
         n = state["yaw"].shape[0]
         omega = np.zeros((n, 3))
         omega[:, 2] = state["yaw_rate"]

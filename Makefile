@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-train quickstart-report sujecki2026 sujecki2026-report clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report sujecki2026 sujecki2026-report clean
 
 setup: $(STAMP)
 
@@ -30,11 +30,17 @@ unit: setup
 
 test: lint typecheck unit
 
-bench: bench-env bench-train
+bench: bench-env bench-game bench-train
 
 bench-env: setup
 	$(BIN)/python -m pip install --quiet -c constraints.txt -c constraints-bench.txt -e ".[dev,bench]"
 	OMP_NUM_THREADS=1 $(BIN)/python runners/bench_env.py --out reports/bench/env.md
+
+# A 1-vs-1 game (point masses, quadrotors) beside VMAS simple_tag (torch CPU) and MPE2
+# simple_tag_v3, one thread each: about 2 min. Writes reports/bench/game.md and game.json.
+bench-game: setup
+	$(BIN)/python -m pip install --quiet -c constraints.txt -c constraints-bench.txt -e ".[dev,bench]"
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 NUMBA_NUM_THREADS=1 $(BIN)/python runners/bench_game.py --out reports/bench/game.md
 
 # uavspec PPO vs SB3 PPO (rl-zoo3 conventions, matched settings), 5 seeds: about 5 min on 2 cores.
 # Writes reports/bench/train.json, train.md and plots/; `--render-only` rebuilds the last two.

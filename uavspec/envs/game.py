@@ -102,7 +102,7 @@ class BatchedGame:
             parameters.update(agent_parameters(spec, i))
         self.randomiser = DomainRandomiser(parameters, num_envs, seed)
         self._check_plant_factors()
-        self._apply_levels(np.ones(num_envs, dtype=bool))
+        self._apply_levels(np.ones(num_envs, dtype=bool), fixed_too=True)
         self.rewards: dict[str, RewardFunction] = {}
         self.spaces: dict[str, AgentSpaces] = {}
         for i, name in enumerate(self.agents):  # scenario order: the reward stream's order
@@ -140,12 +140,16 @@ class BatchedGame:
         assert self.state is not None  # set by the first reset (mask all true)
         return self._observe(mask)
 
-    def _apply_levels(self, mask: np.ndarray) -> None:
-        """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws)."""
-        values = self.randomiser.values
+    def _apply_levels(self, mask: np.ndarray, *, fixed_too: bool = False) -> None:
+        """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws);
+        a group whose levels are all numbers only with ``fixed_too`` (they never change)."""
+        values, random = self.randomiser.values, set(self.randomiser.random)
         for group, pipeline, keys in zip(
             self.world.groups, self.pipelines, self._level_keys, strict=True
         ):
+            paths = [p for noise_paths, dropout_paths in keys for p in noise_paths + dropout_paths]
+            if not fixed_too and random.isdisjoint(paths):
+                continue
             noise = [[values[p][mask] for p in agent_noise] for agent_noise, _ in keys]
             dropout = [[values[p][mask] for p in agent_dropout] for _, agent_dropout in keys]
             s = len(group.sensors)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from uavspec.sim import _events_kernel, _jit
@@ -103,6 +105,7 @@ def _first_events(
     return success[first, rows], ground[first, rows], obstacle[first, rows], out[first, rows]
 
 
+@functools.lru_cache(maxsize=64)
 def _world_bounds(scene: SceneInfo) -> np.ndarray:
     """The world's extent as the kernel takes it (see :func:`_events_kernel.first_events`)."""
     top = scene.ground + scene.ceiling

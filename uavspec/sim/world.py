@@ -209,6 +209,9 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     ground = world.groups[0].scene.ground
     target = sample_spawn(scenario.target.spawn, scenario.world, m, rng)
     starts = [sample_spawn(a.spawn, scenario.world, m, rng) for a in agents]
+    if world.obstacle_widths == (0, 0, 0):  # an open field: nothing to lay out or clear of
+        layout = ObstacleArrays.empty(m)
+        return target, layout, starts, _yaws(agents, starts, target, m, rng)
     keep_points = np.stack([*starts, target], axis=1)
     layout = padded_obstacles(
         sample_obstacles(scenario.obstacles, scenario.world, m, rng, keep_points),
@@ -225,6 +228,18 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     target = clear_of_obstacles(
         target, scenario.target.spawn, layout, keep_out, scenario.world, ground, rng
     )
+    return target, layout, starts, _yaws(agents, starts, target, m, rng)
+
+
+def _yaws(
+    agents: Sequence[Any],
+    starts: Sequence[np.ndarray],
+    target: np.ndarray,
+    m: int,
+    rng: np.random.Generator,
+) -> list[np.ndarray]:
+    """Each agent's (m,) initial yaw [rad]: uniform in its ``yaw_deg``, turned towards the
+    target when it faces it."""
     yaws = []
     for agent, start in zip(agents, starts, strict=True):
         yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
@@ -232,7 +247,7 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
             delta = target - start
             yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
         yaws.append(yaw)
-    return target, layout, starts, yaws
+    return yaws
 
 
 def initial(
@@ -268,7 +283,11 @@ def initial(
         a = len(group.dynamics.action_names)
         previous = None if state is None else state.action[g]
         actions.append(_assign(previous, rows, np.zeros((int(rows.sum()), a)), width))
-    world_obstacles = _replace_rows(None if state is None else state.world_obstacles, mask, layout)
+    if state is not None and world.obstacle_widths == (0, 0, 0):
+        world_obstacles = state.world_obstacles  # empty in every env: nothing to replace
+    else:
+        old_obstacles = None if state is None else state.world_obstacles
+        world_obstacles = _replace_rows(old_obstacles, mask, layout)
     for group in world.groups:  # each row its env's (never written in place: shared at M_g = 1)
         size = group.size
         obstacles.append(
@@ -343,10 +362,12 @@ def _group_action(
     for name, i in zip(group.agents, group.indices, strict=True):
         if name not in actions:
             raise KeyError(f"no action for agent {name!r}; actions must name every agent")
-        a = np.clip(np.asarray(actions[name], dtype=np.float64).reshape(n, -1), -1, 1)
+        a = np.asarray(actions[name], dtype=np.float64).reshape(n, -1)
+        a = np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's numbers, without its wrapper
         if a.shape[1] != width:
             raise ValueError(f"action of {name!r} must have shape (N, {width}), but got {a.shape}")
-        a[:, group.locked] = 0.0
+        if group.locked.any():
+            a[:, group.locked] = 0.0
         if not alive[:, i].all():
             a = np.where(alive[:, i, None], a, 0.0)
         parts.append(a)

@@ -240,9 +240,9 @@ class BatchedGame:
                 live = alive[:, i]
                 reward, terms, vector = out.reward, out.terms, out.vector
                 if not live.all():
-                    reward = np.where(live, reward, 0.0)
-                    terms = {t: np.where(live, v, 0.0) for t, v in terms.items()}
-                    vector = np.where(live[:, None], vector, 0.0)
+                    dead = ~live
+                    reward, vector = _zeroed(reward, dead), _zeroed(vector, dead)
+                    terms = {t: _zeroed(v, dead) for t, v in terms.items()}
                 ended = end.terminated[:, i] | end.truncated[:, i]
                 code = np.where(ended, events.outcome_codes(), 0) if ended.any() else self._zeros
                 rewards[name] = reward
@@ -280,6 +280,13 @@ class BatchedGame:
         if self.state is None:
             raise RuntimeError("call reset() before reading positions")
         return {n: b.position for n, b in bodies(self.world, self.state).items()}
+
+
+def _zeroed(values: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """A copy of ``values`` (N, ...) with the ``rows`` (N,) bool set to 0."""
+    out = np.array(values, dtype=np.float64)
+    out[rows] = 0.0
+    return out
 
 
 class _Compiled(NamedTuple):

@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from uavspec.sensors._pipeline import take_frame
+from uavspec.sim import _jit, _rows_kernel
 from uavspec.sensors.base import Sensor
 from uavspec.sensors.relative import TARGET
 from uavspec.sim.dynamics import Dynamics
@@ -369,7 +370,7 @@ def _group_action(
         if group.locked.any():
             a[:, group.locked] = 0.0
         if not alive[:, i].all():
-            a = np.where(alive[:, i, None], a, 0.0)
+            a[~alive[:, i]] = 0.0  # a is this function's own array
         parts.append(a)
     return parts[0] if group.size == 1 else np.stack(parts, axis=1).reshape(n * group.size, -1)
 
@@ -403,8 +404,7 @@ def transition(
             else state.alive[:, list(group.indices)].reshape(-1)
         )
         if not alive.all():  # the dead are frozen where they died
-            new = {k: np.where(_column(alive, v), v, old[k]) for k, v in new.items()}
-            flown = np.where(alive[None, :, None], flown, start[None])
+            new, flown = _frozen(new, old, flown, start, ~alive)
         dynamics.append(new)
         applied.append(action)
         paths.append(np.concatenate([start[None], flown]))
@@ -418,8 +418,27 @@ def transition(
     return after, tuple(paths)
 
 
-def _column(alive: np.ndarray, like: np.ndarray) -> np.ndarray:
-    return alive.reshape(alive.shape + (1,) * (like.ndim - 1))
+def _frozen(
+    new: State, old: State, flown: np.ndarray, start: np.ndarray, dead: np.ndarray
+) -> tuple[State, np.ndarray]:
+    """``new`` and the path ``flown`` with the ``dead`` rows kept as they were (copies)."""
+    rows = np.flatnonzero(dead)
+    kept = {}
+    for k, v in new.items():
+        if _jit.backend() == "numba" and v.dtype == np.float64 and v.ndim in (1, 2):
+            two = v.reshape(v.shape[0], -1)
+            both = np.ascontiguousarray(two), np.ascontiguousarray(old[k].reshape(two.shape))
+            kept[k] = _rows_kernel.keep_rows(*both, rows).reshape(v.shape)
+        else:
+            v = v.copy()
+            v[rows] = old[k][rows]
+            kept[k] = v
+    if _jit.backend() == "numba" and flown.dtype == np.float64:
+        path = np.ascontiguousarray(flown)
+        return kept, _rows_kernel.keep_path_rows(path, np.ascontiguousarray(start), rows)
+    flown = flown.copy()
+    flown[:, rows] = start[rows]
+    return kept, flown
 
 
 # --- views ------------------------------------------------------------------------------

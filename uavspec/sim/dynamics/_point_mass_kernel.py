@@ -18,7 +18,7 @@ TWO_PI = 2 * np.pi
 def _numpy_mod(x: float, m: float) -> float:
     """``np.mod(x, m)`` for ``m > 0`` (numpy's float remainder: fmod, then moved to the sign of
     ``m``; an exact zero is +0)."""
-    r = np.fmod(x, m)
+    r = x if -m < x < m else np.fmod(x, m)  # fmod(x, m) is x itself for |x| < m
     if r != 0.0:
         if r < 0.0:
             r += m

@@ -37,9 +37,9 @@ from typing import Any
 import numpy as np
 
 from uavspec.sensors._pipeline import take_frame
-from uavspec.sim import _jit, _rows_kernel
 from uavspec.sensors.base import Sensor
 from uavspec.sensors.relative import TARGET
+from uavspec.sim import _jit, _rows_kernel
 from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events

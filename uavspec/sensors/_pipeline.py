@@ -23,10 +23,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from uavspec.sensors._assemble_kernel import assemble
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
-from uavspec.sim import _jit
 from uavspec.sim.types import Frame, SceneInfo, take_body
 from uavspec.spec.distributions import is_random, largest
 
@@ -146,8 +144,6 @@ class ObservationPipeline:
         return x.astype(np.float32, copy=False)
 
     def _assemble(self) -> np.ndarray:
-        if _jit.backend() == "numba" and self._history:
-            return assemble(tuple(self._history), self.size)
         return np.concatenate([h.reshape(self.num_envs, -1) for h in self._history], axis=1)
 
     def reset(self, frame: Frame, mask: np.ndarray) -> np.ndarray:

@@ -354,6 +354,7 @@ def report(res: dict[str, Any]) -> str:
                      f"{ratio:,.1f}x | {'yes' if ratio >= TARGET_VMAS_RATIO else 'no'} |")  # fmt: skip
     lines += _breakdown_section(res)
     lines += FAIRNESS
+    lines += _reading(res)
     return "\n".join(lines) + "\n"
 
 
@@ -417,6 +418,39 @@ FAIRNESS = [
     "physics step per env step with contact forces, PettingZoo `ParallelEnv` dicts. Its rate "
     "is a single env's; running N of them costs N times as much per call.",
 ]
+
+
+def _reading(res: dict[str, Any]) -> list[str]:
+    """What the numbers say, in words with this run's numbers."""
+    rates, prof, small = res["rates"], res["profile"], min(res["sizes"])
+    per_call = {c: small * AGENTS / rates[c][small]["rate"] for c in (POINT, QUAD, VMAS)}
+    quad, point = prof[QUAD], prof[POINT]
+    inner = 10 * AGENTS * PROFILE_N  # inner steps per call: 10 per decision and agent
+    return [
+        "",
+        "## Reading the numbers",
+        "",
+        f"- At N = {small} a call costs {per_call[POINT] * 1e6:,.0f} us (point masses), "
+        f"{per_call[QUAD] * 1e6:,.0f} us (quadrotors) and {per_call[VMAS] * 1e6:,.0f} us "
+        "(VMAS): fixed interpreter cost (the Python of the step, small array calls and dicts; "
+        "VMAS: torch dispatch per entity and substep), not physics. MPE2, one game per object "
+        "and plain numpy, is the cheapest per call there and the slowest per agent-step once "
+        "games are batched.",
+        f"- Quadrotors at N = {PROFILE_N}: the dynamics take "
+        f"{quad['dynamics'] * 1e3:.2f} ms of the {quad['step'] * 1e3:.2f} ms step "
+        f"({quad['dynamics'] / quad['step']:.0%}), {quad['dynamics'] / inner * 1e9:.0f} ns per "
+        "agent and inner step (10 inner steps of cascaded PID, rotor lag and rigid body per "
+        "decision, one env at a time in a numba kernel); the rest of the game costs "
+        f"{(quad['step'] - quad['dynamics']) * 1e3:.2f} ms, about what the point masses' "
+        f"whole step costs ({point['step'] * 1e3:.2f} ms). Faster quadrotor games need a "
+        "faster kernel (several envs per SIMD register, see `reports/bench/env.md`), not less "
+        "game overhead.",
+        f"- Point masses at N = {PROFILE_N}: no part dominates; the physics kernel is "
+        f"{point['dynamics'] * 1e3:.2f} ms, and the time is spread over a dozen parts of "
+        "0.1-0.5 ms, each a handful of numpy calls over (N, 3) arrays per agent, and the "
+        "resets (games end every step at this N: new spawns, the rows of the state replaced, "
+        "the reset rows' observations read and the whole observation assembled again).",
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -287,6 +287,10 @@ def _fmt(x: float) -> str:
     return f"{x:,.0f}"
 
 
+def _ratio(x: float) -> str:
+    return f"{x:,.2f}x" if x < 10 else f"{x:,.0f}x"
+
+
 def _cell(rate: float, ref: float | None) -> str:
     return _fmt(rate) + ("" if ref is None else f" ({rate / ref:,.1f}x)")
 
@@ -333,7 +337,7 @@ def report(res: dict[str, Any]) -> str:
         "Cells: agent-steps/s; in brackets uavspec's rate over VMAS's at the same N. Over "
         "MPE2's single-env rate: "
         + "; ".join(
-            f"{case.split(', ')[1]} {rates[case][n]['rate'] / mpe:,.0f}x at N = {n}"
+            f"{case.split(', ')[1]} {_ratio(rates[case][n]['rate'] / mpe)} at N = {n}"
             for case in (POINT, QUAD)
             for n in sizes
         )

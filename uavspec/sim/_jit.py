@@ -4,6 +4,10 @@ The quadrotor step (:mod:`uavspec.sim.dynamics._quadrotor_kernel`) and the ray c
 clearances (:mod:`uavspec.sim._geometry_kernel`) exist twice: as readable batched numpy (the
 reference, in ``quadrotor.py`` and ``geometry.py``) and as numba kernels that loop over envs
 and compute each env on its own (the default, the same equations to rounding, ~1e-12).
+The point mass's steps and body (:mod:`uavspec.sim.dynamics._point_mass_kernel`) and the
+world-frame kinematic sensors (:mod:`uavspec.sensors._world_kernel`) have kernels too, written
+operation by operation as their numpy paths, so they give the same numbers bit for bit (the
+cosines and sines from the C library, as numpy's here).
 
 Backend, read at every call: ``"numba"`` (default) or ``"numpy"``. Process-wide, set it with
 the environment variable ``UAVSPEC_SIM_BACKEND`` before import, with :func:`set_backend`, or for

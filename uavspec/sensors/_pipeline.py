@@ -88,9 +88,17 @@ class ObservationPipeline:
         self.sensors = sensors
         self.num_envs = num_envs
         self.rng = rng
-        self._history = [
-            np.zeros((num_envs, s.config.stack, s.width), dtype=np.float32) for s in sensors
-        ]
+        # every sensor's history (N, stack, width) is a view of its columns of one (N, size)
+        # buffer laid out as the observation, so assembling it is one copy
+        size = observation_size(sensors)
+        self._buffer = np.zeros((num_envs, size), dtype=np.float32)
+        self._history = []
+        start = 0
+        for s in sensors:
+            stop = start + s.config.stack * s.width
+            block = self._buffer[:, start:stop].reshape(num_envs, s.config.stack, s.width)
+            self._history.append(block)
+            start = stop
         self._widths = {s.name: s.width for s in sensors}  # `width` walks the components
         self.layout = observation_layout(sensors)
         self.size = observation_size(sensors)
@@ -144,7 +152,7 @@ class ObservationPipeline:
         return x.astype(np.float32, copy=False)
 
     def _assemble(self) -> np.ndarray:
-        return np.concatenate([h.reshape(self.num_envs, -1) for h in self._history], axis=1)
+        return self._buffer.copy()  # the histories side by side, in the observation's layout
 
     def reset(self, frame: Frame, mask: np.ndarray) -> np.ndarray:
         """Fill the whole history of the envs where ``mask`` (N,) is true with their current

@@ -268,9 +268,10 @@ def initial(
     if m == 0 and state is not None:
         return state
     target, layout, starts, yaws = _spawns(world, draws, mask, streams.scenario)
+    envs = np.flatnonzero(mask)  # integer rows: cheaper to assign through than the mask
     dynamics, actions, obstacles = [], [], []
     for g, group in enumerate(world.groups):
-        rows = np.repeat(mask, group.size)
+        rows = envs if group.size == 1 else np.flatnonzero(np.repeat(mask, group.size))
         start = np.stack([starts[i] for i in group.indices], axis=1).reshape(-1, 3)
         yaw = np.stack([yaws[i] for i in group.indices], axis=1).reshape(-1)
         fresh = group.dynamics.initial_state(start, yaw)
@@ -283,7 +284,7 @@ def initial(
         )
         a = len(group.dynamics.action_names)
         previous = None if state is None else state.action[g]
-        actions.append(_assign(previous, rows, np.zeros((int(rows.sum()), a)), width))
+        actions.append(_assign(previous, rows, np.zeros((rows.shape[0], a)), width))
     if state is not None and world.obstacle_widths == (0, 0, 0):
         world_obstacles = state.world_obstacles  # empty in every env: nothing to replace
     else:
@@ -296,24 +297,23 @@ def initial(
         )
     wind_cfg = world.spec.scenario.wind
     values = draws.values
-    wind = WindParams.from_values(
-        wind_cfg,
-        values["scenario.wind.speed"].copy(),
-        values["scenario.wind.direction_deg"].copy(),
-        values["scenario.wind.gust_std"].copy(),
-    )
+    wind_paths = [f"scenario.wind.{p}" for p in ("speed", "direction_deg", "gust_std")]
+    if state is not None and not any(p in draws.random for p in wind_paths):
+        wind = state.wind  # given by numbers: every env's the same as before
+    else:
+        wind = WindParams.from_values(wind_cfg, *(values[p].copy() for p in wind_paths))
     gust = wind_init(wind.take(mask), m, streams.wind)
     alive = np.ones((m, len(world.agents)), dtype=bool)
     return WorldState(
         dynamics=tuple(dynamics),
         action=tuple(actions),
         obstacles=tuple(obstacles),
-        target=_assign(None if state is None else state.target, mask, target, n),
+        target=_assign(None if state is None else state.target, envs, target, n),
         world_obstacles=world_obstacles,
-        steps=_assign(None if state is None else state.steps, mask, np.zeros(m, np.int64), n),
-        gust=_assign(None if state is None else state.gust, mask, gust, n),
+        steps=_assign(None if state is None else state.steps, envs, np.zeros(m, np.int64), n),
+        gust=_assign(None if state is None else state.gust, envs, gust, n),
         wind=wind,
-        alive=_assign(None if state is None else state.alive, mask, alive, n),
+        alive=_assign(None if state is None else state.alive, envs, alive, n),
     )
 
 

@@ -5,13 +5,13 @@ Measures, in one run, :class:`uavspec.envs.game.BatchedGame` on ``specs/pursuit_
 quadrotors) at each N, VMAS ``simple_tag`` with 1 adversary, 1 good agent and no landmarks
 (torch on the CPU, one thread) at the same N, and MPE2's ``simple_tag_v3`` (1 adversary, 1 good,
 0 obstacles; one env, stepped in a loop); then where uavspec's step time goes at N = 1024.
-Every simulator is stepped with random actions and its finished games reset, the rounds of all
-of them interleaved so that other load on a shared machine falls on each alike; a cell is the
-best round. Writes a Markdown report and the raw numbers as JSON beside it.
+Every simulator is stepped with random actions and its finished games reset; in each round the
+simulators of one N run back to back, so that other load on a shared machine falls on them
+alike; a rate is the median over rounds, a ratio the median of the rounds' ratios. Writes a Markdown report and the raw numbers as JSON beside it.
 
 Usage (the ``bench`` extra holds VMAS and MPE2)::
 
-    python runners/bench_game.py --out reports/bench/game.md [--seconds 1] [--rounds 3]
+    python runners/bench_game.py --out reports/bench/game.md [--seconds 0.5] [--rounds 7]
 """
 
 from __future__ import annotations
@@ -161,25 +161,42 @@ def timed(step: Callable[[], int], n: int, seconds: float) -> dict[str, float]:
 
 
 def measure(sizes: list[int], seconds: float, rounds: int) -> dict[str, dict[int, Any]]:
-    """Every simulator at every N, ``rounds`` interleaved rounds each; the best round counts."""
+    """Every simulator at every N in ``rounds`` rounds; within a round the simulators of one N
+    run back to back (MPE2 with each N), so that a ratio compares neighbouring seconds. A
+    cell's rate is the median over rounds; ``ratio_vmas`` the median of the per-round ratios."""
     makers: dict[str, Callable[[int], Callable[[], int]]] = {
         POINT: lambda n: uavspec_runner(SPECS[POINT], n),
         QUAD: lambda n: uavspec_runner(SPECS[QUAD], n),
         VMAS: vmas_runner,
     }
-    runners = {(case, n): make(n) for case, make in makers.items() for n in sizes}
-    runners[(MPE, 1)] = mpe_runner()
-    for step in runners.values():  # warm-up: compiled kernels, first episodes
+    runners = {(case, n): make(n) for n in sizes for case, make in makers.items()}
+    mpe = mpe_runner()
+    for step in [*runners.values(), mpe]:  # warm-up: compiled kernels, first episodes
         for _ in range(5):
             step()
-    results: dict[str, dict[int, Any]] = defaultdict(dict)
+    runs: dict[str, dict[int, list[dict[str, float]]]] = defaultdict(lambda: defaultdict(list))
     for r in range(rounds):
-        for (case, n), step in runners.items():
-            got = timed(step, n, seconds)
-            results[case].setdefault(n, []).append(got)
-            print(f"round {r}: {case:40s} N={n:5d} {got['rate']:12,.0f} agent-steps/s", flush=True)
-    return {case: {n: max(runs, key=lambda x: x["rate"]) | {"rounds": [x["rate"] for x in runs]}
-                   for n, runs in per_n.items()} for case, per_n in results.items()}  # fmt: skip
+        for n in sizes:
+            for case in (*makers, MPE):
+                step, agents_n = (mpe, 1) if case == MPE else (runners[(case, n)], n)
+                got = timed(step, agents_n, seconds)
+                runs[case][1 if case == MPE else n].append(got)
+                print(f"round {r}: {case:40s} N={n:5d} {got['rate']:12,.0f} agent-steps/s",
+                      flush=True)  # fmt: skip
+    out: dict[str, dict[int, Any]] = {}
+    for case, per_n in runs.items():
+        out[case] = {}
+        for n, got in per_n.items():
+            rates = [g["rate"] for g in got]
+            cell: dict[str, Any] = {"rate": float(np.median(rates)), "best": max(rates),
+                                    "rounds": rates, "episodes": sum(g["episodes"] for g in got)}  # fmt: skip
+            if case in (POINT, QUAD):
+                vmas = [g["rate"] for g in runs[VMAS][n]]
+                cell["ratio_vmas"] = float(
+                    np.median([a / b for a, b in zip(rates, vmas, strict=True)])
+                )
+            out[case][n] = cell
+    return out
 
 
 # --- time breakdown ----------------------------------------------------------------------
@@ -291,10 +308,6 @@ def _ratio(x: float) -> str:
     return f"{x:,.2f}x" if x < 10 else f"{x:,.0f}x"
 
 
-def _cell(rate: float, ref: float | None) -> str:
-    return _fmt(rate) + ("" if ref is None else f" ({rate / ref:,.1f}x)")
-
-
 def report(res: dict[str, Any]) -> str:
     sizes, rates = res["sizes"], res["rates"]
     mpe = rates[MPE][1]["rate"]
@@ -305,9 +318,10 @@ def report(res: dict[str, Any]) -> str:
         f"{res['wall']:.0f} s (`--seconds {res['seconds']}` per round, `--rounds "
         f"{res['rounds']}`). One process, one thread everywhere (numba kernels, torch, "
         "OpenMP), wall-clock time, random actions, and the finished games of each simulator "
-        f"reset as they end (episodes of at most {MAX_STEPS} decisions in each). The rounds of "
-        "all simulators are interleaved and a cell is the best round, so other load on the "
-        f"machine falls on each alike (system CPU use while the benchmark idled: "
+        f"reset as they end (episodes of at most {MAX_STEPS} decisions in each). In each round "
+        "the simulators of one N run back to back, so that other load on the machine falls "
+        "on them alike; a rate is the median over rounds, a ratio the median of the rounds' "
+        "ratios (system CPU use while the benchmark idled: "
         f"{res['busy'][0]:.0f} % before, {res['busy'][1]:.0f} % after); compare ratios within "
         "this run, not across runs. Raw numbers, every round: `game.json` beside this file.",
         "",
@@ -328,13 +342,16 @@ def report(res: dict[str, Any]) -> str:
         "|---|" + "---:|" * len(sizes),
     ]
     for case in (POINT, QUAD):
-        cells = [_cell(rates[case][n]["rate"], rates[VMAS][n]["rate"]) for n in sizes]
+        cells = [
+            f"{_fmt(rates[case][n]['rate'])} ({rates[case][n]['ratio_vmas']:,.1f}x)" for n in sizes
+        ]
         lines.append(f"| {case} | " + " | ".join(cells) + " |")
     lines.append(f"| {VMAS} | " + " | ".join(_fmt(rates[VMAS][n]["rate"]) for n in sizes) + " |")
     lines.append(f"| {MPE} | " + " | ".join(_fmt(mpe) for _ in sizes) + " |")
     lines += [
         "",
-        "Cells: agent-steps/s; in brackets uavspec's rate over VMAS's at the same N. Over "
+        "Cells: agent-steps/s, the median over rounds; in brackets the median over rounds of "
+        "uavspec's rate over VMAS's at the same N in the same round. Over "
         "MPE2's single-env rate: "
         + "; ".join(
             f"{case.split(', ')[1]} {_ratio(rates[case][n]['rate'] / mpe)} at N = {n}"
@@ -353,7 +370,7 @@ def report(res: dict[str, Any]) -> str:
         lines.append(f"| {case} at N = {PROFILE_N} >= {_fmt(target)} agent-steps/s | "
                      f"{_fmt(got)} | {'yes' if got >= target else 'no'} |")  # fmt: skip
     for case in (POINT, QUAD):
-        ratio = rates[case][PROFILE_N]["rate"] / rates[VMAS][PROFILE_N]["rate"]
+        ratio = rates[case][PROFILE_N]["ratio_vmas"]
         lines.append(f"| {case} at N = {PROFILE_N} >= {TARGET_VMAS_RATIO:.0f}x VMAS | "
                      f"{ratio:,.1f}x | {'yes' if ratio >= TARGET_VMAS_RATIO else 'no'} |")  # fmt: skip
     lines += _breakdown_section(res)
@@ -453,7 +470,7 @@ def _reading(res: dict[str, Any]) -> list[str]:
         f"{point['dynamics'] * 1e3:.2f} ms, and the time is spread over a dozen parts of "
         "0.1-0.5 ms, each a handful of numpy calls over (N, 3) arrays per agent, and the "
         "resets (games end every step at this N: new spawns, the rows of the state replaced, "
-        "the reset rows' observations read and the whole observation assembled again).",
+        "the reset rows' observations read).",
     ]
 
 
@@ -462,8 +479,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--out", type=Path, default=ROOT / "reports/bench/game.md", help="Markdown report to write."
     )
-    parser.add_argument("--seconds", type=float, default=1.0, help="Wall time per round [s].")
-    parser.add_argument("--rounds", type=int, default=3, help="Interleaved rounds per cell.")
+    parser.add_argument(
+        "--seconds", type=float, default=0.5, help="Wall time per cell and round [s]."
+    )
+    parser.add_argument("--rounds", type=int, default=7, help="Rounds per cell.")
     parser.add_argument(
         "--sizes", type=int, nargs="+", default=[1, 64, 1024], help="Numbers of games N."
     )

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import replace
+from functools import cached_property
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -106,7 +107,7 @@ class BatchedGame:
             parameters.update(agent_parameters(spec, i))
         self.randomiser = DomainRandomiser(parameters, num_envs, seed)
         self._check_plant_factors()
-        self._apply_levels(np.ones(num_envs, dtype=bool))
+        self._apply_levels(np.ones(num_envs, dtype=bool), fixed_too=True)
         self.rewards: dict[str, RewardFunction] = {}
         self.spaces: dict[str, AgentSpaces] = {}
         for i, name in enumerate(self.agents):  # scenario order: the reward stream's order
@@ -115,9 +116,11 @@ class BatchedGame:
             self.rewards[name] = RewardFunction(rewards, group.scene, num_envs, rng_reward)
             compiled = _Compiled(group.sensors, group.scene.action_names)
             self.spaces[name] = compiled_spaces(compiled, rewards)  # type: ignore[arg-type]
+        self._outcome_names = np.asarray(self.world.outcome_names, dtype=object)
         self.state: WorldState | None = None
         self.frames: tuple[Frame, ...] = ()
         self.done = np.zeros(num_envs, dtype=bool)
+        self._zeros = np.zeros(num_envs, dtype=np.int64)
 
     # --- reset ----------------------------------------------------------------------------
 
@@ -138,27 +141,45 @@ class BatchedGame:
             for reward in self.rewards.values():
                 reward.reset(mask)
             self.done = self.done & ~mask
+            self.frames = frames_of(self.world, self.state)
         assert self.state is not None  # set by the first reset (mask all true)
-        self.frames = frames_of(self.world, self.state)
         return self._observe(mask)
 
-    def _apply_levels(self, mask: np.ndarray) -> None:
-        """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws)."""
-        values = self.randomiser.values
-        for group, pipeline in zip(self.world.groups, self.pipelines, strict=True):
-            noise, dropout = [], []
-            for i in group.indices:
-                agent = self.spec.scenario.agents[i]
-                prefix = "sensors" if agent.sensors is None else f"scenario.agents.{i}.sensors"
-                count = len(group.sensors)
-                noise.append([values[f"{prefix}.{k}.noise_std"][mask] for k in range(count)])
-                dropout.append([values[f"{prefix}.{k}.dropout"][mask] for k in range(count)])
+    def _apply_levels(self, mask: np.ndarray, *, fixed_too: bool = False) -> None:
+        """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws);
+        a group whose levels are all numbers only with ``fixed_too`` (they never change)."""
+        values, random = self.randomiser.values, set(self.randomiser.random)
+        for group, pipeline, keys in zip(
+            self.world.groups, self.pipelines, self._level_keys, strict=True
+        ):
+            paths = [p for noise_paths, dropout_paths in keys for p in noise_paths + dropout_paths]
+            if not fixed_too and random.isdisjoint(paths):
+                continue
+            noise = [[values[p][mask] for p in agent_noise] for agent_noise, _ in keys]
+            dropout = [[values[p][mask] for p in agent_dropout] for _, agent_dropout in keys]
             s = len(group.sensors)
             pipeline.set_levels(
                 np.repeat(mask, group.size),
                 np.stack([np.reshape(x, (s, -1)) for x in noise], axis=2).reshape(s, -1),
                 np.stack([np.reshape(x, (s, -1)) for x in dropout], axis=2).reshape(s, -1),
             )
+
+    @cached_property
+    def _level_keys(self) -> list[list[tuple[list[str], list[str]]]]:
+        """Per group and agent, the randomiser paths of its sensors' noise std and dropout."""
+        out = []
+        for group in self.world.groups:
+            per_agent = []
+            for i in group.indices:
+                agent = self.spec.scenario.agents[i]
+                prefix = "sensors" if agent.sensors is None else f"scenario.agents.{i}.sensors"
+                count = range(len(group.sensors))
+                per_agent.append(
+                    ([f"{prefix}.{k}.noise_std" for k in count],
+                     [f"{prefix}.{k}.dropout" for k in count])
+                )  # fmt: skip
+            out.append(per_agent)
+        return out
 
     def _check_plant_factors(self) -> None:
         """Airframe factors other than 1 need dynamics that carry them (the quadrotor)."""
@@ -195,7 +216,7 @@ class BatchedGame:
         self.state = replace(after, alive=end.alive)
         self.frames = frames
         self.done = self.done | end.done
-        outcome = np.asarray(self.world.outcome_names, dtype=object)[end.outcome]
+        outcome = self._outcome_names[end.outcome]
         rewards, infos = self._rewards(frames_before, frames, end, outcome, before.alive)
         observation = self._observe(None)
         terminated, truncated = {}, {}
@@ -231,13 +252,14 @@ class BatchedGame:
                 live = alive[:, i]
                 reward, terms, vector = out.reward, out.terms, out.vector
                 if not live.all():
-                    reward = np.where(live, reward, 0.0)
-                    terms = {t: np.where(live, v, 0.0) for t, v in terms.items()}
-                    vector = np.where(live[:, None], vector, 0.0)
-                code = np.where(
-                    end.terminated[:, i] | end.truncated[:, i], events.outcome_codes(), 0
-                )
-                code = np.where(end.collided[:, i] & (code == 0), _CRASH_AGENT, code)
+                    dead = ~live
+                    reward, vector = _zeroed(reward, dead), _zeroed(vector, dead)
+                    terms = {t: _zeroed(v, dead) for t, v in terms.items()}
+                ended = end.terminated[:, i] | end.truncated[:, i]
+                code = np.where(ended, events.outcome_codes(), 0) if ended.any() else self._zeros
+                collided = end.collided[:, i]
+                if collided.any():
+                    code = np.where(collided & (code == 0), _CRASH_AGENT, code)
                 rewards[name] = reward
                 infos[name] = {
                     "reward_terms": terms,
@@ -293,6 +315,13 @@ class BatchedGame:
             group.scene.action_names,
             alive,
         )
+
+
+def _zeroed(values: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """A copy of ``values`` (N, ...) with the ``rows`` (N,) bool set to 0."""
+    out = np.array(values, dtype=np.float64)
+    out[rows] = 0.0
+    return out
 
 
 class _Compiled(NamedTuple):

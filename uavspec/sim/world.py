@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -38,6 +39,7 @@ import numpy as np
 from uavspec.sensors._pipeline import take_frame
 from uavspec.sensors.base import Sensor
 from uavspec.sensors.relative import TARGET
+from uavspec.sim import _jit, _rows_kernel
 from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
@@ -111,7 +113,7 @@ class World:
     outcomes: tuple[Outcome, ...]
     obstacle_widths: tuple[int, int, int]
 
-    @property
+    @cached_property
     def agents(self) -> tuple[str, ...]:
         """Every agent's name, in scenario order (the columns of ``alive``)."""
         return tuple(a.name for a in self.spec.scenario.agents)
@@ -194,7 +196,16 @@ class Terminal:
     @property
     def done(self) -> np.ndarray:
         """(N,) the game is over (every agent's episode has ended)."""
-        return ~self.alive.any(axis=1)
+        return ~_any_agent(self.alive)
+
+
+def _any_agent(flags: np.ndarray) -> np.ndarray:
+    """(N,) ``flags.any(axis=1)`` of (N, M) bools, column by column (numpy reduces a short
+    axis slowly)."""
+    out = flags[:, 0].copy()
+    for j in range(1, flags.shape[1]):
+        out |= flags[:, j]
+    return out
 
 
 # --- reset ------------------------------------------------------------------------------
@@ -226,6 +237,9 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     ground = world.groups[0].scene.ground
     target = sample_spawn(scenario.target.spawn, scenario.world, m, rng)
     starts = [sample_spawn(a.spawn, scenario.world, m, rng) for a in agents]
+    if world.obstacle_widths == (0, 0, 0):  # an open field: nothing to lay out or clear of
+        layout = ObstacleArrays.empty(m)
+        return target, layout, starts, _yaws(agents, starts, target, m, rng)
     keep_points = np.stack([*starts, target], axis=1)
     layout = padded_obstacles(
         sample_obstacles(scenario.obstacles, scenario.world, m, rng, keep_points),
@@ -242,6 +256,18 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     target = clear_of_obstacles(
         target, scenario.target.spawn, layout, keep_out, scenario.world, ground, rng
     )
+    return target, layout, starts, _yaws(agents, starts, target, m, rng)
+
+
+def _yaws(
+    agents: Sequence[Any],
+    starts: Sequence[np.ndarray],
+    target: np.ndarray,
+    m: int,
+    rng: np.random.Generator,
+) -> list[np.ndarray]:
+    """Each agent's (m,) initial yaw [rad]: uniform in its ``yaw_deg``, turned towards the
+    target when it faces it."""
     yaws = []
     for agent, start in zip(agents, starts, strict=True):
         yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
@@ -249,7 +275,7 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
             delta = target - start
             yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
         yaws.append(yaw)
-    return target, layout, starts, yaws
+    return yaws
 
 
 def initial(
@@ -269,9 +295,10 @@ def initial(
     if m == 0 and state is not None:
         return state
     target, layout, starts, yaws = _spawns(world, draws, mask, streams.scenario)
+    envs = np.flatnonzero(mask)  # integer rows: cheaper to assign through than the mask
     dynamics, actions, obstacles = [], [], []
     for g, group in enumerate(world.groups):
-        rows = np.repeat(mask, group.size)
+        rows = envs if group.size == 1 else np.flatnonzero(np.repeat(mask, group.size))
         start = np.stack([starts[i] for i in group.indices], axis=1).reshape(-1, 3)
         yaw = np.stack([yaws[i] for i in group.indices], axis=1).reshape(-1)
         fresh = group.dynamics.initial_state(start, yaw)
@@ -284,30 +311,36 @@ def initial(
         )
         a = len(group.dynamics.action_names)
         previous = None if state is None else state.action[g]
-        actions.append(_assign(previous, rows, np.zeros((int(rows.sum()), a)), width))
-    world_obstacles = _replace_rows(None if state is None else state.world_obstacles, mask, layout)
-    for group in world.groups:
-        obstacles.append(world_obstacles.take(np.repeat(np.arange(n), group.size)))
+        actions.append(_assign(previous, rows, np.zeros((rows.shape[0], a)), width))
+    if state is not None and world.obstacle_widths == (0, 0, 0):
+        world_obstacles = state.world_obstacles  # empty in every env: nothing to replace
+    else:
+        old_obstacles = None if state is None else state.world_obstacles
+        world_obstacles = _replace_rows(old_obstacles, mask, layout)
+    for group in world.groups:  # each row its env's (never written in place: shared at M_g = 1)
+        size = group.size
+        obstacles.append(
+            world_obstacles if size == 1 else world_obstacles.take(np.repeat(np.arange(n), size))
+        )
     wind_cfg = world.spec.scenario.wind
     values = draws.values
-    wind = WindParams.from_values(
-        wind_cfg,
-        values["scenario.wind.speed"].copy(),
-        values["scenario.wind.direction_deg"].copy(),
-        values["scenario.wind.gust_std"].copy(),
-    )
+    wind_paths = [f"scenario.wind.{p}" for p in ("speed", "direction_deg", "gust_std")]
+    if state is not None and not any(p in draws.random for p in wind_paths):
+        wind = state.wind  # given by numbers: every env's the same as before
+    else:
+        wind = WindParams.from_values(wind_cfg, *(values[p].copy() for p in wind_paths))
     gust = wind_init(wind.take(mask), m, streams.wind)
     alive = np.ones((m, len(world.agents)), dtype=bool)
     return WorldState(
         dynamics=tuple(dynamics),
         action=tuple(actions),
         obstacles=tuple(obstacles),
-        target=_assign(None if state is None else state.target, mask, target, n),
+        target=_assign(None if state is None else state.target, envs, target, n),
         world_obstacles=world_obstacles,
-        steps=_assign(None if state is None else state.steps, mask, np.zeros(m, np.int64), n),
-        gust=_assign(None if state is None else state.gust, mask, gust, n),
+        steps=_assign(None if state is None else state.steps, envs, np.zeros(m, np.int64), n),
+        gust=_assign(None if state is None else state.gust, envs, gust, n),
         wind=wind,
-        alive=_assign(None if state is None else state.alive, mask, alive, n),
+        alive=_assign(None if state is None else state.alive, envs, alive, n),
     )
 
 
@@ -357,12 +390,14 @@ def _group_action(
     for name, i in zip(group.agents, group.indices, strict=True):
         if name not in actions:
             raise KeyError(f"no action for agent {name!r}; actions must name every agent")
-        a = np.clip(np.asarray(actions[name], dtype=np.float64).reshape(n, -1), -1, 1)
+        a = np.asarray(actions[name], dtype=np.float64).reshape(n, -1)
+        a = np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's numbers, without its wrapper
         if a.shape[1] != width:
             raise ValueError(f"action of {name!r} must have shape (N, {width}), but got {a.shape}")
-        a[:, group.locked] = 0.0
+        if group.locked.any():
+            a[:, group.locked] = 0.0
         if not alive[:, i].all():
-            a = np.where(alive[:, i, None], a, 0.0)
+            a[~alive[:, i]] = 0.0  # a is this function's own array
         parts.append(a)
     return parts[0] if group.size == 1 else np.stack(parts, axis=1).reshape(n * group.size, -1)
 
@@ -387,13 +422,16 @@ def transition(
     for g, group in enumerate(world.groups):
         action = _group_action(group, actions, state.alive, n)
         old = state.dynamics[g]
-        start = group.dynamics.body(old).position
+        start = group.dynamics.position(old)
         wind_rows = winds if group.size == 1 else np.repeat(winds, group.size, axis=1)
         new, flown = group.dynamics.step_path(old, action, wind_rows, physics.dt)
-        alive = state.alive[:, list(group.indices)].reshape(-1)
+        alive = (
+            state.alive[:, group.indices[0]]
+            if group.size == 1
+            else state.alive[:, list(group.indices)].reshape(-1)
+        )
         if not alive.all():  # the dead are frozen where they died
-            new = {k: np.where(_column(alive, v), v, old[k]) for k, v in new.items()}
-            flown = np.where(alive[None, :, None], flown, start[None])
+            new, flown = _frozen(new, old, flown, start, ~alive)
         dynamics.append(new)
         applied.append(action)
         paths.append(np.concatenate([start[None], flown]))
@@ -407,8 +445,27 @@ def transition(
     return after, tuple(paths)
 
 
-def _column(alive: np.ndarray, like: np.ndarray) -> np.ndarray:
-    return alive.reshape(alive.shape + (1,) * (like.ndim - 1))
+def _frozen(
+    new: State, old: State, flown: np.ndarray, start: np.ndarray, dead: np.ndarray
+) -> tuple[State, np.ndarray]:
+    """``new`` and the path ``flown`` with the ``dead`` rows kept as they were (copies)."""
+    rows = np.flatnonzero(dead)
+    kept = {}
+    for k, v in new.items():
+        if _jit.backend() == "numba" and v.dtype == np.float64 and v.ndim in (1, 2):
+            two = v.reshape(v.shape[0], -1)
+            both = np.ascontiguousarray(two), np.ascontiguousarray(old[k].reshape(two.shape))
+            kept[k] = _rows_kernel.keep_rows(*both, rows).reshape(v.shape)
+        else:
+            v = v.copy()
+            v[rows] = old[k][rows]
+            kept[k] = v
+    if _jit.backend() == "numba" and flown.dtype == np.float64:
+        path = np.ascontiguousarray(flown)
+        return kept, _rows_kernel.keep_path_rows(path, np.ascontiguousarray(start), rows)
+    flown = flown.copy()
+    flown[:, rows] = start[rows]
+    return kept, flown
 
 
 # --- views ------------------------------------------------------------------------------
@@ -512,9 +569,9 @@ def terminal(
     cut = timeout | ((code > 0) & ~terminates[code])
     truncated = alive & ~terminated & cut[:, None]
     left = alive & ~terminated & ~truncated
-    survivors = (alive & ~own_end).any(axis=1)
+    survivors = _any_agent(alive & ~own_end)
     outcome = np.where(code > 0, code, np.where(~survivors, k + 2, np.where(timeout, k + 3, 0)))
-    outcome = np.where(alive.any(axis=1), outcome, 0)  # a game already over stays as it was
+    outcome = np.where(_any_agent(alive), outcome, 0)  # a game already over stays as it was
     winners = np.array(["", *(o.config.winner for o in world.outcomes), "", "", ""], dtype=object)
     winner = winners[outcome]
     if last is not None:

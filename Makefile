@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report sujecki2026 sujecki2026-report clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report clean
 
 setup: $(STAMP)
 
@@ -72,6 +72,13 @@ quickstart-report: setup
 	$(BIN)/uavspec run specs/quickstart.yaml --out runs/quickstart --no-report
 	$(BIN)/uavspec report runs/quickstart --out reports/quickstart
 	cp runs/quickstart/results.json runs/quickstart/manifest.json reports/quickstart/
+
+# The multi-agent quickstart: both sides of a 1-vs-1 pursuit learn at the same time (~1 min).
+pursuit-report: setup
+	rm -rf runs/pursuit_1v1
+	$(BIN)/uavspec run specs/pursuit_1v1.yaml --out runs/pursuit_1v1 --jobs 2 --no-report
+	$(BIN)/uavspec report runs/pursuit_1v1 --out reports/pursuit_1v1
+	cp runs/pursuit_1v1/results.json runs/pursuit_1v1/manifest.json reports/pursuit_1v1/
 
 clean:
 	rm -rf $(VENV) runs

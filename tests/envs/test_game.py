@@ -311,3 +311,21 @@ def test_rays_of_a_group_see_the_other_agents_not_themselves(tmp_path: Path) -> 
     hit, miss = [1.0, 0.0, 9.5 / 40.0], [0.0, 1.0, 1.0]  # [agent, miss, distance]
     np.testing.assert_allclose(obs["blue_1"], [miss + hit] * 2, rtol=1e-6)  # hunter behind
     np.testing.assert_allclose(obs["blue_2"], [hit + miss] * 2, rtol=1e-6)  # hunter ahead
+
+
+def test_frames_carry_each_bodys_mean_acceleration_over_the_last_decision() -> None:
+    game = BatchedGame(pursuit(), 3, seed=0)
+    game.reset()
+    for frame in game.frames:
+        assert np.array_equal(frame.body.acceleration, np.zeros((3, 3)))
+    before = {a: game.frames[0].others[a].velocity.copy() for a in game.agents}
+    game.step(_approach(3))
+    period = game.spec.scenario.physics.control_period
+    for frame in game.frames:
+        for name, body in frame.others.items():
+            expected = (body.velocity - before[name]) / period
+            np.testing.assert_allclose(body.acceleration, expected, rtol=1e-12, atol=1e-12)
+    assert np.abs(game.frames[0].others["pursuer"].acceleration).max() > 1.0
+    game.reset(np.array([True, False, False]))
+    assert np.array_equal(game.frames[0].others["pursuer"].acceleration[0], np.zeros(3))
+    assert np.abs(game.frames[0].others["pursuer"].acceleration[1]).max() > 1.0

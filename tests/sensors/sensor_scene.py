@@ -21,7 +21,7 @@ def make_scene(shape: str = "box", **over) -> SceneInfo:
 
 def make_frame(
     position, *, yaw=None, attitude=None, velocity=None, rates=None, target=None,
-    obstacles: ObstacleArrays | None = None, action=None, step=None,
+    obstacles: ObstacleArrays | None = None, action=None, step=None, acceleration=None,
 ) -> Frame:  # fmt: skip
     p = np.asarray(position, dtype=np.float64).reshape(-1, 3)
     n = len(p)
@@ -32,6 +32,7 @@ def make_frame(
         np.zeros((n, 3)) if velocity is None else np.asarray(velocity, dtype=float).reshape(n, 3),
         np.asarray(attitude, dtype=float).reshape(n, 4),
         np.zeros((n, 3)) if rates is None else np.asarray(rates, dtype=float).reshape(n, 3),
+        np.zeros((n, 3)) if acceleration is None else np.asarray(acceleration, float).reshape(n, 3),
     )
     tgt = np.full((n, 3), 1e6) if target is None else np.asarray(target, float).reshape(n, 3)
     return Frame(

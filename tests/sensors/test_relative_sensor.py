@@ -61,3 +61,20 @@ def test_the_target_is_at_rest() -> None:
 def test_an_agent_the_frame_does_not_hold_is_an_error() -> None:
     with pytest.raises(ValueError, match="reads agent 'b'"):
         _sensor(other="b").read(make_frame([0.0, 0.0, 3.0]))
+
+
+def test_relative_and_own_accelerations_in_the_heading_frame() -> None:
+    from uavspec.sensors.acceleration import Acceleration, AccelerationConfig
+
+    # facing north, accelerating 1 m/s^2 north; the other accelerates 3 m/s^2 east
+    fr = make_frame([0.0, 0.0, 3.0], yaw=[np.pi / 2], acceleration=[0.0, 1.0, 0.0])
+    other = replace(_other([0.0, 10.0, 3.0], [0.0, 0.0, 0.0]), acceleration=np.array([[3.0, 0, 0]]))
+    fr = replace(fr, others={"b": other})
+    sensor = _sensor(other="b", quantities=["acceleration"], acceleration_scale=2.0)
+    assert [c for c, _ in sensor.components()] == ["acceleration"]
+    # w = (3, -1, 0) world; heading frame (north ahead): (-1 ahead, -3 left) / 2
+    np.testing.assert_allclose(sensor.read(fr), [[-0.5, -1.5, 0.0]], atol=1e-7)
+    own = Acceleration(AccelerationConfig(frame="heading", acceleration_scale=2.0), make_scene())
+    np.testing.assert_allclose(own.read(fr), [[0.5, 0.0, 0.0]], atol=1e-7)
+    world = Acceleration(AccelerationConfig(), make_scene())
+    np.testing.assert_allclose(world.read(fr), [[0.0, 0.1, 0.0]], atol=1e-7)

@@ -91,7 +91,13 @@ def test_velocity_world() -> None:
 # option away from its default. A new sensor kind fails here until it is listed.
 REQUIRED: dict[str, dict[str, object]] = {"relative": {"other": "target"}}
 VARIANTS: dict[str, dict[str, object]] = {
-    "relative": {"quantities": ["velocity", "position"], "frame": "body", "position_scale": 5.0},
+    "relative": {
+        "quantities": ["velocity", "position", "acceleration"],
+        "frame": "body",
+        "position_scale": 5.0,
+        "acceleration_scale": 2.0,
+    },  # fmt: skip
+    "acceleration": {"frame": "body", "acceleration_scale": 0.5},
     "altitude": {"name": "alt", "stack": 2},
     "imu": {"velocity_scale": 2.0, "rate_scale": 1.0, "include_yaw": False},
     "position": {"noise_std": 0.1},
@@ -115,12 +121,13 @@ def _frames(n: int = 8) -> list[Frame]:
     rng = np.random.default_rng(0)
     ordinary = make_frame(rng.uniform(-5, 5, (n, 3)) + np.array([0, 0, 8]), yaw=rng.uniform(-3, 3, n),
                           velocity=rng.normal(size=(n, 3)), target=rng.uniform(-9, 9, (n, 3)),
-                          action=rng.uniform(-1, 1, (n, 4)), step=np.arange(n))  # fmt: skip
+                          action=rng.uniform(-1, 1, (n, 4)), step=np.arange(n),
+                          acceleration=rng.normal(size=(n, 3)))  # fmt: skip
     q = rng.normal(size=(n, 4))
     extreme = make_frame(rng.uniform(-1e3, 1e3, (n, 3)), attitude=q / np.linalg.norm(q, axis=1, keepdims=True),
                          velocity=rng.uniform(-1e3, 1e3, (n, 3)), rates=rng.uniform(-1e2, 1e2, (n, 3)),
                          target=rng.uniform(-1e3, 1e3, (n, 3)), action=rng.uniform(-1, 1, (n, 4)),
-                         step=np.full(n, 100))  # fmt: skip
+                         step=np.full(n, 100), acceleration=rng.uniform(-1e3, 1e3, (n, 3)))  # fmt: skip
     return [ordinary, extreme]
 
 

@@ -13,14 +13,14 @@ from uavspec.sensors._world_kernel import relative_world_reading
 from uavspec.sensors.base import PHYSICAL_LIMIT, Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim import _jit
-from uavspec.sim.types import Frame
+from uavspec.sim.types import BodyState, Frame
 from uavspec.spec.base import PositiveFloat
 
 TARGET = "target"
 """The body name of the scenario's target (a static point) in relative sensors and outcomes."""
 
 
-Quantity = Literal["position", "velocity"]
+Quantity = Literal["position", "velocity", "acceleration"]
 
 
 class RelativeConfig(SensorConfig):
@@ -33,7 +33,8 @@ class RelativeConfig(SensorConfig):
         default_factory=lambda: list[Quantity](["position"]),
         min_length=1,
         description="What is read, in this order: `position` (offset and distance), "
-        "`velocity` (the other's velocity minus the aircraft's).",
+        "`velocity` (the other's velocity minus the aircraft's), `acceleration` (the other's "
+        "mean acceleration over the last decision minus the aircraft's).",
     )
     frame: Literal["world", "heading", "body"] = Field(
         "heading",
@@ -44,6 +45,9 @@ class RelativeConfig(SensorConfig):
         None, description="Length that maps to 1 [m]; default: the world's horizontal extent."
     )
     velocity_scale: PositiveFloat = Field(10.0, description="Speed that maps to 1 [m/s].")
+    acceleration_scale: PositiveFloat = Field(
+        10.0, description="Acceleration that maps to 1 [m/s^2]."
+    )
 
 
 @SENSORS.register("relative")
@@ -54,8 +58,11 @@ class Relative(Sensor):
         position.offset   = clip(R^T d / position_scale, -1, 1)            (3)
         position.distance = min(|d| / position_scale, 1)                   (1)
         velocity          = clip(R^T u / velocity_scale, -L, L)            (3)
+        acceleration      = clip(R^T w / acceleration_scale, -L, L)        (3)
 
-    with ``L`` = :data:`~uavspec.sensors.base.PHYSICAL_LIMIT`. The relative velocity is the
+    with ``w = a_other - a`` the difference of the mean accelerations over the last decision
+    (:attr:`~uavspec.sim.types.BodyState.acceleration`, 0 after a reset) and ``L`` =
+    :data:`~uavspec.sensors.base.PHYSICAL_LIMIT`. The relative velocity is the
     world-frame difference turned into the frame (no ``omega x d`` term). The target is at rest.
     Another agent's body comes from ``frame.others`` (the multi-agent world fills it).
     """
@@ -68,7 +75,11 @@ class Relative(Sensor):
         return self.config.position_scale or self.scene.horizontal_extent
 
     def components(self) -> list[tuple[str, int]]:
-        widths = {"position": [("offset", 3), ("distance", 1)], "velocity": [("velocity", 3)]}
+        widths = {
+            "position": [("offset", 3), ("distance", 1)],
+            "velocity": [("velocity", 3)],
+            "acceleration": [("acceleration", 3)],
+        }
         return [c for q in self.config.quantities for c in widths[q]]
 
     @cached_property
@@ -76,21 +87,37 @@ class Relative(Sensor):
         """The quantities as the kernel takes them: 0 position, 1 velocity."""
         return np.array([0 if q == "position" else 1 for q in self.config.quantities], np.int64)
 
-    def _other(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
+    def _body(self, frame: Frame) -> BodyState | None:
+        """The other agent's body (None for the target)."""
         if self.config.other == TARGET:
-            return frame.target, np.zeros_like(frame.body.velocity)
+            return None
         if frame.others is None or self.config.other not in frame.others:
             known = sorted(frame.others or {})
             raise ValueError(
                 f"relative sensor {self.name!r} reads agent {self.config.other!r}, but the "
                 f"frame has {known or 'no other agents'} (several agents need the game env)"
             )
-        body = frame.others[self.config.other]
+        return frame.others[self.config.other]
+
+    def _other(self, frame: Frame) -> tuple[np.ndarray, np.ndarray]:
+        body = self._body(frame)
+        if body is None:
+            return frame.target, np.zeros_like(frame.body.velocity)
         return body.position, body.velocity
+
+    def _relative_acceleration(self, frame: Frame) -> np.ndarray:
+        own, other = frame.body.acceleration, self._body(frame)
+        if own is None or (other is not None and other.acceleration is None):
+            raise ValueError(
+                f"relative sensor {self.name!r} reads accelerations, which the frames of the "
+                "world carry (uavspec.sim.world); this frame has none"
+            )
+        return (np.zeros_like(own) if other is None else other.acceleration) - own
 
     def read(self, frame: Frame) -> np.ndarray:
         position, velocity = self._other(frame)
-        if self.config.frame == "world" and _jit.backend() == "numba":
+        kernel = "acceleration" not in self.config.quantities
+        if kernel and self.config.frame == "world" and _jit.backend() == "numba":
             return relative_world_reading(
                 _f64(frame.body.position), _f64(frame.body.velocity), _f64(position),
                 _f64(velocity), self._quantity_codes, float(self.position_scale),
@@ -106,11 +133,12 @@ class Relative(Sensor):
                 distance = np.minimum(np.linalg.norm(d, axis=1, keepdims=True), 1.0)
                 parts += [np.clip(d, -1.0, 1.0), distance]
             else:
-                u = velocity - frame.body.velocity
+                if quantity == "velocity":
+                    u, scale = velocity - frame.body.velocity, self.config.velocity_scale
+                else:
+                    u, scale = self._relative_acceleration(frame), self.config.acceleration_scale
                 u = u if which == "world" else to_frame(u, attitude, which)
-                parts.append(
-                    np.clip(u / self.config.velocity_scale, -PHYSICAL_LIMIT, PHYSICAL_LIMIT)
-                )
+                parts.append(np.clip(u / scale, -PHYSICAL_LIMIT, PHYSICAL_LIMIT))
         return np.concatenate(parts, axis=1).astype(np.float32)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:

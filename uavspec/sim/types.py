@@ -29,6 +29,9 @@ class BodyState:
     velocity: FloatArray  # (N, 3) m/s, world
     attitude: FloatArray  # (N, 4) unit quaternion (w, x, y, z), body -> world
     angular_velocity: FloatArray  # (N, 3) rad/s, body frame
+    acceleration: FloatArray | None = None
+    """(N, 3) m/s^2, world: the mean over the last decision, ``(v_t - v_{t-1}) / control
+    period`` (0 after a reset); filled by the world's frames (:mod:`uavspec.sim.world`)."""
 
 
 BOX_WIDTH = 8
@@ -66,8 +69,13 @@ def box_footprint(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def take_body(body: BodyState, rows: np.ndarray) -> BodyState:
     """The bodies of the rows ``rows`` (an int or bool index over N)."""
+    acceleration = None if body.acceleration is None else body.acceleration[rows]
     return BodyState(
-        body.position[rows], body.velocity[rows], body.attitude[rows], body.angular_velocity[rows]
+        body.position[rows],
+        body.velocity[rows],
+        body.attitude[rows],
+        body.angular_velocity[rows],
+        acceleration,
     )
 
 

@@ -168,6 +168,9 @@ class WorldState:
     gust: np.ndarray
     wind: WindParams
     alive: np.ndarray
+    acceleration: tuple[np.ndarray, ...] = ()
+    """Per group (N * M_g, 3): the mean world acceleration over the last decision [m/s^2],
+    0 after a reset and for the dead (what the frames' bodies carry)."""
 
     @property
     def num_envs(self) -> int:
@@ -296,7 +299,7 @@ def initial(
         return state
     target, layout, starts, yaws = _spawns(world, draws, mask, streams.scenario)
     envs = np.flatnonzero(mask)  # integer rows: cheaper to assign through than the mask
-    dynamics, actions, obstacles = [], [], []
+    dynamics, actions, obstacles, accelerations = [], [], [], []
     for g, group in enumerate(world.groups):
         rows = envs if group.size == 1 else np.flatnonzero(np.repeat(mask, group.size))
         start = np.stack([starts[i] for i in group.indices], axis=1).reshape(-1, 3)
@@ -312,6 +315,8 @@ def initial(
         a = len(group.dynamics.action_names)
         previous = None if state is None else state.action[g]
         actions.append(_assign(previous, rows, np.zeros((rows.shape[0], a)), width))
+        moved = None if state is None or not state.acceleration else state.acceleration[g]
+        accelerations.append(_assign(moved, rows, np.zeros((rows.shape[0], 3)), width))
     if state is not None and world.obstacle_widths == (0, 0, 0):
         world_obstacles = state.world_obstacles  # empty in every env: nothing to replace
     else:
@@ -341,6 +346,7 @@ def initial(
         gust=_assign(None if state is None else state.gust, envs, gust, n),
         wind=wind,
         alive=_assign(None if state is None else state.alive, envs, alive, n),
+        acceleration=tuple(accelerations),
     )
 
 
@@ -374,6 +380,7 @@ def take_state(world: World, state: WorldState, envs: np.ndarray) -> WorldState:
         gust=state.gust[envs],
         wind=state.wind.take(envs),
         alive=state.alive[envs],
+        acceleration=tuple(a[r] for a, r in zip(state.acceleration, rows, strict=False)),
     )
 
 
@@ -418,7 +425,8 @@ def transition(
     for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
         gust = wind_step(gust, state.wind, physics.dt, streams.wind)
         winds[k] = air_velocity(state.wind, gust)
-    dynamics, applied, paths = [], [], []
+    dynamics, applied, paths, accelerations = [], [], [], []
+    period = physics.dt * physics.action_repeat
     for g, group in enumerate(world.groups):
         action = _group_action(group, actions, state.alive, n)
         old = state.dynamics[g]
@@ -432,6 +440,7 @@ def transition(
         )
         if not alive.all():  # the dead are frozen where they died
             new, flown = _frozen(new, old, flown, start, ~alive)
+        accelerations.append((new["velocity"] - old["velocity"]) / period)
         dynamics.append(new)
         applied.append(action)
         paths.append(np.concatenate([start[None], flown]))
@@ -441,6 +450,7 @@ def transition(
         action=tuple(applied),
         steps=state.steps + 1,
         gust=gust,
+        acceleration=tuple(accelerations),
     )
     return after, tuple(paths)
 
@@ -491,6 +501,9 @@ def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
     the row's env (what relative sensors read)."""
     n = state.num_envs
     rows = [g.dynamics.body(d) for g, d in zip(world.groups, state.dynamics, strict=True)]
+    rows = [
+        replace(body, acceleration=_acceleration(state, g, body)) for g, body in enumerate(rows)
+    ]
     everyone = _by_agent(world, rows, n) if len(world.agents) > 1 else None
     frames = []
     for g, group in enumerate(world.groups):
@@ -510,6 +523,13 @@ def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
             )
         )
     return tuple(frames)
+
+
+def _acceleration(state: WorldState, g: int, body: BodyState) -> np.ndarray:
+    """Group ``g``'s rows' acceleration over the last decision (0 before the first)."""
+    if len(state.acceleration) > g:
+        return state.acceleration[g]
+    return np.zeros_like(body.velocity)
 
 
 def agent_frame(group: Group, frame: Frame, k: int) -> Frame:

@@ -96,7 +96,7 @@ VARIANTS: dict[str, dict[str, object]] = {
         "frame": "body",
         "position_scale": 5.0,
         "acceleration_scale": 2.0,
-    },  # fmt: skip
+    },
     "acceleration": {"frame": "body", "acceleration_scale": 0.5},
     "altitude": {"name": "alt", "stack": 2},
     "imu": {"velocity_scale": 2.0, "rate_scale": 1.0, "include_yaw": False},

@@ -329,3 +329,21 @@ def test_frames_carry_each_bodys_mean_acceleration_over_the_last_decision() -> N
     game.reset(np.array([True, False, False]))
     assert np.array_equal(game.frames[0].others["pursuer"].acceleration[0], np.zeros(3))
     assert np.abs(game.frames[0].others["pursuer"].acceleration[1]).max() > 1.0
+
+
+def test_the_one_agent_simulator_gives_the_worlds_accelerations() -> None:
+    over = {"sensors": [{"kind": "acceleration"}, {"kind": "relative", "other": "target",
+                         "quantities": ["acceleration"], "frame": "heading"}]}  # fmt: skip
+    spec = load_spec(SPECS / "quickstart.yaml", over)
+    sim, game = BatchedSim(spec, 4, 0), BatchedGame(spec, 4, seed=0)
+    assert np.array_equal(sim.reset(), game.reset()["uav"])
+    rng = np.random.default_rng(1)
+    for t in range(30):
+        action = rng.uniform(-1, 1, (4, sim.action_size))
+        ours = sim.step(action).observation
+        theirs = game.step({"uav": action}).observation["uav"]
+        np.testing.assert_array_equal(ours, theirs)
+        mask = np.zeros(4, dtype=bool)
+        mask[t % 4] = t % 7 == 0
+        np.testing.assert_array_equal(sim.reset(mask), game.reset(mask)["uav"])
+    assert np.abs(ours[:, :3]).max() > 0

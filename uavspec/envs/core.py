@@ -7,7 +7,7 @@ reset by mask. The gymnasium adapters in :mod:`uavspec.envs.vector` and
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -106,6 +106,7 @@ class BatchedSim:
         self.compiled: CompiledAgent = compile_agent(spec, agent_index, backend=self.backend)
         self.scene = self.compiled.scene
         self.dynamics = self.compiled.dynamics
+        self._accelerations = any(s.reads_acceleration for s in self.compiled.sensors)
         streams = np.random.SeedSequence(seed).spawn(4)
         self._rng_scenario, self._rng_wind, rng_obs, rng_reward = (
             np.random.default_rng(s) for s in streams
@@ -295,6 +296,10 @@ class BatchedSim:
         self.action = action
         self.steps = self.steps + 1
         after = self._frame(action, self.steps)
+        if self._accelerations:
+            velocity = after.body.velocity - before.body.velocity
+            acceleration = velocity / physics.control_period
+            after = replace(after, body=replace(after.body, acceleration=acceleration))
         path = np.concatenate([start[None], flown])
         events = detect_events(after, self.scene, self.spec.termination, path)
         out = self.rewards(
@@ -342,6 +347,11 @@ class BatchedSim:
             obs = self.pipeline.observe(self.current_frame)
         else:
             frame = self._frame(self.action, self.steps)
+            if self._accelerations:  # 0 where an episode starts, the last step's elsewhere
+                last = None if self.frame is None else self.frame.body.acceleration
+                kept = np.zeros_like(frame.body.velocity) if last is None else last.copy()
+                kept[reset_mask] = 0.0
+                frame = replace(frame, body=replace(frame.body, acceleration=kept))
             self.frame = frame
             obs = self.pipeline.reset(frame, reset_mask)
         weights = self.rewards.observed_weights()

@@ -34,6 +34,10 @@ class Acceleration(Sensor):
     Config = AccelerationConfig
     config: AccelerationConfig
 
+    @property
+    def reads_acceleration(self) -> bool:
+        return True
+
     def components(self) -> list[tuple[str, int]]:
         return [("x", 1), ("y", 1), ("z", 1)]
 

@@ -55,6 +55,12 @@ class Sensor(ABC):
     def name(self) -> str:
         return self.config.name or str(getattr(self.config, "kind"))  # noqa: B009
 
+    @property
+    def reads_acceleration(self) -> bool:
+        """Whether ``read`` needs the bodies' :attr:`~uavspec.sim.types.BodyState.acceleration`
+        (the one-agent simulator computes it only then)."""
+        return False
+
     @abstractmethod
     def components(self) -> list[tuple[str, int]]:
         """The reading's layout: ``(component name, width)`` pairs, in order."""

@@ -74,6 +74,10 @@ class Relative(Sensor):
     def position_scale(self) -> float:
         return self.config.position_scale or self.scene.horizontal_extent
 
+    @property
+    def reads_acceleration(self) -> bool:
+        return "acceleration" in self.config.quantities
+
     def components(self) -> list[tuple[str, int]]:
         widths = {
             "position": [("offset", 3), ("distance", 1)],

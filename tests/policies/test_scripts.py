@@ -17,7 +17,7 @@ from uavspec.policies.facts import AgentFacts, game_facts, spec_facts
 from uavspec.policies.registry import SCRIPTS, script_class
 from uavspec.policies.scripts.base import Script
 from uavspec.sim.rotation import quat_from_yaw
-from uavspec.sim.types import BodyState
+from uavspec.sim.types import BodyState, take_body
 from uavspec.spec.loader import load_spec
 from uavspec.spec.models import Spec
 
@@ -179,8 +179,7 @@ def test_scripts_are_batched_deterministic_policies(name: str) -> None:
     for i in range(6):
         one = GameView(
             agent,
-            {k: BodyState(*(np.asarray(x)[i : i + 1] for x in vars(b).values()))
-             for k, b in view.bodies.items()},
+            {k: take_body(b, np.arange(i, i + 1)) for k, b in view.bodies.items()},
             view.target[i : i + 1],
             view.action_names,
             {k: v[i : i + 1] for k, v in view.alive.items()},

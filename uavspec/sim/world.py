@@ -491,8 +491,11 @@ def _by_agent(world: World, rows: Sequence[BodyState], n: int) -> dict[str, Body
 
 
 def bodies(world: World, state: WorldState) -> dict[str, BodyState]:
-    """Agent name -> its (N,) body in every env."""
+    """Agent name -> its (N,) body in every env (with its acceleration, as the frames)."""
     rows = [g.dynamics.body(d) for g, d in zip(world.groups, state.dynamics, strict=True)]
+    rows = [
+        replace(body, acceleration=_acceleration(state, g, body)) for g, body in enumerate(rows)
+    ]
     return _by_agent(world, rows, state.num_envs)
 
 

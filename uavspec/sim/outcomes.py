@@ -271,12 +271,20 @@ def elimination(in_play: np.ndarray, teams: Sequence[str]) -> tuple[np.ndarray, 
     or ``tie`` when several are. Returns ``(ended (N,) bool, winner (N,) object)``, the winner
     ``""`` where the game does not end so.
     """
+    in_play = np.asarray(in_play, bool)
     names = list(dict.fromkeys(teams))
-    member = np.asarray([[t == name for t in teams] for name in names], dtype=bool)  # (T, M)
-    left = (np.asarray(in_play, bool)[:, None, :] & member[None]).any(axis=2)  # (N, T)
-    count = left.sum(axis=1)
+    left = np.empty((in_play.shape[0], len(names)), dtype=bool)  # (N, T): a team in play
+    count = np.zeros(in_play.shape[0], dtype=np.int64)
+    for j, name in enumerate(names):  # column by column: a few agents per team
+        columns = [i for i, t in enumerate(teams) if t == name]
+        left[:, j] = in_play[:, columns[0]]
+        for i in columns[1:]:
+            left[:, j] |= in_play[:, i]
+        count += left[:, j]
     ended = (count >= 1) & (count < len(names))
     winner = np.full(left.shape[0], "", dtype=object)
+    if not ended.any():
+        return ended, winner
     winner[ended & (count > 1)] = TIE
     alone = ended & (count == 1)
     winner[alone] = np.asarray(names, dtype=object)[left[alone].argmax(axis=1)]

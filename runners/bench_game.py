@@ -23,8 +23,8 @@ import platform
 import sys
 import time
 from collections import defaultdict
-from collections.abc import Callable, Iterator
-from contextlib import ExitStack, contextmanager
+from collections.abc import Callable
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +33,14 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from runners.bench_env import _commit, _cpu_model, _version, machine_busy  # noqa: E402
+from runners.bench_env import (  # noqa: E402
+    Timers,
+    _commit,
+    _cpu_model,
+    _patched,
+    _version,
+    machine_busy,
+)
 from uavspec.envs import game as game_module  # noqa: E402
 from uavspec.envs.game import BatchedGame  # noqa: E402
 from uavspec.envs.randomise import DomainRandomiser  # noqa: E402
@@ -200,33 +207,6 @@ def measure(sizes: list[int], seconds: float, rounds: int) -> dict[str, dict[int
 
 
 # --- time breakdown ----------------------------------------------------------------------
-
-
-class Timers:
-    """Inclusive wall time per name (perf_counter around wrapped calls)."""
-
-    def __init__(self) -> None:
-        self.total: dict[str, float] = defaultdict(float)
-
-    def wrap(self, name: str, fn: Callable[..., Any]) -> Callable[..., Any]:
-        def timed_call(*args: Any, **kwargs: Any) -> Any:
-            t = time.perf_counter()
-            try:
-                return fn(*args, **kwargs)
-            finally:
-                self.total[name] += time.perf_counter() - t
-
-        return timed_call
-
-
-@contextmanager
-def _patched(obj: Any, name: str, value: Any) -> Iterator[None]:
-    old = getattr(obj, name)
-    setattr(obj, name, value)
-    try:
-        yield
-    finally:
-        setattr(obj, name, old)
 
 
 PARTS = {  # part -> (module or class, attribute); each time is exclusive of the parts inside it

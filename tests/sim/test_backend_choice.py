@@ -43,12 +43,14 @@ def test_a_models_own_backend_wins_over_the_process_wide_one(chosen: str) -> Non
         single = own.step(state, action, winds[0], 0.02)
     # The compiled kernel is exact; numpy's SIMD loops can round a last bit differently from
     # one call to the next (they depend on the arrays' alignment), so the reference is held
-    # to a few ulps (rtol 4e-15); the other backend differs by ~1e-13 relative and fails it.
-    same = (
-        np.testing.assert_array_equal
-        if chosen == "numba"
-        else lambda a, b, err_msg="": np.testing.assert_allclose(a, b, rtol=4e-15, atol=0)
-    )
+    # to a few ulps of each array's scale (values near 0 included); the other backend differs
+    # by ~1e-13 relative and fails it.
+    def few_ulps(a: np.ndarray, b: np.ndarray, err_msg: str = "") -> None:
+        scale = float(np.max(np.abs(b))) if np.size(b) else 0.0
+        atol = 8 * np.finfo(np.float64).eps * scale
+        np.testing.assert_allclose(a, b, rtol=4e-15, atol=atol, err_msg=err_msg)
+
+    same = np.testing.assert_array_equal if chosen == "numba" else few_ulps
     same(got_path, want_path)
     for key in want:
         same(got[key], want[key], err_msg=key)

@@ -41,6 +41,7 @@ def test_a_models_own_backend_wins_over_the_process_wide_one(chosen: str) -> Non
         assert own.backend == chosen
         got, got_path = own.step_path(state, action, winds, 0.02)
         single = own.step(state, action, winds[0], 0.02)
+
     # The compiled kernel is exact; numpy's SIMD loops can round a last bit differently from
     # one call to the next (they depend on the arrays' alignment), so the reference is held
     # to a few ulps of each array's scale (values near 0 included); the other backend differs

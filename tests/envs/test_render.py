@@ -133,3 +133,17 @@ def test_a_turned_box_is_drawn_turned() -> None:
         make_scene(), dataclasses.replace(frame, obstacles=turned), size=(320, 200)
     )
     assert not np.array_equal(image, render_scene(make_scene(), frame, size=(320, 200)))
+
+
+def test_the_other_agents_of_a_game_are_drawn() -> None:
+    from uavspec.envs.game import BatchedGame
+    from uavspec.envs.render import render_scene
+    from uavspec.spec.loader import load_spec
+
+    spec = load_spec(Path(__file__).resolve().parents[2] / "specs" / "pursuit_1v1.yaml")
+    game = BatchedGame(spec, 2, seed=0)
+    game.reset()
+    scene, frame = game.world.groups[0].scene, game.frames[0]
+    with_others = render_scene(scene, frame, env_index=0)
+    alone = render_scene(scene, dataclasses.replace(frame, others=None), env_index=0)
+    assert with_others.shape == alone.shape and not np.array_equal(with_others, alone)

@@ -45,6 +45,7 @@ def test_each_algorithm_plays_its_final_games_with_every_teams_wins(
     assert "## Games" in report and "plots/games_s1_near.png" in report
     assert "plots/curves_s1_near.png" not in report  # no one-agent algorithm ran
     assert (twice[0] / "report" / "plots" / "games_s2_full.png").is_file()
+    assert (twice[0] / "report" / "plots" / "scenarios" / "stage_near.png").is_file()
 
 
 def test_the_next_stage_starts_from_the_selected_roles(twice: tuple[Path, Path]) -> None:

@@ -31,6 +31,7 @@ _SPHERE = {"facecolor": "#8e6bbf", "edgecolor": "#5e3b8f", "alpha": 0.7}
 _ZONE = {"facecolor": "none", "edgecolor": "#c9a227", "linestyle": "--", "linewidth": 0.6}
 _TARGET = "#d62728"
 _AGENT = "#1f77b4"
+_OTHERS = "#d62728"  # the other agents of a game
 
 
 class SceneRenderer:
@@ -113,7 +114,8 @@ def render_scene(
     """Draw env ``env_index`` of ``frame``: (H, W, 3) uint8 for ``size`` = (W, H) pixels.
 
     Top-down view: world boundary, obstacles (cylinders, boxes, spheres) with their trigger
-    zone, the target and its success radius, the agent with its heading, and ``trail`` (T, 3).
+    zone, the target and its success radius, the agent with its heading, the other agents of a
+    game (squares, ``frame.others``), and ``trail`` (T, 3).
     Side view (x-z): ground, ceiling, obstacles, target, agent and trail.
     """
     return _renderer((int(size[0]), int(size[1]))).render(scene, frame, env_index, trail)
@@ -264,11 +266,13 @@ def _draw_side(
 
 
 def _agent_lines(ax: Axes) -> list[Line2D]:
-    """The animated artists of one panel: trail, heading, agent (drawn in that order)."""
+    """The animated artists of one panel: trail, heading, agent, the other agents of a game
+    (drawn in that order)."""
     lines = [
         Line2D([], [], color=_AGENT, alpha=0.5, linewidth=1.0),
         Line2D([], [], color="black", linewidth=1.2),
         Line2D([], [], marker="o", color=_AGENT, markersize=5),
+        Line2D([], [], marker="s", linestyle="none", color=_OTHERS, markersize=5),
     ]
     for line in lines:
         line.set_animated(True)
@@ -284,9 +288,10 @@ def _update_agent(
     extent: float,
     axes: tuple[int, int],
 ) -> None:
-    """Move the trail, the agent's position and its heading, projected on world ``axes``."""
+    """Move the trail, the agent's position and its heading, and the other agents of a game
+    (squares), projected on world ``axes``."""
     a, b = axes
-    path, heading, agent = lines
+    path, heading, agent, others = lines
     if trail is not None and len(trail) > 1:
         path.set_data(trail[:, a], trail[:, b])
     else:
@@ -295,3 +300,9 @@ def _update_agent(
     tip = p + HEADING_LENGTH * extent * _heading(frame, i)
     heading.set_data([p[a], tip[a]], [p[b], tip[b]])
     agent.set_data([p[a]], [p[b]])
+    rest = [
+        body.position[i]
+        for body in (frame.others or {}).values()
+        if not np.array_equal(body.position[i], p)
+    ]
+    others.set_data([q[a] for q in rest], [q[b] for q in rest])

@@ -46,7 +46,6 @@ def scenario_section(run_dir: Path, out: Path) -> list[str]:
     from pydantic import ValidationError
 
     from uavspec.envs.scenario_text import describe_world
-    from uavspec.spec._game_checks import is_game
     from uavspec.study.scenario_cells import draw_cell, study_cells
 
     path = Path(run_dir) / MANIFEST_FILE
@@ -67,9 +66,6 @@ def scenario_section(run_dir: Path, out: Path) -> list[str]:
         title = f"{cell.kind} {cell.name}" + (f" ({cell.note})" if cell.note else "")
         lines += [f"### {title}", ""]
         lines += [f"- `{change}`" for change in cell.changes] or ["- no changes"]
-        if is_game(cell.spec):  # the scene renderer draws one agent
-            lines += ["", "(no image: the scenes of games are not drawn yet)", ""]
-            continue
         image = out / "plots" / "scenarios" / f"{cell.kind}_{cell.name}.png"
         draw_cell(cell, image, size=IMAGE_SIZE)
         lines += ["", f"![{cell.kind} {cell.name}]({image.relative_to(out).as_posix()})", ""]

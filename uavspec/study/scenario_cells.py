@@ -113,8 +113,15 @@ def describe_cells(cells: list[Cell]) -> list[str]:
 def draw_cell(cell: Cell, path: Path, *, size: tuple[int, int] = (480, 240)) -> Path:
     """A PNG of the cell's drawn reset (top and side view, env 0); returns ``path``."""
     from uavspec.envs.factory import make_vec_env
+    from uavspec.envs.game import BatchedGame
     from uavspec.envs.render import render_scene, save_animation
+    from uavspec.spec._game_checks import is_game
 
+    if is_game(cell.spec):  # the first agent's view, the others as squares
+        game = BatchedGame(cell.spec, cell.num_envs, seed=cell.seed)
+        game.reset()
+        image = render_scene(game.world.groups[0].scene, game.frames[0], env_index=0, size=size)
+        return save_animation([image], path)
     env = make_vec_env(cell.spec, cell.num_envs, seed=cell.seed)
     try:
         env.reset()

@@ -237,6 +237,7 @@ class BatchedGame:
         0 after its death step."""
         physics, max_steps = self.spec.scenario.physics, self.spec.termination.max_steps
         rewards, infos = {}, {}
+        decided = end.outcome != 0  # code 0: running
         for g, group in enumerate(self.world.groups):
             for k, (name, i) in enumerate(zip(group.agents, group.indices, strict=True)):
                 events = agent_events(group, end.events[g], k)
@@ -246,7 +247,7 @@ class BatchedGame:
                     events,
                     physics.control_period,
                     max_steps,
-                    GameResult(self.teams[name], outcome, end.winner, end.collided[:, i]),
+                    GameResult(self.teams[name], outcome, end.winner, end.collided[:, i], decided),
                 )
                 out = self.rewards[name](transition_k)
                 live = alive[:, i]

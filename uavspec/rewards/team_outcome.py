@@ -37,8 +37,13 @@ class TeamOutcome(RewardTerm):
 
     def __call__(self, transition: Transition) -> np.ndarray:
         game = game_result(transition, "team_outcome")
-        winner = np.asarray(game.winner, dtype=object)
+        ended = game.ended
+        out = np.zeros(ended.shape[0], dtype=np.float64)
+        if not ended.any():  # most steps: no game ends, nothing to compare
+            return out
+        rows = np.flatnonzero(ended)
+        winner = np.asarray(game.winner, dtype=object)[rows]
         c = self.config
         value = np.where(winner == game.team, c.win, c.loss)
-        value = np.where((winner == TIE) | (winner == ""), c.tie, value)
-        return np.where(game.ended, value, 0.0).astype(np.float64)
+        out[rows] = np.where((winner == TIE) | (winner == ""), c.tie, value)
+        return out

@@ -215,10 +215,14 @@ class GameResult:
     outcome: np.ndarray
     winner: np.ndarray
     collided: np.ndarray
+    decided: np.ndarray | None = None
+    """(N,) bool ``outcome != "running"`` when the game has it at hand (from the codes)."""
 
     @property
     def ended(self) -> np.ndarray:
         """(N,) bool: the game ended on this step."""
+        if self.decided is not None:
+            return self.decided
         return self.outcome != "running"
 
 

@@ -87,11 +87,8 @@ def train(
     (its answer ignored; a periodic evaluation is never at step 0). NaN or
     infinite losses raise :class:`~uavspec.errors.DivergenceError`.
     """
-    config = algorithm_config(algo)
-    module = importlib.import_module(f"uavspec.algos.{config.kind}.trainer")  # type: ignore[attr-defined]
-    trainer_cls: Any = module.Trainer
-    trainer = trainer_cls(
-        config,
+    trainer = build_trainer(
+        algorithm_config(algo),
         make_env,
         seed=seed,
         logdir=Path(logdir),
@@ -109,6 +106,15 @@ def train(
     finally:
         trainer.close()
     return result
+
+
+def build_trainer(config: StrictModel, make_env: MakeEnv, **options: Any) -> Any:
+    """The trainer of ``config``'s kind (``uavspec.algos.<kind>.trainer.Trainer``), built with
+    the keyword ``options`` of :func:`train` (seed, logdir, total_timesteps, device,
+    eval_every, on_eval, progress, eval_at_start)."""
+    kind = str(getattr(config, "kind"))  # noqa: B009 - every algorithm config has one
+    module = importlib.import_module(f"uavspec.algos.{kind}.trainer")
+    return module.Trainer(config, make_env, **options)
 
 
 def load_policy(path: Path, *, device: str = "cpu", seed: int = 0) -> Policy:

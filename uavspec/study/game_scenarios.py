@@ -20,6 +20,7 @@ import numpy as np
 from uavspec.algos.common.checkpoint import load_checkpoint
 from uavspec.algos.independent.checkpoint import game_members
 from uavspec.algos.independent.games import TIE, play_evaluation
+from uavspec.envs.game import teams_of
 from uavspec.envs.multi_vector import GameVectorEnv
 from uavspec.spec.models import Spec
 from uavspec.study.evaluate import wilson_interval
@@ -31,11 +32,11 @@ def is_game_checkpoint(path: Path) -> bool:
     return "roles" in load_checkpoint(Path(path))
 
 
-def primary_team(path: Path, env: GameVectorEnv) -> str:
-    """The team of the checkpoint's first learning role."""
+def primary_team(path: Path, spec: Spec) -> str:
+    """The team of the checkpoint's first learning role in the games of ``spec``."""
     payload = load_checkpoint(Path(path))
     first = next(iter(payload["roles"]))
-    return env.teams[payload["agents"][first][0]]
+    return teams_of(spec)[payload["agents"][first][0]]
 
 
 def count_record(winners: list[str], outcomes: list[str], teams: list[str]) -> dict[str, Any]:
@@ -115,14 +116,13 @@ def evaluate_game_scenario(
     device: str = "cpu",
 ) -> dict[str, Any]:
     """The evaluation dict of a game checkpoint on ``scenario`` (the final test of a game)."""
-    probe = GameVectorEnv(scenario.spec, 1, seed=seed)
     record = evaluate_games(
         scenario.spec,
         lambda env: game_members(checkpoint, env, device=device, seed=seed),
         episodes=scenario.episodes,
         seed=seed,
         num_envs=num_envs,
-        primary=primary_team(checkpoint, probe),
+        primary=primary_team(checkpoint, scenario.spec),
     )
     return {"scenario": scenario.description, "set": scenario.set, **record}
 

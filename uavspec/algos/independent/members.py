@@ -4,7 +4,6 @@ agent-major: rows ``[k * N, (k + 1) * N)`` are agent ``agents[k]`` in the N game
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -13,6 +12,7 @@ import gymnasium
 import numpy as np
 from gymnasium.vector import AutoresetMode
 
+from uavspec.algos.api import build_trainer
 from uavspec.algos.common.trainer import BaseTrainer
 from uavspec.envs.multi_vector import GameVectorEnv
 from uavspec.policies.base import GameView, Policy
@@ -165,9 +165,7 @@ def build_learner(
         rows,
         env.observation_layouts[first],
     )
-    kind = str(getattr(config, "kind"))  # noqa: B009 - every algorithm config has one
-    module = importlib.import_module(f"uavspec.algos.{kind}.trainer")
-    trainer: BaseTrainer = module.Trainer(
+    trainer: BaseTrainer = build_trainer(
         config,
         lambda num_envs, seed: slot,
         seed=seed,

@@ -240,13 +240,13 @@ def _game_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[st
     checkpoint = Path(args.checkpoint)
     from_game = is_game_checkpoint(checkpoint)
 
-    def members_of(env: Any) -> list[Any]:
+    def members_of(env: Any, batch_seed: int) -> list[Any]:
         unknown = [a for a in play if a not in env.agents]
         if unknown:
             raise UavspecError(f"--play names {unknown}, not agents of {spec.name!r}")
         members: list[Any] = []
         if from_game:
-            for member in game_members(checkpoint, env, seed=seed):
+            for member in game_members(checkpoint, env, seed=batch_seed):
                 kept = tuple(a for a in member.agents if a not in play)
                 if kept:
                     policies = {a: member.policies[a] for a in kept}
@@ -256,17 +256,23 @@ def _game_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[st
             source = {"kind": "checkpoint", "path": str(checkpoint)}
             if rest:
                 members.append(
-                    Fixed("checkpoint", rest, fixed_source_policy(source, rest, env, seed))
+                    Fixed("checkpoint", rest, fixed_source_policy(source, rest, env, batch_seed))
                 )
         for agent, source in play.items():
-            members.append(Fixed(agent, (agent,), fixed_source_policy(source, (agent,), env, seed)))
+            members.append(
+                Fixed(agent, (agent,), fixed_source_policy(source, (agent,), env, batch_seed))
+            )
         missing = [a for a in env.agents if not any(a in m.agents for m in members)]
         if missing:
             raise UavspecError(f"agents {missing} have no policy: give them --play AGENT=SOURCE")
         return members
 
     num_envs = args.num_envs if args.num_envs is not None else min(episodes, 100)
-    record = evaluate_games(spec, members_of, episodes=episodes, seed=seed, num_envs=num_envs)
+    deterministic = not args.stochastic
+    record = evaluate_games(
+        spec, members_of, episodes=episodes, seed=seed, num_envs=num_envs,
+        deterministic=deterministic,
+    )  # fmt: skip
     record.update(scenario=name, checkpoint=str(checkpoint), play=args.play)
     return record
 

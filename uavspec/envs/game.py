@@ -43,6 +43,7 @@ from uavspec.sim.world import (
     WorldState,
     agent_events,
     agent_frame,
+    end_codes,
     frames_of,
     initial,
     terminal,
@@ -214,6 +215,8 @@ class BatchedGame:
         frames = frames_of(self.world, after)
         end = terminal(self.world, after, frames, paths)
         self.state = replace(after, alive=end.alive)
+        if self._reads_end_code:
+            frames = self._with_end_codes(frames, end)
         self.frames = frames
         self.done = self.done | end.done
         outcome = self._outcome_names[end.outcome]
@@ -224,6 +227,20 @@ class BatchedGame:
             terminated[name], truncated[name] = end.terminated[:, i], end.truncated[:, i]
             infos[name].update(outcome=outcome, winner=end.winner, alive=end.alive[:, i])
         return GameStep(observation, rewards, terminated, truncated, infos)
+
+    @cached_property
+    def _reads_end_code(self) -> bool:
+        """Some sensor reads how the game ended (:class:`~uavspec.sensors.game_end.GameEnd`)."""
+        return any(s.reads_end_code for g in self.world.groups for s in g.sensors)
+
+    def _with_end_codes(self, frames: tuple[Frame, ...], end: Terminal) -> tuple[Frame, ...]:
+        """``frames`` with each row's :attr:`~uavspec.sim.types.Frame.end_code` of ``end``."""
+        codes = end_codes(self.world, end)
+        out = []
+        for group, frame in zip(self.world.groups, frames, strict=True):
+            rows = codes[:, list(group.indices)].T.reshape(-1)  # agent-major, as the group
+            out.append(replace(frame, end_code=rows))
+        return tuple(out)
 
     def _rewards(
         self,

@@ -193,6 +193,7 @@ def take_frame(frame: Frame, rows: np.ndarray) -> Frame:
         action=frame.action[rows],
         step=np.asarray(frame.step)[rows],
         others=None if others is None else {k: take_body(v, rows) for k, v in others.items()},
+        end_code=None if frame.end_code is None else frame.end_code[rows],
     )
 
 

@@ -61,6 +61,12 @@ class Sensor(ABC):
         (the one-agent simulator computes it only then)."""
         return False
 
+    @property
+    def reads_end_code(self) -> bool:
+        """Whether ``read`` needs :attr:`~uavspec.sim.types.Frame.end_code` (the game fills it
+        only then)."""
+        return False
+
     @abstractmethod
     def components(self) -> list[tuple[str, int]]:
         """The reading's layout: ``(component name, width)`` pairs, in order."""

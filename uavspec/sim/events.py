@@ -47,8 +47,8 @@ def detect_events(
     - obstacle_trigger: at the decision's end, ``collision_radius < clearance <=
       collision_radius + trigger_margin``
 
-    A termination flag set to false (``crash_ground``, ``crash_obstacle``, ``out_of_bounds``)
-    suppresses that event: it is reported false and the episode goes on. ``obstacle_trigger``
+    A termination flag set to false (``target_success``, ``crash_ground``, ``crash_obstacle``,
+    ``out_of_bounds``) suppresses that event: it is reported false and the episode goes on. ``obstacle_trigger``
     is about contact, not the event, so touching an obstacle never triggers it even when
     ``crash_obstacle`` is off.
     """
@@ -58,6 +58,7 @@ def detect_events(
     if path.shape[0] == 1:
         path = np.concatenate([path, path])
     cr = scene.collision_radius
+    target_radius = scene.target_radius if termination.target_success else -1.0  # never within
     if termination.crash_obstacle:
         obstacle = swept_obstacle_contact(path, frame.obstacles, cr, scene.ground)
     else:
@@ -65,14 +66,14 @@ def detect_events(
     if _jit.backend() == "numba":
         first = _events_kernel.first_events(
             np.ascontiguousarray(path, dtype=np.float64), obstacle,
-            np.ascontiguousarray(frame.target, dtype=np.float64), scene.target_radius, cr,
+            np.ascontiguousarray(frame.target, dtype=np.float64), target_radius, cr,
             scene.ground, termination.crash_ground, termination.out_of_bounds,
             scene.world_shape == "box", _world_bounds(scene),
         )  # fmt: skip
         success, ground, obstacle_hit, out = first
     else:
         success, ground, obstacle_hit, out = _first_events(
-            path, obstacle, frame, scene, termination
+            path, obstacle, frame, scene, termination, target_radius
         )
     clearance = obstacle_clearance(p, frame.obstacles, ground=scene.ground)
     trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
@@ -92,10 +93,11 @@ def _first_events(
     frame: Frame,
     scene: SceneInfo,
     termination: Termination,
+    target_radius: float,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The numpy reference of the first-event search: each (N,) bool."""
     a, b = path[:-1], path[1:]  # (R, N, 3): the segments
-    success = segment_point_distance(a, b, frame.target[None]) <= scene.target_radius
+    success = segment_point_distance(a, b, frame.target[None]) <= target_radius
     # z is linear along a segment: its ends are its extremes (the start was the last end)
     ground = (b[..., 2] - scene.collision_radius <= scene.ground) & termination.crash_ground
     out = outside_world(b, scene) & termination.out_of_bounds

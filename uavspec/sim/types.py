@@ -133,6 +133,10 @@ class Frame:
     ``others`` (several agents only, :mod:`uavspec.sim.world`): agent name -> that agent's
     body in the same env, row for row with ``body`` (what relative sensors read); ``None`` in
     the one-agent simulator.
+
+    ``end_code`` (several agents only): (N,) int64 how the game ended for the row's agent on
+    the step that led to this frame (:data:`END_CODES`: 0 while it goes on); ``None`` in the
+    one-agent simulator and in frames no step led to (after a reset: 0).
     """
 
     body: BodyState
@@ -141,6 +145,7 @@ class Frame:
     action: FloatArray  # (N, A)
     step: np.ndarray  # (N,) int64
     others: Mapping[str, BodyState] | None = None
+    end_code: np.ndarray | None = None
 
     @cached_property
     def euler(self) -> FloatArray:
@@ -156,6 +161,14 @@ class Frame:
     def target_distance(self) -> FloatArray:
         """(N,) Euclidean distance ``|p - target|`` [m] of each env's body to its target."""
         return np.linalg.norm(self.body.position - self.target, axis=1)
+
+
+END_CODES: tuple[str, ...] = ("running", "crashed", "won", "lost", "tie")
+"""How a game ended for one agent (:attr:`Frame.end_code`): its index here. ``crashed``: the
+agent itself crashed, left the world or fell below a ``below_height`` outcome that names it;
+``won`` / ``lost``: its team won / another team won; ``tie``: a tie, the time limit, or every
+agent out of play without a winner. The order is Chen et al. (2024)'s state 13 (1 crashed,
+2 success, 3 fail, 4 overtime)."""
 
 
 # Outcome codes, shared by events, info["outcome"] and evaluation tables.

@@ -44,7 +44,7 @@ from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
 from uavspec.sim.layout import sample_obstacles
-from uavspec.sim.outcomes import Bodies, Outcome, elimination, first_outcome
+from uavspec.sim.outcomes import TIE, Bodies, Outcome, elimination, first_outcome
 from uavspec.sim.placement import (
     OBSTACLE_FIELDS,
     clear_of_obstacles,
@@ -600,6 +600,28 @@ def terminal(
     if last is not None:
         winner = np.where(outcome == k + 1, last, winner)
     return Terminal(events, terminated, truncated, left, outcome, winner, collided)
+
+
+def end_codes(world: World, end: Terminal) -> np.ndarray:
+    """(N, M) how the step ``end`` ended the game for each agent, as an index into
+    :data:`~uavspec.sim.types.END_CODES` (0 where the agent's episode goes on): crashed (its
+    own crash or exit, a collision, or a ``below_height`` outcome naming it), won, lost, or
+    tie (a tie, the time limit, or no winner)."""
+    ended = end.terminated | end.truncated
+    crashed = _agent_columns(
+        world, [e.crash_ground | e.crash_obstacle | e.out_of_bounds for e in end.events],
+        end.outcome.shape[0],
+    ) | end.collided  # fmt: skip
+    for j, outcome in enumerate(world.outcomes):
+        body = getattr(outcome.config, "body", None)
+        if getattr(outcome.config, "kind", None) == "below_height" and body in world.agents:
+            crashed[:, world.agents.index(body)] |= end.outcome == j + 1
+    teams = np.array(world.teams, dtype=object)
+    winner = end.winner[:, None]
+    won = winner == teams[None, :]
+    lost = (winner != "") & (winner != TIE) & ~won
+    code = np.where(crashed, 1, np.where(won, 2, np.where(lost, 3, 4)))
+    return np.where(ended, code, 0).astype(np.int64)
 
 
 def _collided(world: World, bodies: Bodies, code: np.ndarray) -> np.ndarray:

@@ -70,6 +70,13 @@ class Termination(StrictModel):
         "one in play; the winner is the only team left, or `tie`. Tested after `outcomes`.",
         exclude_if=lambda value: value,  # specs that keep the default dump (and hash) as before
     )
+    target_success: bool = Field(
+        True,
+        description="End an agent's episode (event `success`) when it reaches the target; "
+        "false: the target is a landmark that only outcomes and rewards read (e.g. a flag that "
+        "a game's `proximity` outcome decides).",
+        exclude_if=lambda value: value,
+    )
 
 
 __all__ = ["Actions", "Rewards", "Scalarisation", "SensorSpec", "Termination"]

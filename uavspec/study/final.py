@@ -70,6 +70,7 @@ def evaluate_checkpoint(
                 seed=seed,
                 num_envs=scenario_envs(evaluation, scenario),
                 device=ctx.device,
+                deterministic=evaluation.deterministic,
             )
             for scenario in ctx.plan.scenarios
         }

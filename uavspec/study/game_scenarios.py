@@ -56,17 +56,19 @@ def count_record(winners: list[str], outcomes: list[str], teams: list[str]) -> d
 
 def evaluate_games(
     spec: Spec,
-    members_of: Callable[[GameVectorEnv], list[Any]],
+    members_of: Callable[[GameVectorEnv, int], list[Any]],
     *,
     episodes: int,
     seed: int,
     num_envs: int,
     primary: str | None = None,
+    deterministic: bool = True,
 ) -> dict[str, Any]:
     """``episodes`` games of ``spec``, ``num_envs`` at a time (batch ``b`` seeded ``seed + b``),
-    played by ``members_of(env)`` (each acting deterministically for its agents). The record
-    of the module docstring; ``primary``: the team whose wins are ``successes`` (default: the
-    first member's)."""
+    played by ``members_of(env, seed + b)`` (each acting for its agents deterministically, or
+    sampling from policies seeded with the batch's seed: games from a fixed start then differ
+    from batch to batch). The record of the module docstring; ``primary``: the team whose wins
+    are ``successes`` (default: the first member's)."""
     winners: list[str] = []
     outcomes: list[str] = []
     returns: dict[str, list[float]] = {}
@@ -77,10 +79,10 @@ def evaluate_games(
         n = min(num_envs, left)
         env = GameVectorEnv(spec, n, seed=seed + batch)
         teams = sorted(set(env.teams.values()))
-        members = members_of(env)
+        members = members_of(env, seed + batch)
         if primary is None:
             primary = env.teams[members[0].agents[0]]
-        played = play_evaluation(env, members, seed=seed + batch)
+        played = play_evaluation(env, members, seed=seed + batch, deterministic=deterministic)
         winners += played["winners"]
         outcomes += played["outcomes"]
         lengths += played["lengths"].tolist()
@@ -94,6 +96,7 @@ def evaluate_games(
     wins = counts["wins"][primary]
     return {
         "seed": seed,
+        "deterministic": deterministic,
         "episodes": counts["games"],
         "primary_team": primary,
         "successes": wins["count"],
@@ -114,15 +117,17 @@ def evaluate_game_scenario(
     seed: int,
     num_envs: int,
     device: str = "cpu",
+    deterministic: bool = True,
 ) -> dict[str, Any]:
     """The evaluation dict of a game checkpoint on ``scenario`` (the final test of a game)."""
     record = evaluate_games(
         scenario.spec,
-        lambda env: game_members(checkpoint, env, device=device, seed=seed),
+        lambda env, batch_seed: game_members(checkpoint, env, device=device, seed=batch_seed),
         episodes=scenario.episodes,
         seed=seed,
         num_envs=num_envs,
         primary=primary_team(checkpoint, scenario.spec),
+        deterministic=deterministic,
     )
     return {"scenario": scenario.description, "set": scenario.set, **record}
 

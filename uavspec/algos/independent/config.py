@@ -94,6 +94,13 @@ class IndependentConfig(StrictModel):
     total_timesteps: int = Field(
         200_000, ge=1, description="Training budget in game steps, summed over the games."
     )
+    total_games: int | None = Field(
+        None,
+        ge=1,
+        description="Stop once this many games have finished (a paper's '500 episodes'); "
+        "`total_timesteps` still caps the steps. null: no game budget.",
+        exclude_if=lambda value: value is None,  # specs without it dump (and hash) as before
+    )
     num_envs: int = Field(64, ge=1, description="Games stepped at once.")
     eval_episodes: int = Field(
         0, ge=0, description="Deterministic evaluation games at each `eval_every`; 0: none."

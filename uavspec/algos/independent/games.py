@@ -1,5 +1,5 @@
 """Game results as metrics: win, tie and outcome rates of finished games, and the
-deterministic evaluation games every role plays with its current policy."""
+evaluation games every role plays with its current policy."""
 
 from __future__ import annotations
 
@@ -38,10 +38,15 @@ def views(env: GameVectorEnv, agents: Sequence[str]) -> dict[str, GameView]:
 
 
 def play_evaluation(
-    env: GameVectorEnv, members: Sequence[Any], *, seed: int, max_steps: int = 1_000_000
+    env: GameVectorEnv,
+    members: Sequence[Any],
+    *,
+    seed: int,
+    deterministic: bool = True,
+    max_steps: int = 1_000_000,
 ) -> dict[str, Any]:
     """The first game of each of the env's N games (reset with ``seed``), every member acting
-    deterministically. Returns ``winners``, ``outcomes`` (N,) lists and ``returns``:
+    deterministically (or sampling its actions: ``deterministic=False``). Returns ``winners``, ``outcomes`` (N,) lists and ``returns``:
     agent -> (N,) episode returns, ``lengths`` (N,) game lengths."""
     obs, _ = env.reset(seed=seed)
     n = env.num_envs
@@ -55,7 +60,7 @@ def play_evaluation(
         now = views(env, needs_view) if needs_view else {}
         actions: dict[str, np.ndarray] = {}
         for member in members:
-            actions.update(member.deterministic(obs, now))
+            actions.update(member.evaluate(obs, now, deterministic=deterministic))
         obs, rewards, _, _, infos = env.step(actions)
         for a in env.agents:
             returns[a] += np.where(running, rewards[a], 0.0)

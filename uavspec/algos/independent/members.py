@@ -108,6 +108,17 @@ class Learner:
         rows = stack_rows(obs, self.agents)
         return split_rows(self.trainer.deterministic_action(rows), self.agents)
 
+    def evaluate(
+        self, obs: dict[str, np.ndarray], views: Any = None, *, deterministic: bool = True
+    ) -> dict[str, np.ndarray]:
+        """Evaluation actions: a learner evaluates deterministically (sampling would draw from
+        its exploration stream); freeze it into a :class:`Fixed` to sample."""
+        if not deterministic:
+            raise ValueError(
+                f"role {self.name!r} is learning: its evaluation games are deterministic"
+            )
+        return self.deterministic(obs, views)
+
 
 @dataclass
 class Fixed:
@@ -128,9 +139,17 @@ class Fixed:
     def deterministic(
         self, obs: dict[str, np.ndarray], views: dict[str, GameView]
     ) -> dict[str, np.ndarray]:
+        return self.evaluate(obs, views, deterministic=True)
+
+    def evaluate(
+        self, obs: dict[str, np.ndarray], views: dict[str, GameView], *, deterministic: bool = True
+    ) -> dict[str, np.ndarray]:
+        """Each agent's action: its policy's mean (``deterministic``) or a sample from its
+        policy's own seeded stream (scripts are deterministic either way)."""
         return {
             a: np.asarray(
-                self.policies[a].act(obs[a], deterministic=True, view=views.get(a)), np.float32
+                self.policies[a].act(obs[a], deterministic=deterministic, view=views.get(a)),
+                np.float32,
             )
             for a in self.agents
         }

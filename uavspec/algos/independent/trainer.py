@@ -8,7 +8,12 @@ full, an off-policy training phase is due). One learner's data never enter anoth
 A dead agent's rows until its game ends are fed to its learner as terminal steps with reward
 0 (no value is bootstrapped past a death) and are not counted as episodes.
 
-Logs: ``logdir/metrics.jsonl`` and TensorBoard hold the game's metrics (``charts/win_rate/
+Training stops at ``total_timesteps`` game steps, or once ``total_games`` games have finished.
+
+Logs: ``logdir/games.jsonl`` has one line per finished game, in the order they finished
+(``game``, ``step`` (game steps when it finished), ``outcome``, ``winner``, ``length``
+(decisions) and ``returns``: agent -> its undiscounted return, unscaled);
+``logdir/metrics.jsonl`` and TensorBoard hold the game's metrics (``charts/win_rate/
 <team>``, ``charts/tie_rate``, ``charts/outcomes/<name>``, each role's ``<role>/charts/
 episodic_return`` and ``<role>/charts/success_rate`` = its team's win rate) and the
 evaluations (``eval/win_rate/<team>``, ...); ``logdir/roles/<role>/`` holds each learner's own
@@ -19,6 +24,7 @@ evaluations (``eval/win_rate/<team>``, ...); ``logdir/roles/<role>/`` holds each
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 import time
 from pathlib import Path
@@ -48,6 +54,8 @@ from uavspec.algos.independent.members import (
 )
 from uavspec.envs.multi_vector import GAME, GameVectorEnv
 from uavspec.errors import CompatibilityError, DivergenceError
+
+GAMES_FILE = "games.jsonl"
 
 
 def member_seed(seed: int, index: int) -> int:
@@ -95,6 +103,9 @@ class Trainer:
         self.finished_games: list[tuple[str, str]] = []
         self.last_eval: dict[str, float] = {}
         self.logger = RunLogger(logdir, config.model_dump(mode="json"))
+        self.game_returns = np.zeros((env.num_envs, len(env.agents)))
+        self.game_lengths = np.zeros(env.num_envs, dtype=np.int64)
+        self.games_log = (logdir / GAMES_FILE).open("w", encoding="utf-8")
 
     # --- members ------------------------------------------------------------------------
 
@@ -170,9 +181,10 @@ class Trainer:
         start = time.perf_counter()
         psutil.cpu_percent(None)
         with _progress(self.progress, self.total_timesteps) as advance:
-            while self.global_step < self.total_timesteps:
+            while self.global_step < self.total_timesteps and not self._games_done():
                 obs = self._step(obs)
-                if self.global_step >= next_log or self.global_step >= self.total_timesteps:
+                last = self.global_step >= self.total_timesteps or self._games_done()
+                if self.global_step >= next_log or last:
                     while next_log <= self.global_step:
                         next_log += self.config.log_every
                     self._log(start)
@@ -213,11 +225,35 @@ class Trainer:
         n = self.env.num_envs
         for learner in self.learners:
             self._feed(learner, next_obs, rewards, terminated, truncated, infos, n)
-        game = infos[GAME]
-        for i in np.flatnonzero(game["done"]):
-            self.finished_games.append((str(game["winner"][i]), str(game["outcome"][i])))
         self.global_step += n
+        self._count_games(rewards, infos[GAME])
         return next_obs
+
+    def _count_games(self, rewards: dict[str, np.ndarray], game: dict[str, Any]) -> None:
+        """Add the step's rewards to each game's returns; log and reset the games that ended."""
+        agents = self.env.agents
+        self.game_returns += np.stack([rewards[a] for a in agents], axis=1)
+        self.game_lengths += 1
+        for i in np.flatnonzero(game["done"]):
+            winner, outcome = str(game["winner"][i]), str(game["outcome"][i])
+            self.finished_games.append((winner, outcome))
+            line = {
+                "game": len(self.finished_games) - 1,
+                "step": self.global_step,
+                "outcome": outcome,
+                "winner": winner,
+                "length": int(self.game_lengths[i]),
+                "returns": {a: float(r) for a, r in zip(agents, self.game_returns[i], strict=True)},
+            }
+            self.games_log.write(json.dumps(line, sort_keys=True) + "\n")
+            self.game_returns[i] = 0.0
+            self.game_lengths[i] = 0
+        self.games_log.flush()
+
+    def _games_done(self) -> bool:
+        """The game budget ``total_games`` is reached."""
+        budget = self.config.total_games
+        return budget is not None and len(self.finished_games) >= budget
 
     def _feed(
         self,
@@ -318,6 +354,7 @@ class Trainer:
         return save_checkpoint(path, self.payload())
 
     def close(self) -> None:
+        self.games_log.close()
         self.env.close()
         if self.eval_env is not None:
             self.eval_env.close()

@@ -341,7 +341,8 @@ def test_time_penalty() -> None:
 
 
 def _random_transition(n: int, rng: np.random.Generator) -> Transition:
-    """A random step of a game: another agent ``b`` in the frames and the game's outcome."""
+    """A random step of a game: another agent ``b`` in the frames, the bodies' accelerations
+    and the game's outcome."""
 
     def frame() -> Frame:
         own = make_frame(
@@ -354,7 +355,8 @@ def _random_transition(n: int, rng: np.random.Generator) -> Transition:
             omega=rng.normal(0, 1, (n, 3)).tolist(),
         )
         other = make_frame(position=rng.uniform(-40, 40, (n, 3)).tolist()).body
-        return replace(own, others={"b": other})
+        body = replace(own.body, acceleration=rng.normal(0, 5, (n, 3)))
+        return replace(own, body=body, others={"b": other})
 
     flags = {f: (rng.random(n) < 0.5).tolist() for f in EVENT_FIELDS}
     game = GameResult(
@@ -369,6 +371,9 @@ def _random_transition(n: int, rng: np.random.Generator) -> Transition:
 
 REQUIRED: dict[str, dict[str, object]] = {
     "agent_distance": {"other": "b"},
+    "axis_closing": {"between": ("self", "b")},
+    "axis_distance": {"between": ("b", "target")},
+    "axis_inverse_exp": {"between": ("self", "target")},
     "capture": {"outcome": "capture"},
 }
 """The fields without a default of the kinds that have some."""

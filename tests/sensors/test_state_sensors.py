@@ -89,8 +89,17 @@ def test_velocity_world() -> None:
 
 # Per sensor kind: the fields a valid config needs (none today), and a variant that sets every
 # option away from its default. A new sensor kind fails here until it is listed.
-REQUIRED: dict[str, dict[str, object]] = {"relative": {"other": "target"}}
+REQUIRED: dict[str, dict[str, object]] = {
+    "relative": {"other": "target"},
+    "pair_relative": {"between": ("self", "target")},
+}
 VARIANTS: dict[str, dict[str, object]] = {
+    "pair_relative": {
+        "between": ("target", "self"),
+        "quantities": ["velocity"],
+        "position_scale": 2.0,
+        "velocity_scale": 0.5,
+    },
     "relative": {
         "quantities": ["velocity", "position", "acceleration"],
         "frame": "body",

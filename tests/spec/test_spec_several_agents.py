@@ -122,3 +122,45 @@ def test_elimination_is_on_by_default_and_dumped_only_when_off() -> None:
     assert "elimination" not in spec.model_dump(mode="json")["termination"]
     off = load_spec(PURSUIT, {"termination.elimination": False}, several_agents=True)
     assert off.model_dump(mode="json")["termination"]["elimination"] is False
+
+
+def test_the_bodies_of_between_fields_of_sensors_and_terms_are_located() -> None:
+    over = {
+        "scenario.agents.0.sensors": [
+            {"kind": "pair_relative", "between": ["evadr", "target"]},
+            {"kind": "pair_relative", "name": "own", "between": ["self", "self"]},
+        ],
+        "scenario.agents.1.rewards.terms": [
+            {"kind": "axis_closing", "between": ["self", "pursuer"]},
+            {"kind": "axis_distance", "between": ["pursuer", "targt"]},
+        ],
+    }
+    bodies = "'self', 'target', 'pursuer', 'evader'"
+    assert _messages(PURSUIT, over) == [  # by line
+        f"scenario.agents.0.sensors.0.between.0: a body (of agent 'pursuer') must be one of "
+        f"{bodies}, but got 'evadr'; did you mean 'evader'?",
+        "scenario.agents.0.sensors.1.between: between must name two different bodies, but got "
+        "['self', 'self']",
+        f"scenario.agents.1.rewards.terms.1.between.1: a body (of agent 'evader') must be one "
+        f"of {bodies}, but got 'targt'; did you mean 'target'?",
+    ]
+    over["scenario.agents.1.rewards.terms"][1]["between"] = ["pursuer", "target"]
+    over["scenario.agents.0.sensors"] = [{"kind": "pair_relative", "between": ["evader", "self"]}]
+    spec = load_spec(PURSUIT, over, several_agents=True)
+    assert spec.scenario.agents[1].rewards.terms[1].between == ("pursuer", "target")
+
+
+def test_a_one_agent_spec_reads_only_self_and_the_target_between() -> None:
+    over = {
+        "sensors": [{"kind": "pair_relative", "between": ["self", "target"]}],
+        "rewards.terms": [{"kind": "axis_inverse_exp", "between": ["target", "uav"]},
+                          {"kind": "axis_distance", "between": ["self", "target"]}],
+    }  # fmt: skip
+    quickstart = SPECS / "quickstart.yaml"
+    assert _messages(quickstart, over, several=False) == [
+        "rewards.terms.0.between.1: a body (of agent 'uav') must be one of 'self', 'target', "
+        "but got 'uav'"
+    ]
+    over["rewards.terms"][0]["between"] = ["target", "self"]
+    spec = load_spec(quickstart, over)
+    assert [t.kind for t in spec.rewards.terms] == ["axis_inverse_exp", "axis_distance"]

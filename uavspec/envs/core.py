@@ -106,7 +106,6 @@ class BatchedSim:
         self.compiled: CompiledAgent = compile_agent(spec, agent_index, backend=self.backend)
         self.scene = self.compiled.scene
         self.dynamics = self.compiled.dynamics
-        self._accelerations = any(s.reads_acceleration for s in self.compiled.sensors)
         streams = np.random.SeedSequence(seed).spawn(4)
         self._rng_scenario, self._rng_wind, rng_obs, rng_reward = (
             np.random.default_rng(s) for s in streams
@@ -121,6 +120,9 @@ class BatchedSim:
         self._apply_randomised(np.ones(num_envs, dtype=bool))
         self.rewards = RewardFunction(
             spec.agent_rewards(agent_index), self.scene, num_envs, rng_reward
+        )
+        self._accelerations = any(s.reads_acceleration for s in self.compiled.sensors) or any(
+            t.reads_acceleration for t in self.rewards.terms
         )
         obstacles = spec.scenario.obstacles
         fixed_kinds = [o.kind for o in obstacles.fixed]

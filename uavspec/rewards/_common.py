@@ -59,3 +59,38 @@ def other_agent(frame: Frame, other: str, term: str) -> BodyState:
     if frame.others is None or other not in frame.others:
         raise ValueError(f"{term} reads agent {other!r}, but the frame does not hold it")
     return frame.others[other]
+
+
+SELF = "self"
+"""The body name of the agent whose reward (or observation) it is: ``frame.body``."""
+
+TARGET = "target"
+"""The body name of the scenario's target, at rest (:data:`uavspec.sensors.relative.TARGET`)."""
+
+
+def body_at(frame: Frame, name: str, term: str) -> tuple[np.ndarray, np.ndarray]:
+    """(N, 3) position [m] and velocity [m/s], world frame, of the body ``name`` in ``frame``:
+    ``self`` (``frame.body``), ``target`` (``frame.target``, velocity 0) or another agent of
+    the game (``frame.others[name]``); a ``ValueError`` naming ``term`` when the frame lacks
+    it."""
+    if name == SELF:
+        return frame.body.position, frame.body.velocity
+    if name == TARGET:
+        return frame.target, np.zeros_like(frame.body.velocity)
+    if frame.others is None or name not in frame.others:
+        known = [SELF, TARGET, *sorted(frame.others or {})]
+        raise ValueError(
+            f"{term} reads body {name!r}, but the frame has {', '.join(map(repr, known))}"
+            f"{did_you_mean(name, known)} (other agents need the game env, "
+            "uavspec.envs.game.BatchedGame)"
+        )
+    body = frame.others[name]
+    return body.position, body.velocity
+
+
+def between_offsets(frame: Frame, between: tuple[str, str], term: str) -> tuple[np.ndarray, ...]:
+    """``(d, w)``, (N, 3) each, world frame, for ``between = (a, b)``: the offset
+    ``d = p_b - p_a`` [m] and the closing velocity ``w = v_a - v_b`` [m/s]."""
+    p_a, v_a = body_at(frame, between[0], term)
+    p_b, v_b = body_at(frame, between[1], term)
+    return p_b - p_a, v_a - v_b

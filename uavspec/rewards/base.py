@@ -29,11 +29,14 @@ class RewardTerm(ABC):
 
     Stateful terms (e.g. accumulated rotation) keep (N,) arrays and clear them in ``reset``.
     A term with ``needs_game`` reads ``transition.game`` (the multi-agent game's outcome):
-    a spec loaded for the one-agent env refuses it.
+    a spec loaded for the one-agent env refuses it. A term with ``reads_acceleration`` reads
+    :attr:`~uavspec.sim.types.BodyState.acceleration` (the one-agent simulator computes it
+    only when a sensor or a term reads it).
     """
 
     Config: ClassVar[type[RewardTermConfig]]
     needs_game: ClassVar[bool] = False
+    reads_acceleration: ClassVar[bool] = False
 
     def __init__(self, config: RewardTermConfig, scene: SceneInfo) -> None:
         self.config = config

@@ -4,12 +4,14 @@ The one-agent env (``BatchedSim``, ``uavspec run``) refuses several agents and t
 (:func:`uavspec.spec._checks.single_agent`), outcomes and the reward terms that read the
 game's outcome (``needs_game``: capture, team_outcome); a spec loaded for the multi-agent game
 (``several_agents=True``) accepts them. Both check that every body an outcome, a relative
-sensor or a term between agents names exists, and a ``capture`` term's outcome.
+sensor or a term between agents names exists (a ``between`` field of any sensor or term:
+``self``, ``target`` or an agent), and a ``capture`` term's outcome.
 """
 
 from __future__ import annotations
 
 from uavspec.errors import Problem, did_you_mean
+from uavspec.rewards._common import SELF
 from uavspec.sensors.relative import TARGET
 from uavspec.sim.outcomes import TIE
 from uavspec.spec._yaml import KeyPath, SourceMap
@@ -69,7 +71,8 @@ def outcome_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
 
 
 def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
-    """A relative sensor or a closing_speed term reads another agent, or the target."""
+    """A relative sensor or a closing_speed term reads another agent, or the target; every
+    sensor or term with a ``between`` field names two bodies (:func:`between_problems`)."""
     names = [a.name for a in spec.scenario.agents]
     problems: list[Problem] = []
     for j, agent in enumerate(spec.scenario.agents):
@@ -78,6 +81,7 @@ def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
         )
         others = [n for n in names if n != agent.name] + [TARGET]
         for k, sensor in enumerate(spec.agent_sensors(j)):
+            problems += between_problems(spec, agent.name, sensor, (*prefix, k), sources)
             if getattr(sensor, "kind", None) != "relative":
                 continue
             what = f"other (of agent {agent.name!r})"
@@ -86,13 +90,35 @@ def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
             ("rewards",) if agent.rewards is None else ("scenario", "agents", j, "rewards")
         )
         for k, term in enumerate(spec.agent_rewards(j).terms):
+            where = (*terms, "terms", k)
+            problems += between_problems(spec, agent.name, term, where, sources)
             kind = getattr(term, "kind", None)
             if kind in ("closing_speed", "agent_distance"):
                 what = f"other (of agent {agent.name!r})"
-                where = (*terms, "terms", k, "other")
                 other = str(getattr(term, "other", ""))
                 known = others if kind == "closing_speed" else others[:-1]  # no target
-                problems += _name_problem(other, known, what, where, sources)
+                problems += _name_problem(other, known, what, (*where, "other"), sources)
+    return problems
+
+
+def between_problems(
+    spec: Spec, agent: str, config: object, path: KeyPath, sources: SourceMap
+) -> list[Problem]:
+    """The bodies of a sensor's or a reward term's ``between`` (if it has one): ``self``,
+    ``target``, or an agent of the game; a scenario of one agent has no other agent to read
+    (its frames carry none), so there only ``self`` and ``target`` are bodies."""
+    between = getattr(config, "between", None)
+    if between is None:
+        return []
+    agents = [a.name for a in spec.scenario.agents]
+    known = [SELF, TARGET, *(agents if len(agents) > 1 else [])]
+    what = f"a body (of agent {agent!r})"
+    problems: list[Problem] = []
+    for k, body in enumerate(between):
+        problems += _name_problem(str(body), known, what, (*path, "between", k), sources)
+    if len(between) == 2 and between[0] == between[1]:
+        message = f"between must name two different bodies, but got {list(between)}"
+        problems.append(sources.problem((*path, "between"), message))
     return problems
 
 

@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report clean
 
 setup: $(STAMP)
 
@@ -72,6 +72,14 @@ quickstart-report: setup
 	$(BIN)/uavspec run specs/quickstart.yaml --out runs/quickstart --no-report
 	$(BIN)/uavspec report runs/quickstart --out reports/quickstart
 	cp runs/quickstart/results.json runs/quickstart/manifest.json reports/quickstart/
+
+# The attacker/defender study (Chen et al. 2024): the original and the redesigned rewards, 3
+# training seeds each (500 games per run), 2 runs at a time, then reports/chen2024/README.md.
+chen2024: setup
+	$(BIN)/python runners/chen2024.py --seeds 0 1 2 --jobs 2
+
+chen2024-report: setup
+	$(BIN)/python runners/chen2024_report.py
 
 # The multi-agent quickstart: both sides of a 1-vs-1 pursuit learn at the same time (~1 min).
 pursuit-report: setup

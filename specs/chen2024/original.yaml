@@ -80,6 +80,9 @@ sensors:
   - {kind: time_fraction}                                           # state 14
   - {kind: acceleration, frame: world, acceleration_scale: 4.0}     # states 15-17
 
+# Each drone names its own reward terms above; this spec-wide default is required and unused.
+rewards: {terms: [{kind: time_penalty, weight: 0.0}]}
+
 actions: {locked: [yaw_rate]}
 
 termination:

@@ -3,7 +3,8 @@
 A golden file (YAML, or JSON when its name ends in ``.json``) holds, per algorithm: per stage
 the selected slot and its objective, every trial's state, seed and objective; the final
 evaluation's episodes, successes, success rate and interval, mean return, outcome counts and
-episode statistics; the repeated-seed success rates when present; with named evaluation
+episode statistics (games: every team's wins, the ties, each role's mean return); the
+repeated-seed success rates when present; with named evaluation
 scenarios, the same numbers per scenario (plus each interval's method) under ``scenarios``.
 No timing field is kept.
 Numbers match when ``|run - golden| <= atol + rtol * |golden|`` (NaN matches NaN); strings,
@@ -44,8 +45,12 @@ EVALUATION_KEYS = (
     "mean_time_to_target_s",
     "mean_path_length_m",
     "mean_action_change",
+    "wins",
+    "ties",
+    "returns_by_role",
 )
-"""Evaluation fields kept (``mean_time_to_target_s`` is simulated time, not a timing field)."""
+"""Evaluation fields kept (``mean_time_to_target_s`` is simulated time, not a timing field;
+``wins``, ``ties`` and ``returns_by_role``: games only)."""
 
 
 def _stage_numbers(stage: Mapping[str, Any]) -> dict[str, Any]:

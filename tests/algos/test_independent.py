@@ -145,6 +145,23 @@ def test_an_off_policy_learner_plays_against_a_script(spec: Any, tmp_path: Path)
     assert members[1].needs_view and not members[0].needs_view
 
 
+def test_a_sac_v1_role_trains_in_games_and_carries_over(spec: Any, tmp_path: Path) -> None:
+    v1 = {**SAC, "value_network": True, "autotune": False}
+    roles = {"pursuer": {"agents": ["pursuer"], "algorithm": v1},
+             "evader": {"agents": ["evader"], "algorithm": SAC}}  # fmt: skip
+    config = IndependentConfig(num_envs=8, total_timesteps=512, eval_episodes=8, roles=roles)
+    result = _train(spec, config, tmp_path / "a")
+    lines = (tmp_path / "a" / "roles" / "pursuer" / "metrics.jsonl").read_text().splitlines()
+    assert any("losses/vf_loss" in line and "losses/vf_values" in line for line in lines)
+    saved = torch.load(result.checkpoint, weights_only=True)["roles"]
+    assert sorted(saved["pursuer"]["modules"]) == ["actor", "qf1", "qf2", "vf", "vf_target"]
+    assert "vf" not in saved["evader"]["modules"]
+    pursuer = load_role(result.checkpoint, "pursuer")
+    assert pursuer.act(np.zeros((3, 13), np.float32)).shape == (3, 4)
+    again = _train(spec, config, tmp_path / "b", init_from=result.checkpoint)
+    assert again.checkpoint.is_file()
+
+
 def test_a_game_checkpoint_initialises_the_next_stage_per_role(spec: Any, tmp_path: Path) -> None:
     config = _config(pursuer={"agents": ["pursuer"], "algorithm": PPO},
                      evader={"agents": ["evader"], "algorithm": PPO})  # fmt: skip

@@ -1,7 +1,8 @@
 """The attacker/defender study of Chen et al. (2024), end to end: train, collect, render.
 
 1. **Train.** ``uavspec run`` of ``specs/chen2024/original.yaml`` and ``redesigned.yaml`` for each
-   seed (``--set seed=S``), ``--jobs`` runs at a time, each in ``RUNS/VARIANT/seed-S`` (a killed
+   seed (``--set seed=S``), and of ``ablation_elapsed_time.yaml`` for the first, ``--jobs`` runs
+   at a time, each in ``RUNS/VARIANT/seed-S`` (a killed
    study resumes: a finished run is read back, an unfinished one goes on).
 2. **Collect** into ``OUT`` (``reports/chen2024``) the files every number of the report is read
    from: ``results/VARIANT-seedS.json`` (the run's results.json: its final test of 500 games per
@@ -31,6 +32,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs" / "chen2024"
 VARIANTS = ("original", "redesigned")
+ABLATIONS = ("ablation_elapsed_time",)  # trained with the first seed only
 TRAJECTORY_GAMES = 4  # per scenario, from the seed-0 checkpoint of each variant
 STAGE, ALGORITHM = "main", "sac_vs_sac"
 
@@ -56,7 +58,7 @@ def train_one(runs: Path, variant: str, seed: int) -> tuple[str, int, float, int
 
 def train_all(runs: Path, seeds: list[int], jobs: int) -> dict[str, float]:
     """Every (variant, seed) run, ``jobs`` at a time; their wall times [s] by ``VARIANT-seedS``."""
-    chains = [(v, s) for s in seeds for v in VARIANTS]
+    chains = [(v, s) for s in seeds for v in VARIANTS] + [(a, seeds[0]) for a in ABLATIONS]
     walls: dict[str, float] = {}
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         for variant, seed, wall, code in pool.map(lambda c: train_one(runs, *c), chains):
@@ -80,13 +82,13 @@ def _slot(runs: Path, variant: str, seed: int) -> Path:
 def collect(runs: Path, out: Path, seeds: list[int], walls: dict[str, float]) -> None:
     for sub in ("results", "games", "checkpoints"):
         (out / sub).mkdir(parents=True, exist_ok=True)
-    for variant in VARIANTS:
-        for seed in seeds:
-            name, slot = f"{variant}-seed{seed}", _slot(runs, variant, seed)
-            results = json.loads((run_dir(runs, variant, seed) / "results.json").read_text())
-            _write(out / "results" / f"{name}.json", results)
-            shutil.copyfile(slot / "games.jsonl", out / "games" / f"{name}.jsonl")
-            shutil.copyfile(slot / "checkpoint.pt", out / "checkpoints" / f"{name}.pt")
+    runs_done = [(v, s) for v in VARIANTS for s in seeds] + [(a, seeds[0]) for a in ABLATIONS]
+    for variant, seed in runs_done:
+        name, slot = f"{variant}-seed{seed}", _slot(runs, variant, seed)
+        results = json.loads((run_dir(runs, variant, seed) / "results.json").read_text())
+        _write(out / "results" / f"{name}.json", results)
+        shutil.copyfile(slot / "games.jsonl", out / "games" / f"{name}.jsonl")
+        shutil.copyfile(slot / "checkpoint.pt", out / "checkpoints" / f"{name}.pt")
     timing = {"runs": walls, "seeds": seeds} if walls else None
     if timing is not None:
         _write(out / "timing.json", timing)

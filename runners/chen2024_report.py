@@ -16,13 +16,15 @@ import json
 import math
 import re
 from pathlib import Path
-from statistics import fmean, stdev
+from statistics import fmean
 from typing import Any
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = ("original", "redesigned")
+ABLATIONS = ("ablation_elapsed_time",)  # one seed: Eq. 33 read as minus the elapsed time
+ALL = VARIANTS + ABLATIONS
 TEAMS = {"attacker": "attackers", "defender": "defenders"}
 WINDOW = 10  # games per point of the learning curves (the paper's Figures 7 and 14)
 
@@ -36,7 +38,7 @@ PAPER: dict[str, dict[str, float | None]] = {
     "redesigned/paper_start": {"attackers": 45.3, "defenders": 31.5, "tie": 23.2},
     "redesigned/changed_start": {"attackers": 53.3, "defenders": 45.3, "tie": None},
 }
-T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+TRAINING_START = "paper_start"  # the test from the start the drones were trained from
 
 
 # --- reading ---------------------------------------------------------------------------------
@@ -54,7 +56,10 @@ def _seeds(out: Path, variant: str) -> list[int]:
 def _results(out: Path, variant: str, seed: int) -> dict[str, Any]:
     data = json.loads((out / "results" / f"{variant}-seed{seed}.json").read_text())
     algorithm = next(iter(data["algorithms"].values()))
-    return dict(algorithm["scenarios"])
+    return {
+        name: cell["evaluation"] or algorithm["evaluation"]
+        for name, cell in algorithm["scenarios"].items()
+    }
 
 
 def _games(out: Path, variant: str, seed: int) -> list[dict[str, Any]]:
@@ -67,13 +72,33 @@ def _rate(record: dict[str, Any], team: str) -> float:
     return 100.0 * float(entry["rate"])
 
 
-def _mean_interval(values: list[float]) -> tuple[float, float, float]:
-    """Mean and the 95 % Student-t interval over seeds (the seeds are the independent units)."""
+BOOTSTRAP_DRAWS = 2000
+
+
+def _mean_interval(
+    values: list[float], games: list[int] | None = None
+) -> tuple[float, float, float]:
+    """The mean over seeds of each seed's rate [%] and its 95 % two-level percentile bootstrap:
+    resample the seeds, then each drawn seed's games (binomially at its rate); ``games``: the
+    games behind each rate (none: the seeds alone). One seed: no interval."""
     mean = fmean(values)
     if len(values) < 2:
         return mean, math.nan, math.nan
-    half = T_975.get(len(values) - 1, 1.96) * stdev(values) / math.sqrt(len(values))
-    return mean, mean - half, mean + half
+    draws = _bootstrap(values, games)
+    low, high = np.percentile(draws, [2.5, 97.5])
+    return mean, float(low), float(high)
+
+
+def _bootstrap(values: list[float], games: list[int] | None) -> np.ndarray:
+    """``BOOTSTRAP_DRAWS`` bootstrap means [%] (a fixed seed: the report renders identically)."""
+    rng = np.random.default_rng(2024)
+    rates = np.asarray(values) / 100.0
+    picks = rng.integers(0, len(rates), size=(BOOTSTRAP_DRAWS, len(rates)))
+    drawn = rates[picks]
+    if games is not None:
+        n = np.asarray(games)[picks]
+        drawn = rng.binomial(n, drawn) / n
+    return np.asarray(100.0 * drawn.mean(axis=1))
 
 
 # --- tables ----------------------------------------------------------------------------------
@@ -82,12 +107,13 @@ def _mean_interval(values: list[float]) -> tuple[float, float, float]:
 def outcome_rows(out: Path) -> list[dict[str, Any]]:
     """Per variant and test scenario: each side's win rate and the tie rate over the seeds."""
     rows = []
-    for variant in VARIANTS:
+    for variant in ALL:
         seeds = _seeds(out, variant)
         if not seeds:
             continue
         per_seed = {s: _results(out, variant, s) for s in seeds}
-        for scenario in per_seed[seeds[0]]:
+        order = sorted(per_seed[seeds[0]], key=lambda name: name != TRAINING_START)
+        for scenario in order:
             row: dict[str, Any] = {"variant": variant, "scenario": scenario, "seeds": seeds}
             for team in ("attackers", "defenders", "tie"):
                 values = [_rate(per_seed[s][scenario], team) for s in seeds]
@@ -96,8 +122,9 @@ def outcome_rows(out: Path) -> list[dict[str, Any]]:
                                        per_seed[s][scenario]["wins"][team])["interval"]]
                     for s in seeds
                 ]  # fmt: skip
-                row[team] = {"per_seed": values, "wilson": intervals,
-                             "mean_interval": _mean_interval(values)}  # fmt: skip
+                games = [int(per_seed[s][scenario]["episodes"]) for s in seeds]
+                row[team] = {"per_seed": values, "wilson": intervals, "games": games,
+                             "mean_interval": _mean_interval(values, games)}  # fmt: skip
             row["games"] = [per_seed[s][scenario]["episodes"] for s in seeds]
             outcomes: dict[str, int] = {}
             for s in seeds:
@@ -112,7 +139,7 @@ def outcome_rows(out: Path) -> list[dict[str, Any]]:
 def training_rows(out: Path) -> list[dict[str, Any]]:
     """Per variant: the outcome rates of the training games (all, and the last 100)."""
     rows = []
-    for variant in VARIANTS:
+    for variant in ALL:
         seeds = _seeds(out, variant)
         if not seeds:
             continue
@@ -123,7 +150,8 @@ def training_rows(out: Path) -> list[dict[str, Any]]:
                 games = _games(out, variant, s)[take]
                 for team in rates:
                     rates[team].append(100 * sum(g["winner"] == team for g in games) / len(games))
-            row[part] = {t: _mean_interval(v) for t, v in rates.items()}
+            counts = [len(_games(out, variant, s)[take]) for s in seeds]
+            row[part] = {t: _mean_interval(v, counts) for t, v in rates.items()}
         row["games"] = [len(_games(out, variant, s)) for s in seeds]
         row["random_games"] = [_random_games(_games(out, variant, s)) for s in seeds]
         rows.append(row)
@@ -157,7 +185,8 @@ def outcome_table(rows: list[dict[str, Any]]) -> str:
         "|---|---|---|---|---|---|",
     ]
     for row in rows:
-        paper = PAPER.get(f"{row['variant']}/{row['scenario']}")
+        start = TRAINING_START if row["scenario"] == "evaluation" else row["scenario"]
+        paper = PAPER.get(f"{row['variant']}/{start}")
         quoted = (" / ".join(_pct(paper[t]) for t in ("attackers", "defenders", "tie"))
                   if paper else "-")  # fmt: skip
         lines.append(
@@ -192,24 +221,55 @@ def training_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def term_rows(out: Path, variants: tuple[str, ...]) -> list[dict[str, Any]]:
+    """Per variant and drone: each reward term's mean value per decision over the last 100
+    training games (pooled over the seeds), and the share of those games that end by landing."""
+    rows = []
+    for variant in variants:
+        games = [g for s in _seeds(out, variant) for g in _games(out, variant, s)[-100:]]
+        if not games or "terms" not in games[0]:
+            continue
+        decisions = sum(g["length"] for g in games)
+        for agent in ("attacker", "defender"):
+            names = list(games[0]["terms"][agent])
+            rows.append({
+                "variant": variant, "agent": agent,
+                "per_decision": {t: sum(g["terms"][agent][t] for g in games) / decisions
+                                 for t in names},
+                "return": fmean(g["returns"][agent] for g in games),
+                "length": decisions / len(games),
+                "landed": sum(g["outcome"] == f"{agent}_landed" for g in games) / len(games),
+            })  # fmt: skip
+    return rows
+
+
+def term_table(rows: list[dict[str, Any]]) -> str:
+    names = list(dict.fromkeys(t for r in rows for t in r["per_decision"]))
+    lines = ["| variant | drone | " + " | ".join(names) + " | return per game | decisions per game | games it ends by landing |",
+             "|---|---|" + "---|" * len(names) + "---|---|---|"]  # fmt: skip
+    for r in rows:
+        cells = " | ".join(f"{r['per_decision'].get(t, 0.0):+.2f}" for t in names)
+        lines.append(f"| {r['variant']} | {r['agent']} | {cells} | {r['return']:.0f} | "
+                     f"{r['length']:.1f} | {100 * r['landed']:.0f} % |")  # fmt: skip
+    return "\n".join(lines)
+
+
 def redesign_effect(rows: list[dict[str, Any]]) -> dict[str, Any]:
-    """The target's comparison: redesigned minus original on the training start, per side;
-    Welch's interval over the seeds (the seeds of each variant are independent runs)."""
-    by = {r["variant"]: r for r in rows if r["scenario"] in ("paper_start", "evaluation")}
+    """The target's comparison: redesigned minus original from the training start, per side,
+    with a 95 % interval from independent two-level bootstraps of the two variants."""
+    by = {r["variant"]: r for r in rows if r["variant"] in VARIANTS and r["scenario"] in
+          (TRAINING_START, "evaluation")}  # fmt: skip
     if set(by) != set(VARIANTS):
         return {}
     effect = {}
     for team in ("attackers", "defenders", "tie"):
-        a, b = by["original"][team]["per_seed"], by["redesigned"][team]["per_seed"]
-        diff = fmean(b) - fmean(a)
-        se = (
-            math.sqrt(stdev(a) ** 2 / len(a) + stdev(b) ** 2 / len(b))
-            if min(len(a), len(b)) > 1
-            else math.nan
-        )
-        dof = len(a) + len(b) - 2
-        half = T_975.get(dof, 1.96) * se
-        effect[team] = {"difference": diff, "interval": [diff - half, diff + half]}
+        a, b = by["original"][team], by["redesigned"][team]
+        if min(len(a["per_seed"]), len(b["per_seed"])) < 2:
+            continue
+        diff = fmean(b["per_seed"]) - fmean(a["per_seed"])
+        draws = _bootstrap(b["per_seed"], b["games"]) - _bootstrap(a["per_seed"], a["games"])
+        low, high = np.percentile(draws, [2.5, 97.5])
+        effect[team] = {"difference": diff, "interval": [float(low), float(high)]}
     return effect
 
 
@@ -304,27 +364,80 @@ COMPARISON = """\
 | Eqs. 24-27 | garbled ("exp 1 P_i 1") | exp(1/max(\\|P_i\\|, 0.5)) - 1 (rewards) and -exp(1/max(\\|P_i\\|, 0.5)) (penalties) | our reading (spec comments); the floor keeps the reward finite where two drones share a coordinate (both start at 15 m) |
 | Eqs. 28-31 | +-5 / +-3 per axis by the sign of P_i V_i | the same (axis_closing) | |
 | Eq. 32 | crash -100, win +100, fail -100, overtime -50 | team_outcome: win +100, loss -100, tie -50 (a drone that lands loses the game: -100 as a crash) | |
-| Eq. 33 | R_t = -duration | -(time since the game began) [s] every decision | our reading of "duration" |
 | Eq. 34 | -0.1 sum \\|A_i\\| | the same, from the velocity change over the last decision | |
 | Eqs. 37-40 | -sum P_AT + sum P_DA (attacker), -sum P_DA + sum P_AT (defender) | the same with \\|P_i\\| (axis_distance) | the bars are lost in print; a signed sum would reward any one side |
 | algorithm | SAC with a value network (SAC v1), twin Q, one per drone, trained together | the same (`value_network: true`, independent learners) | |
-| hyperparameters | Adam 5e-4, gamma 0.9, batch 10,000, rewards x10, random actions until the buffer holds a batch | the same | |
-| not given | alpha, tau, buffer, network sizes, update ratio | alpha 1 (fixed, SAC v1), tau 0.005, buffer 1e6, 2 x 64 ReLU, 1 gradient step per 8 transitions per drone, 4 games at once | 2 x 64 and the update ratio fit the 30-minute budget on 2 cores (a batch-10,000 update of 2 x 256 nets costs 6x more) |
+| hyperparameters | Adam 5e-4, gamma 0.9, batch 10,000, rewards x10, random actions until the buffer holds a batch | the same, but batches of 1,024; random actions for the first 10,000 transitions of each drone (the paper's batch) | an update's cost grows with the batch: at 10,000 the 30-minute budget leaves too few updates for the critics to fit; 1,024 allows 2 updates per 4 transitions |
+| not given | alpha, tau, buffer, network sizes, update ratio | alpha 1 (fixed, SAC v1), tau 0.005, buffer 1e6, 2 x 64 ReLU, 2 gradient steps per 4 transitions per drone, 4 games at once | 2 x 64 and the update ratio fit the 30-minute budget on 2 cores (SAC v1 used 2 x 256) |
+| Eq. 33 | R_t = -duration | the step's duration, -0.5 s, charged every decision (a game's total: minus its duration) | the other reading, minus the elapsed time every decision, is the ablation below: it makes ending a game early pay |
 | training | 500 games, one run | 500 games, 3 seeds | several training seeds |
 | test | "500 games were tested" (after training) | 500 games of each trained pair, actions sampled from the policies | from a fixed start mean actions would play one game 500 times; SAC acts by sampling |
 | changed start | printed as (20, 20, 15) and (10, 10, 10), the old values | attacker (-20, 20, 15), flag (-10, 10, 10): the x coordinates mirrored | a sign lost in print is the simplest reading; every distance of the start is the old one |
 """
 
 
+def reading(
+    rows: list[dict[str, Any]], terms: list[dict[str, Any]], training: list[dict[str, Any]]
+) -> list[str]:
+    """What the tables say, in sentences whose every number is read from the tables' rows."""
+    start = {r["variant"]: r for r in rows if r["scenario"] in (TRAINING_START, "evaluation")}
+    if not set(VARIANTS) <= set(start):
+        return []
+    out = []
+    random_games = "-".join(
+        str(n) for n in sorted({n for r in training if r["variant"] in VARIANTS
+                                for n in (min(r["random_games"]), max(r["random_games"]))})
+    )  # fmt: skip
+    paid = next(t["per_decision"]["dis_DA"] for t in terms
+                if t["variant"] == "redesigned" and t["agent"] == "attacker")  # fmt: skip
+    spread = {v: (min(start[v]["defenders"]["per_seed"]), max(start[v]["defenders"]["per_seed"]))
+              for v in VARIANTS}  # fmt: skip
+    runs = [(v, k, d) for v in VARIANTS for k, d in enumerate(start[v]["defenders"]["per_seed"])]
+    defended = [f"{v} seed {k}" for v, k, d in runs if d > 50]
+    attacked = sum(a > 50 for v in VARIANTS for a in start[v]["attackers"]["per_seed"])
+    out.append(
+        "**Reading.** The seeds disagree more than the reward designs do: from the training "
+        f"start the defender wins {spread['original'][0]:.1f}-{spread['original'][1]:.1f} % of "
+        f"the test games across the original's seeds and {spread['redesigned'][0]:.1f}-"
+        f"{spread['redesigned'][1]:.1f} % across the redesign's. The attacker wins most test "
+        f"games in {attacked} of the {len(runs)} runs; the defender in "
+        f"{len(defended)} ({', '.join(defended) or 'none'}). Both drones fly at the same speed "
+        "and the flag is as far from each on every axis, but the attacker's terms point it at a "
+        "fixed flag from the first decision, while an interception needs the defender within "
+        f"0.5 m on every axis of a moving drone; 500 games ({random_games} of them with random "
+        "actions) rarely teach it that (the paper makes the same remark about the fixed flag, "
+        "Section 6)."
+    )
+    tie = {v: fmean(start[v]["tie"]["per_seed"]) for v in VARIANTS}
+    out.append(
+        f"Ties rise with the redesign ({tie['original']:.1f} % -> {tie['redesigned']:.1f} %), as "
+        "in the paper: its attacker is paid sum |P_DA| for its distance from the defender (the "
+        f"`dis_DA` column below: {paid:+.1f} per decision), so playing on until the time limit "
+        "pays it, where the original's -exp(1/|P_DA|) charged it for every decision near the "
+        "defender."
+    )
+    ablation = next((r for r in rows if r["variant"] in ABLATIONS), None)
+    if ablation is not None:
+        landed = ablation["outcomes"].get("defender_landed", 0) / sum(ablation["games"])
+        out.append(
+            "Read as minus the elapsed time at every decision (the ablation), Eq. 33 makes "
+            f"ending a game pay: the defender ends {100 * landed:.0f} % of its test games by "
+            "landing, a loss of -100 that costs less than playing on."
+        )
+    return out
+
+
 def render(out: Path) -> str:
     rows, training = outcome_rows(out), training_rows(out)
+    terms = term_rows(out, ALL)
     effect = redesign_effect(rows)
     plots = out / "plots"
     plots.mkdir(exist_ok=True)
     curves = learning_curves(out, plots)
     trajectories = trajectory_plots(out, plots) if (out / "trajectories.json").exists() else []
     timing = json.loads((out / "timing.json").read_text()) if (out / "timing.json").exists() else {}
-    summary = {"outcomes": rows, "training": training, "redesign_effect": effect, "timing": timing}
+    summary = {"outcomes": rows, "training": training, "terms": terms, "redesign_effect": effect,
+               "timing": timing}  # fmt: skip
     (out / "summary.json").write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
     seeds = sorted({s for r in rows for s in r["seeds"]})
     lines = [
@@ -352,10 +465,12 @@ def render(out: Path) -> str:
         "",
         "## The final test: 500 games per trained pair",
         "",
-        f"Rates in %: **mean over the {len(seeds)} training seeds** [95 % Student-t interval "
-        "over the seeds] (each seed's rate over its 500 games; each has a Wilson interval in "
-        "`summary.json`). Games of one trained pair are independent draws (sampled actions); the "
-        "seeds are the units of the interval. The paper's numbers are one run.",
+        f"Rates in %: **mean over the {len(seeds)} training seeds** [95 % two-level bootstrap: "
+        "the seeds resampled, then each seed's 500 games] (each seed's rate, in seed order; "
+        "each has a Wilson interval over its games in `summary.json`). Games of one trained "
+        "pair are independent draws (sampled actions); the training seeds are what the results "
+        "vary with most. `evaluation` (original) and `paper_start` (redesigned) are the start "
+        "the drones were trained from. The paper's numbers are one run.",
         "",
         outcome_table(rows),
         "",
@@ -371,7 +486,7 @@ def render(out: Path) -> str:
             "",
             "The paper: attacker wins up (about 32 % -> 45.3 %), ties up (3.2 % -> 23.2 %), "
             "defender wins down. Ours, redesigned minus original on the training start "
-            "[95 % Welch interval over the seeds]:",
+            "[95 % interval: the two variants' bootstraps]:",
             "",
             "| | difference [points] | interval | the paper's direction holds |",
             "|---|---|---|---|",
@@ -382,16 +497,33 @@ def render(out: Path) -> str:
             holds = (low > 0) if wanted[team] == "up" else (high < 0)
             verdict = "yes" if holds else ("no (interval includes 0)" if low <= 0 <= high
                                            else "no (the other way)")  # fmt: skip
-            lines.append(f"| {team} wins ({wanted[team]}) | {entry['difference']:+.1f} | "
+            label = {"attackers": "attacker wins", "defenders": "defender wins", "tie": "ties"}[
+                team
+            ]
+            lines.append(f"| {label} ({wanted[team]}) | {entry['difference']:+.1f} | "
                          f"[{low:+.1f}, {high:+.1f}] | {verdict} |")  # fmt: skip
         del up
+        for sentence in reading(rows, terms, training):
+            lines += ["", sentence]
         lines.append("")
     lines += [
+        "## What the drones are paid for",
+        "",
+        "Each reward term's mean value per decision over the last 100 training games (pooled "
+        "over the seeds; unscaled, before SAC's x10), each drone's mean return per game, the "
+        "games' mean length and the share of games that ended by that drone landing. With "
+        "gamma 0.9 per 0.5 s decision a drone looks about 5 s ahead: the +-100 of the game's "
+        "end weighs little against terms of several units per decision until the end is near, "
+        "and a drone whose terms sum to less than about -10 per decision is better off ending "
+        "the game (a loss: -100) than playing on.",
+        "",
+        term_table(terms),
+        "",
         "## Training games",
         "",
         "The outcomes of the 500 training games of each run (the first games are played with "
         "random actions until each drone's buffer holds a batch of 10,000 transitions), mean "
-        "over the seeds [t interval]:",
+        "over the seeds [two-level bootstrap]:",
         "",
         training_table(training),
         "",

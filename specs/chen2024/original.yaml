@@ -22,8 +22,12 @@
 # - Eqs. 28-31: +-5 (own goal) and +-3 (the other's goal) per axis by the sign of P_i * V_i,
 #   i.e. whether the first body closes on the second along that axis (axis_closing).
 # - Eq. 32: crash -100, win +100, fail -100, overtime -50 (team_outcome: a crash of one's own is
-#   a loss of the game, -100 either way). Eq. 33: R_t = -duration, the time since the game began
-#   [s], every step. Eq. 34: -0.1 sum_i |A_i|.
+#   a loss of the game, -100 either way). Eq. 34: -0.1 sum_i |A_i|.
+# - Eq. 33, R_t = -duration: read as the step's duration charged every step (-0.5 s per
+#   decision), so that a game's time reward sums to minus its duration. The other reading, minus
+#   the time since the start every step (kind: elapsed_time, weight: -1), sums to -T^2 / (2 dt)
+#   and makes ending the game early pay more than playing on after about 5 s (trained as
+#   ablation_elapsed_time.yaml; the report shows what the drones learn then).
 # - Observations (Table 2, 17 values; the paper gives raw AirSim values, we scale them to order
 #   1): defender relative to attacker (position / 10 m, velocity / 1 m/s), attacker relative to
 #   the flag (same), the end code (1 crashed, 2 won, 3 lost, 4 overtime; 0 while playing), the
@@ -54,7 +58,7 @@ scenario:
           - {kind: axis_closing, name: vel_DA, between: [self, attacker], value: 5.0}         # (29)
           - {kind: axis_closing, name: vel_AT, between: [attacker, target], value: 3.0, weight: -1.0} # (30)
           - &end {kind: team_outcome, name: end, win: 100.0, loss: -100.0, tie: -50.0}        # (32)
-          - &time {kind: elapsed_time, name: time, weight: -1.0}                              # (33)
+          - &time {kind: time_penalty, name: time, weight: 0.5}                               # (33)
           - &acc {kind: acceleration_magnitude, name: acc, weight: -0.1}                      # (34)
     - name: attacker
       team: attackers
@@ -101,11 +105,15 @@ outcomes:
 
 # Table 4 and Section 5: SAC v1 (a state-value network with a moving-average target, twin Q),
 # one per drone, trained at the same time; ReLU; Adam 5e-4 for every network; gamma 0.9;
-# batch 10,000; rewards x10; random actions until the buffer holds a batch; 500 games.
+# rewards x10; random actions until the buffer holds a batch (the paper's batch: 10,000
+# transitions, kept as learning_starts); 500 games.
+# Changed for the 2-core budget: batches of 1,024 transitions, not 10,000. At 10,000 one update
+# of the four 2 x 64 networks costs about 55 ms, so the 30-minute budget allowed one update per
+# 16 transitions (about 1,500 per drone and run): the critics did not fit (Q loss ~1e4) and
+# every test game ended by a landing. 1,024 allows 2 updates per 4 transitions (about 12,000).
 # Not given, our choice: alpha 1 fixed (SAC v1's temperature, with the reward scale setting the
 # balance), tau 0.005 (SAC v1), a 1e6 buffer (holds every transition of 500 games), 2 x 64
-# hidden units (for the 2-core budget; SAC v1 used 256), one gradient step per 8 transitions
-# per drone, 4 games played at once.
+# hidden units (SAC v1 used 256), 4 games played at once.
 algorithms:
   - kind: independent
     name: sac_vs_sac
@@ -123,7 +131,7 @@ algorithms:
           alpha: 1.0
           reward_scale: 10.0
           gamma: 0.9
-          batch_size: 10000
+          batch_size: 1024
           learning_starts: 10000
           buffer_size: 1000000
           policy_lr: 5.0e-4
@@ -131,8 +139,8 @@ algorithms:
           value_lr: 5.0e-4
           tau: 0.005
           policy_frequency: 1
-          train_freq: 2
-          gradient_steps: 1
+          train_freq: 1
+          gradient_steps: 2
           actor: {hidden: [64, 64], activation: relu}
           critic: {hidden: [64, 64], activation: relu}
       attacker:
@@ -142,7 +150,9 @@ algorithms:
 curriculum:
   stages:
     - name: main
-      trials: 1
+      trials: 1   # no search: the paper's hyperparameters; one trial, nothing to select
+      eval_episodes: 20
+      select: {metric: eval/win_rate/attackers, mode: max}
       sampler: {kind: random}
       pruner: {kind: none}
 

@@ -65,7 +65,7 @@ def test_the_logged_returns_are_the_sums_of_each_games_rewards(spec: Any, tmp_pa
     trainer = object.__new__(Trainer)
     trainer.env = type("Env", (), {"agents": ["pursuer", "evader"], "num_envs": 2})()
     trainer.game_returns, trainer.game_lengths = np.zeros((2, 2)), np.zeros(2, np.int64)
-    trainer.finished_games, trainer.global_step = [], 0
+    trainer.finished_games, trainer.global_step, trainer.game_terms = [], 0, {}
     trainer.games_log = (tmp_path / "games.jsonl").open("w")
     steps = [([1.0, 2.0], [10.0, 20.0], [False, False]),
              ([1.0, 2.0], [10.0, 20.0], [False, True]),
@@ -74,12 +74,16 @@ def test_the_logged_returns_are_the_sums_of_each_games_rewards(spec: Any, tmp_pa
         trainer.global_step += 2
         game = {"done": np.array(done), "winner": np.array(["tie", "evaders"], dtype=object),
                 "outcome": np.array(["escape", "escape"], dtype=object)}  # fmt: skip
-        trainer._count_games({"pursuer": np.array(pursuer), "evader": np.array(evader)}, game)
+        terms = {"pursuer": {"reward_terms": {"speed": np.array(pursuer) / 2}}, "evader": {}}
+        rewards = {"pursuer": np.array(pursuer), "evader": np.array(evader)}
+        trainer._count_games(rewards, {"game": game, **terms})
     trainer.games_log.close()
     lines = [json.loads(s) for s in (tmp_path / "games.jsonl").read_text().splitlines()]
     assert lines[0] == {"game": 0, "step": 4, "outcome": "escape", "winner": "evaders",
-                        "length": 2, "returns": {"pursuer": 4.0, "evader": 40.0}}  # fmt: skip
+                        "length": 2, "returns": {"pursuer": 4.0, "evader": 40.0},
+                        "terms": {"pursuer": {"speed": 2.0}, "evader": {}}}  # fmt: skip
     assert lines[1]["returns"] == {"pursuer": 3.0, "evader": 30.0} and lines[1]["length"] == 3
+    assert lines[1]["terms"]["pursuer"] == {"speed": 1.5}
     assert trainer.game_returns[1].tolist() == [5.0, 50.0]  # the next game of env 1 began
 
 

@@ -94,3 +94,18 @@ def test_reduced_quadrotor_study_matches_its_golden_file(tmp_path: Path) -> None
     args = ["run", str(QUADROTOR_SPEC), "--out", str(out), "--no-progress", "--no-report"]
     assert main([*args, "--jobs", "2"]) == 0
     assert main(["verify", str(out), "--golden", str(QUADROTOR_GOLDEN)]) == 0
+
+
+CHEN_SPEC = HERE / "specs" / "chen2024_reduced.yaml"
+CHEN_GOLDEN = HERE / "golden_chen2024_reduced.yaml"
+
+
+def test_reduced_attacker_defender_study_matches_its_golden_file(tmp_path: Path) -> None:
+    """The attacker/defender study (both drones' SAC v1 in the same games, the two test starts
+    with sampled actions) at a reduced budget, against its golden file."""
+    if not CHEN_GOLDEN.is_file():
+        pytest.fail(f"{CHEN_GOLDEN.name} is missing: generate it as README.md here says")
+    out = tmp_path / "run"
+    args = ["run", str(CHEN_SPEC), "--out", str(out), "--no-progress", "--no-report"]
+    assert main(args) == 0
+    assert main(["verify", str(out), "--golden", str(CHEN_GOLDEN)]) == 0

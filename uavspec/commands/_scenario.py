@@ -49,14 +49,16 @@ def evaluation_scenario(
     path: str | Path, name: str, overrides: dict[str, Any], *, quick: bool = False
 ) -> tuple[Plan, PlannedScenario]:
     """The study plan of ``path`` and its evaluation scenario ``name``, ``overrides`` applied
-    over the scenario's own; UavspecError with a did-you-mean for an unknown name."""
+    to the study as ``uavspec run --set`` does (so ``--set seed=S`` gives the run's evaluation
+    seed) and again over the scenario's own; UavspecError with a did-you-mean for an unknown
+    name."""
     from dataclasses import replace
 
     from uavspec.envs.stages import apply_to_spec
     from uavspec.errors import did_you_mean
     from uavspec.study.runner import load_plan
 
-    plan = load_plan(path, quick=quick)
+    plan = load_plan(path, overrides or None, quick=quick)
     names = [s.name for s in plan.scenarios]
     if name not in names:
         raise UavspecError(

@@ -12,7 +12,8 @@ Training stops at ``total_timesteps`` game steps, or once ``total_games`` games 
 
 Logs: ``logdir/games.jsonl`` has one line per finished game, in the order they finished
 (``game``, ``step`` (game steps when it finished), ``outcome``, ``winner``, ``length``
-(decisions) and ``returns``: agent -> its undiscounted return, unscaled);
+(decisions), ``returns``: agent -> its undiscounted return, unscaled, and ``terms``: agent ->
+reward term -> its weighted sum over the game);
 ``logdir/metrics.jsonl`` and TensorBoard hold the game's metrics (``charts/win_rate/
 <team>``, ``charts/tie_rate``, ``charts/outcomes/<name>``, each role's ``<role>/charts/
 episodic_return`` and ``<role>/charts/success_rate`` = its team's win rate) and the
@@ -105,6 +106,7 @@ class Trainer:
         self.logger = RunLogger(logdir, config.model_dump(mode="json"))
         self.game_returns = np.zeros((env.num_envs, len(env.agents)))
         self.game_lengths = np.zeros(env.num_envs, dtype=np.int64)
+        self.game_terms: dict[str, dict[str, np.ndarray]] = {}  # agent -> term -> (N,) sums
         self.games_log = (logdir / GAMES_FILE).open("w", encoding="utf-8")
 
     # --- members ------------------------------------------------------------------------
@@ -226,14 +228,19 @@ class Trainer:
         for learner in self.learners:
             self._feed(learner, next_obs, rewards, terminated, truncated, infos, n)
         self.global_step += n
-        self._count_games(rewards, infos[GAME])
+        self._count_games(rewards, infos)
         return next_obs
 
-    def _count_games(self, rewards: dict[str, np.ndarray], game: dict[str, Any]) -> None:
-        """Add the step's rewards to each game's returns; log and reset the games that ended."""
-        agents = self.env.agents
+    def _count_games(self, rewards: dict[str, np.ndarray], infos: dict[str, Any]) -> None:
+        """Add the step's rewards (and each term's) to each game's returns; log and reset the
+        games that ended."""
+        agents, game = self.env.agents, infos[GAME]
         self.game_returns += np.stack([rewards[a] for a in agents], axis=1)
         self.game_lengths += 1
+        for a in agents:
+            sums = self.game_terms.setdefault(a, {})
+            for term, value in (infos[a].get("reward_terms") or {}).items():
+                sums[term] = sums.get(term, 0.0) + np.asarray(value, dtype=np.float64)
         for i in np.flatnonzero(game["done"]):
             winner, outcome = str(game["winner"][i]), str(game["outcome"][i])
             self.finished_games.append((winner, outcome))
@@ -244,10 +251,15 @@ class Trainer:
                 "winner": winner,
                 "length": int(self.game_lengths[i]),
                 "returns": {a: float(r) for a, r in zip(agents, self.game_returns[i], strict=True)},
-            }
+                "terms": {a: {t: float(v[i]) for t, v in self.game_terms.get(a, {}).items()}
+                          for a in agents},
+            }  # fmt: skip
             self.games_log.write(json.dumps(line, sort_keys=True) + "\n")
             self.game_returns[i] = 0.0
             self.game_lengths[i] = 0
+            for sums in self.game_terms.values():
+                for value in sums.values():
+                    value[i] = 0.0
         self.games_log.flush()
 
     def _games_done(self) -> bool:

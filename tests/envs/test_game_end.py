@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from game_specs import pursuit
 
-from uavspec.envs.core import BatchedSim
 from uavspec.envs.game import BatchedGame
 from uavspec.sim.types import END_CODES
 
@@ -86,14 +85,14 @@ def test_the_scale_maps_the_codes() -> None:
     assert step.observation["pursuer"][:, 0].tolist() == [0.75, 0.75]  # lost (3) / 4
 
 
-def test_the_one_agent_simulator_refuses_the_end_code_sensor() -> None:
+def test_a_one_agent_spec_refuses_the_end_code_sensor() -> None:
     from game_specs import SPECS
 
+    from uavspec.errors import SpecError
     from uavspec.spec.loader import load_spec
 
-    spec = load_spec(SPECS / "quickstart.yaml", {"sensors": [{"kind": "game_end"}]})
-    with pytest.raises(ValueError, match="one-agent simulator has no game"):
-        BatchedSim(spec, 2, 0).reset()
+    with pytest.raises(SpecError, match="sensor 'game_end' reads how a game ended"):
+        load_spec(SPECS / "quickstart.yaml", {"sensors": [{"kind": "game_end"}]})
 
 
 def test_a_target_that_is_a_landmark_ends_no_episode() -> None:

@@ -107,6 +107,7 @@ VARIANTS: dict[str, dict[str, object]] = {
         "acceleration_scale": 2.0,
     },
     "acceleration": {"frame": "body", "acceleration_scale": 0.5},
+    "game_end": {"scale": 4.0},
     "altitude": {"name": "alt", "stack": 2},
     "imu": {"velocity_scale": 2.0, "rate_scale": 1.0, "include_yaw": False},
     "position": {"noise_std": 0.1},

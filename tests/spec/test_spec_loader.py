@@ -99,7 +99,7 @@ def test_unknown_key_without_a_close_match_lists_the_allowed_keys(tmp_path: Path
     text = TINY.replace("termination: {max_steps: 100}", "termination: {zzz: 1}")
     assert _problems(tmp_path, text) == [
         "s.yaml:16:15: termination.zzz: unknown key 'zzz' (allowed: max_steps, crash_ground,"
-        " crash_obstacle, out_of_bounds, elimination)"
+        " crash_obstacle, out_of_bounds, elimination, target_success)"
     ]
 
 

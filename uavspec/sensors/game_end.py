@@ -30,7 +30,8 @@ class GameEnd(Sensor):
     Nonzero only in the observation that ends an agent's episode (the terminal observation of
     ``infos["final_obs"]``), never in one a policy acts on; an off-policy learner meets it in
     the next-state of its last transition (bootstrapped where the time limit cut the game).
-    Games only: the one-agent simulator has no game to end.
+    Games only: a one-agent spec with this sensor is refused at load time (the one-agent
+    simulator has no game to end).
     """
 
     Config = GameEndConfig
@@ -44,12 +45,7 @@ class GameEnd(Sensor):
         return [("code", 1)]
 
     def read(self, frame: Frame) -> np.ndarray:
-        if frame.others is None:
-            raise ValueError(
-                f"sensor {self.name!r} reads how a game ended; the one-agent simulator has no "
-                "game (several agents need the game env)"
-            )
-        if frame.end_code is None:
+        if frame.end_code is None:  # no step led here (a reset), or no game (refused at load)
             return np.zeros((frame.step.shape[0], 1), dtype=np.float32)
         return (frame.end_code / self.config.scale).astype(np.float32)[:, None]
 

@@ -151,6 +151,18 @@ def game_term_problems(spec: Spec, sources: SourceMap, *, several_agents: bool) 
                 name = str(getattr(term, "outcome", ""))
                 what = f"outcome (of agent {agent.name!r})"
                 problems += _name_problem(name, outcomes, what, (*where, "outcome"), sources)
+        if several_agents:
+            continue
+        prefix: KeyPath = (
+            ("sensors",) if agent.sensors is None else ("scenario", "agents", j, "sensors")
+        )
+        for k, sensor in enumerate(spec.agent_sensors(j)):
+            if getattr(sensor, "kind", None) == "game_end":
+                message = (
+                    "sensor 'game_end' reads how a game ended, which only the multi-agent game "
+                    "has (a spec loaded with several_agents=True); the one-agent env has none"
+                )
+                problems.append(sources.problem((*prefix, k, "kind"), message, at_value=True))
     return problems
 
 

@@ -77,10 +77,16 @@ def test_deterministic_and_well_formed(kind: str, mode: str | None) -> None:
 
 
 @pytest.mark.parametrize(("kind", "mode"), cases())
-def test_initial_state_is_at_rest(kind: str, mode: str | None) -> None:
+def test_initial_state_is_at_rest_or_in_level_flight(kind: str, mode: str | None) -> None:
     model = build(kind, mode)
     position = np.array([[1.0, 2.0, 3.0], [-4.0, 5.0, 6.0]])
     body = model.body(model.initial_state(position, np.array([0.5, -1.0])))
     np.testing.assert_array_equal(body.position, position)
-    np.testing.assert_array_equal(body.velocity, np.zeros((2, 3)))
     np.testing.assert_array_equal(body.angular_velocity, np.zeros((2, 3)))
+    if not model.starts_at_rest:  # aircraft: level flight along the heading
+        speed = np.linalg.norm(body.velocity, axis=1)
+        assert np.all(speed > 0) and np.all(body.velocity[:, 2] == 0)
+        heading = np.arctan2(body.velocity[:, 1], body.velocity[:, 0])
+        np.testing.assert_allclose(heading, [0.5, -1.0], atol=1e-12)
+        return
+    np.testing.assert_array_equal(body.velocity, np.zeros((2, 3)))

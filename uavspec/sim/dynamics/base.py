@@ -27,6 +27,9 @@ class Dynamics(ABC, Generic[ConfigT]):
     """
 
     Config: ClassVar[type[StrictModel]]
+    starts_at_rest: ClassVar[bool] = True
+    """Whether :meth:`initial_state` is at rest (zero velocity); aircraft that cannot hover
+    (``fixed_wing_planar``) start in level flight along their heading instead."""
 
     def __init__(self, config: ConfigT, *, backend: Backend | None = None) -> None:
         self.config = config
@@ -50,7 +53,8 @@ class Dynamics(ABC, Generic[ConfigT]):
     @abstractmethod
     def initial_state(self, position: np.ndarray, yaw: np.ndarray) -> State:
         """Rest state at ``position`` (N, 3) m with heading ``yaw`` (N,) rad, level, hovering
-        where the model can hover (rotors spun up to hover thrust)."""
+        where the model can hover (rotors spun up to hover thrust); models with
+        ``starts_at_rest = False`` fly level along ``yaw`` at their initial speed."""
 
     @abstractmethod
     def step(self, state: State, action: np.ndarray, wind: np.ndarray, dt: float) -> State:

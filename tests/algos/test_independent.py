@@ -123,6 +123,7 @@ def test_two_learners_train_in_the_same_games_deterministically(spec: Any, tmp_p
         assert any("losses/policy_loss" in line for line in lines)
     final = first.final_metrics
     assert final["eval/games"] == 8
+    assert final["eval/success_rate"] == final["eval/win_rate/pursuers"]  # the first role's team
     total = (
         final["eval/win_rate/pursuers"] + final["eval/win_rate/evaders"] + final["eval/tie_rate"]
     )
@@ -341,3 +342,16 @@ def test_a_ppo_pursuer_learns_to_catch_a_hovering_evader(spec: Any, tmp_path: Pa
     )
     assert rates[0] < 0.1
     assert max(rates[1:]) >= 0.4, rates
+
+
+def test_a_bad_role_algorithm_is_one_line_per_key() -> None:
+    from pydantic import ValidationError
+
+    from uavspec.algos.independent.config import RoleConfig
+
+    with pytest.raises(ValidationError) as caught:
+        RoleConfig(agents=("pursuer",), algorithm={"kind": "sac", "gama": 0.9, "tau": 2.0})
+    message = caught.value.errors()[0]["msg"]
+    assert "\n" not in message and "Extra inputs" not in message
+    assert "gama: unknown key 'gama'; did you mean 'gamma'?" in message
+    assert "tau: Input should be less than or equal to 1" in message

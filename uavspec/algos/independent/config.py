@@ -77,7 +77,24 @@ class RoleConfig(StrictModel):
         try:
             return cls.model_validate({**entry, **game})
         except ValidationError as error:
-            raise ValueError(f"algorithm of kind {kind!r}: {error}") from None
+            raise ValueError(f"algorithm of kind {kind!r}: {_brief(error, cls)}") from None
+
+
+def _brief(error: ValidationError, cls: type[StrictModel]) -> str:
+    """A pydantic error as one line per problem: ``key: message`` (unknown keys with the
+    allowed ones), instead of pydantic's multi-line report."""
+    from uavspec.errors import did_you_mean
+
+    allowed = list(cls.model_fields)
+    parts = []
+    for item in error.errors():
+        key = ".".join(str(p) for p in item["loc"]) or "(entry)"
+        if item["type"] == "extra_forbidden":
+            hint = did_you_mean(key, allowed) or f" (allowed: {', '.join(allowed)})"
+            parts.append(f"{key}: unknown key {key!r}{hint}")
+        else:
+            parts.append(f"{key}: {item['msg']}")
+    return "; ".join(parts)
 
 
 @ALGORITHM_CONFIGS.register("independent")

@@ -80,11 +80,18 @@ def play_evaluation(
 
 
 def evaluation_metrics(
-    played: dict[str, Any], members: Sequence[Any], teams: Sequence[str]
+    played: dict[str, Any],
+    members: Sequence[Any],
+    teams: Sequence[str],
+    primary: str | None = None,
 ) -> dict[str, float]:
     """``eval/`` game metrics and each role's ``eval/<role>/episodic_return`` (mean over its
-    agents and the games) and ``eval/episode_length``."""
+    agents and the games) and ``eval/episode_length``; with a ``primary`` team (the first
+    learning role's), ``eval/success_rate`` is its win rate (the final test's headline, and
+    the default objective of a stage)."""
     out = game_metrics(played["winners"], played["outcomes"], teams, "eval/")
+    if primary is not None and f"eval/win_rate/{primary}" in out:
+        out["eval/success_rate"] = out[f"eval/win_rate/{primary}"]
     for member in members:
         values = np.concatenate([played["returns"][a] for a in member.agents])
         out[f"eval/{member.name}/episodic_return"] = fmean(values.tolist())

@@ -17,7 +17,8 @@ reward term -> its weighted sum over the game);
 ``logdir/metrics.jsonl`` and TensorBoard hold the game's metrics (``charts/win_rate/
 <team>``, ``charts/tie_rate``, ``charts/outcomes/<name>``, each role's ``<role>/charts/
 episodic_return`` and ``<role>/charts/success_rate`` = its team's win rate) and the
-evaluations (``eval/win_rate/<team>``, ...); ``logdir/roles/<role>/`` holds each learner's own
+evaluations (``eval/win_rate/<team>``, ..., ``eval/success_rate``: the first learning role's
+team's win rate); ``logdir/roles/<role>/`` holds each learner's own
 (losses, returns) under the one-agent names, so TensorBoard overlays the roles.
 ``checkpoint.pt`` holds every learner (:mod:`uavspec.algos.independent.checkpoint`).
 """
@@ -342,7 +343,8 @@ class Trainer:
                 assert isinstance(made, GameVectorEnv)
                 self.eval_env = made
             played = play_evaluation(self.eval_env, self.members, seed=eval_seed)
-            metrics.update(evaluation_metrics(played, self.members, self.teams))
+            primary = self.env.teams[self.learners[0].agents[0]]
+            metrics.update(evaluation_metrics(played, self.members, self.teams, primary))
             self.logger.log(step, {k: v for k, v in metrics.items() if k.startswith("eval/")})
         if at_start:
             if self.on_eval is not None and metrics:

@@ -375,6 +375,8 @@ REQUIRED: dict[str, dict[str, object]] = {
     "axis_distance": {"between": ("b", "target")},
     "axis_inverse_exp": {"between": ("self", "target")},
     "capture": {"outcome": "capture"},
+    "formation": {"between": ("b", "target")},
+    "jammer_alignment": {"between": ("b", "target")},
 }
 """The fields without a default of the kinds that have some."""
 

@@ -341,8 +341,8 @@ def test_time_penalty() -> None:
 
 
 def _random_transition(n: int, rng: np.random.Generator) -> Transition:
-    """A random step of a game: another agent ``b`` in the frames, the bodies' accelerations
-    and the game's outcome."""
+    """A random step of a game: another agent ``b`` in the frames, the bodies' accelerations,
+    counts of visited points of interest and the game's outcome."""
 
     def frame() -> Frame:
         own = make_frame(
@@ -356,7 +356,8 @@ def _random_transition(n: int, rng: np.random.Generator) -> Transition:
         )
         other = make_frame(position=rng.uniform(-40, 40, (n, 3)).tolist()).body
         body = replace(own.body, acceleration=rng.normal(0, 5, (n, 3)))
-        return replace(own, body=body, others={"b": other})
+        counts = {"new_points": rng.integers(0, 3, n), "own_new_points": rng.integers(0, 2, n)}
+        return replace(own, body=body, others={"b": other}, **counts)
 
     flags = {f: (rng.random(n) < 0.5).tolist() for f in EVENT_FIELDS}
     game = GameResult(

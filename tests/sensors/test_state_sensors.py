@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from sensor_scene import make_frame, make_scene
@@ -93,6 +95,8 @@ REQUIRED: dict[str, dict[str, object]] = {
     "relative": {"other": "target"},
     "pair_relative": {"between": ("self", "target")},
 }
+SCENES: dict[str, dict[str, object]] = {"points": {"points": 3}}
+"""Scene facts a kind needs (the points sensor: the scenario's point count)."""
 VARIANTS: dict[str, dict[str, object]] = {
     "pair_relative": {
         "between": ("target", "self"),
@@ -108,6 +112,12 @@ VARIANTS: dict[str, dict[str, object]] = {
     },
     "acceleration": {"frame": "body", "acceleration_scale": 0.5},
     "game_end": {"scale": 4.0},
+    "points": {
+        "frame": "body",
+        "horizontal": False,
+        "position_scale": 3.0,
+        "visited_flag": "one_when_visited",
+    },
     "altitude": {"name": "alt", "stack": 2},
     "imu": {"velocity_scale": 2.0, "rate_scale": 1.0, "include_yaw": False},
     "position": {"noise_std": 0.1},
@@ -149,7 +159,7 @@ def test_every_sensor_reads_its_declared_width_within_its_bounds(kind: str, vari
     if variant == "variant":
         fields.update(VARIANTS[kind])
     config = SENSORS.get(kind).Config.model_validate(fields)
-    sensor = SENSORS.get(kind)(config, make_scene())
+    sensor = SENSORS.get(kind)(config, replace(make_scene(), **SCENES.get(kind, {})))
     low, high = sensor.bounds()
     assert low.shape == high.shape == (sensor.width,)
     assert np.all(np.isfinite(low)) and np.all(np.isfinite(high)) and np.all(low < high)

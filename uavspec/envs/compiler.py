@@ -53,6 +53,7 @@ def scene_info(spec: Spec, agent: Agent, dynamics: Dynamics[Any]) -> SceneInfo:
         action_names=dynamics.action_names,
         control_period=scenario.physics.control_period,
         max_steps=spec.termination.max_steps,
+        points=0 if scenario.points is None else scenario.points.count,
     )
 
 

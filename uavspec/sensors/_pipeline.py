@@ -194,6 +194,10 @@ def take_frame(frame: Frame, rows: np.ndarray) -> Frame:
         step=np.asarray(frame.step)[rows],
         others=None if others is None else {k: take_body(v, rows) for k, v in others.items()},
         end_code=None if frame.end_code is None else frame.end_code[rows],
+        points=None if frame.points is None else frame.points[rows],
+        visited=None if frame.visited is None else frame.visited[rows],
+        new_points=None if frame.new_points is None else frame.new_points[rows],
+        own_new_points=None if frame.own_new_points is None else frame.own_new_points[rows],
     )
 
 

@@ -44,6 +44,7 @@ class Bodies:
     ground: float
     max_steps: int
     teams: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    visited: np.ndarray | None = None  # (N, K) points of interest visited (scenario.points)
 
 
 class OutcomeConfig(StrictModel):
@@ -222,6 +223,24 @@ class Collision(Outcome):
             for name in (a, b):
                 out[name] = out[name] | hit if name in out else hit
         return out
+
+
+class AllVisitedConfig(OutcomeConfig):
+    kind: Literal["all_visited"] = "all_visited"
+
+
+@OUTCOME_KINDS.register("all_visited")
+class AllVisited(Outcome):
+    """Every point of interest (``scenario.points``) has been visited, by any agent: the end
+    of a search task."""
+
+    Config = AllVisitedConfig
+    config: AllVisitedConfig
+
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        if bodies.visited is None:
+            raise ValueError("outcome 'all_visited' needs scenario.points (the points to visit)")
+        return np.asarray(np.all(bodies.visited, axis=1))
 
 
 class TimeLimitConfig(OutcomeConfig):

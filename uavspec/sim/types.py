@@ -134,6 +134,11 @@ class Frame:
     body in the same env, row for row with ``body`` (what relative sensors read); ``None`` in
     the one-agent simulator.
 
+    ``points`` (games with ``scenario.points``): (N, K, 3) the points of interest [m] of the
+    row's env, ``visited`` (N, K) bool whether each was visited this episode, and
+    ``new_points`` / ``own_new_points`` (N,) how many were first visited on the step that led
+    to this frame, by any agent / by the row's agent; ``None`` without points.
+
     ``end_code`` (several agents only): (N,) int64 how the game ended for the row's agent on
     the step that led to this frame (:data:`END_CODES`: 0 while it goes on); ``None`` in the
     one-agent simulator and in frames no step led to (after a reset: 0).
@@ -146,6 +151,10 @@ class Frame:
     step: np.ndarray  # (N,) int64
     others: Mapping[str, BodyState] | None = None
     end_code: np.ndarray | None = None
+    points: np.ndarray | None = None
+    visited: np.ndarray | None = None
+    new_points: np.ndarray | None = None
+    own_new_points: np.ndarray | None = None
 
     @cached_property
     def euler(self) -> FloatArray:
@@ -272,6 +281,7 @@ class SceneInfo:
     action_names: tuple[str, ...]
     control_period: float  # s between decisions
     max_steps: int
+    points: int = 0  # points of interest per episode (scenario.points), 0 without
 
     @property
     def horizontal_extent(self) -> float:

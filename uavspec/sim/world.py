@@ -51,6 +51,7 @@ from uavspec.sim.placement import (
     padded_obstacles,
     size_fixed_obstacles,
 )
+from uavspec.sim.points import new_visits, sample_points
 from uavspec.sim.spawn import sample_spawn
 from uavspec.sim.types import (
     OUTCOMES,
@@ -169,6 +170,9 @@ class WorldState:
     wind: WindParams
     alive: np.ndarray
     acceleration: tuple[np.ndarray, ...] = ()
+    points: np.ndarray | None = None  # (N, K, 3) m: points of interest (scenario.points)
+    visited: np.ndarray | None = None  # (N, K) bool: visited this episode
+    new_visits: np.ndarray | None = None  # (N, M, K) bool: visited on the last step, by agent
     """Per group (N * M_g, 3): the mean world acceleration over the last decision [m/s^2],
     0 after a reset and for the dead (what the frames' bodies carry)."""
 
@@ -336,6 +340,16 @@ def initial(
         wind = WindParams.from_values(wind_cfg, *(values[p].copy() for p in wind_paths))
     gust = wind_init(wind.take(mask), m, streams.wind)
     alive = np.ones((m, len(world.agents)), dtype=bool)
+    points = visited = new = None
+    poi = world.spec.scenario.points
+    if poi is not None:  # drawn last: the other draws of the scenario stream are as without
+        fresh_points = sample_points(poi, world.spec.scenario.world, m, streams.scenario)
+        old_points = None if state is None else state.points
+        points = _assign(old_points, envs, fresh_points, n)
+        old_visited = None if state is None else state.visited
+        visited = _assign(old_visited, envs, np.zeros((m, poi.count), dtype=bool), n)
+        old_new = None if state is None else state.new_visits
+        new = _assign(old_new, envs, np.zeros((m, len(world.agents), poi.count), bool), n)
     return WorldState(
         dynamics=tuple(dynamics),
         action=tuple(actions),
@@ -347,6 +361,9 @@ def initial(
         wind=wind,
         alive=_assign(None if state is None else state.alive, envs, alive, n),
         acceleration=tuple(accelerations),
+        points=points,
+        visited=visited,
+        new_visits=new,
     )
 
 
@@ -381,6 +398,9 @@ def take_state(world: World, state: WorldState, envs: np.ndarray) -> WorldState:
         wind=state.wind.take(envs),
         alive=state.alive[envs],
         acceleration=tuple(a[r] for a, r in zip(state.acceleration, rows, strict=False)),
+        points=None if state.points is None else state.points[envs],
+        visited=None if state.visited is None else state.visited[envs],
+        new_visits=None if state.new_visits is None else state.new_visits[envs],
     )
 
 
@@ -452,7 +472,21 @@ def transition(
         gust=gust,
         acceleration=tuple(accelerations),
     )
+    poi = world.spec.scenario.points
+    if poi is not None and state.points is not None and state.visited is not None:
+        by_agent = _agent_paths(world, paths, n)
+        new = new_visits(poi, by_agent, state.alive, state.points, state.visited)
+        after = replace(after, visited=state.visited | new.any(axis=1), new_visits=new)
     return after, tuple(paths)
+
+
+def _agent_paths(world: World, paths: Sequence[np.ndarray], n: int) -> list[np.ndarray]:
+    """Each agent's (R + 1, N, 3) path, in scenario order, from the groups' paths."""
+    out: list[np.ndarray] = [np.empty(0)] * len(world.agents)
+    for group, path in zip(world.groups, paths, strict=True):
+        for k, i in enumerate(group.indices):
+            out[i] = path if group.size == 1 else path[:, group.rows(n, k)]
+    return out
 
 
 def _frozen(
@@ -515,17 +549,38 @@ def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
         if everyone is not None:
             env = np.repeat(np.arange(n), size)
             others = {k: v if size == 1 else take_body(v, env) for k, v in everyone.items()}
-        frames.append(
-            Frame(
-                body=rows[g],
-                target=state.target if size == 1 else np.repeat(state.target, size, axis=0),
-                obstacles=state.obstacles[g],
-                action=state.action[g],
-                step=state.steps if size == 1 else np.repeat(state.steps, size),
-                others=others,
-            )
+        frame = Frame(
+            body=rows[g],
+            target=state.target if size == 1 else np.repeat(state.target, size, axis=0),
+            obstacles=state.obstacles[g],
+            action=state.action[g],
+            step=state.steps if size == 1 else np.repeat(state.steps, size),
+            others=others,
         )
+        if state.points is not None:
+            frame = replace(frame, **_point_fields(group, state))
+        frames.append(frame)
     return tuple(frames)
+
+
+def _point_fields(group: Group, state: WorldState) -> dict[str, np.ndarray]:
+    """The group's rows' points of interest, visited flags and counts of new visits."""
+    assert state.points is not None and state.visited is not None
+    assert state.new_visits is not None
+    size = group.size
+    new = state.new_visits  # (N, M, K)
+    own = new[:, list(group.indices)].sum(axis=2).reshape(-1)  # env-major rows
+    anyone = new.any(axis=1).sum(axis=1)
+
+    def rows(x: np.ndarray) -> np.ndarray:
+        return x if size == 1 else np.repeat(x, size, axis=0)
+
+    return {
+        "points": rows(state.points),
+        "visited": rows(state.visited),
+        "new_points": rows(anyone),
+        "own_new_points": own,
+    }
 
 
 def _acceleration(state: WorldState, g: int, body: BodyState) -> np.ndarray:
@@ -649,6 +704,7 @@ def _outcome_bodies(world: World, state: WorldState, paths: Sequence[np.ndarray]
         ground=world.groups[0].scene.ground,
         max_steps=world.spec.termination.max_steps,
         teams=_team_members(world),
+        visited=state.visited,
     )
 
 

@@ -253,9 +253,46 @@ def game_stage_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
     ]
 
 
+def points_problems(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
+    """``scenario.points`` is a game's; the ``points`` sensor, the ``points_visited`` term and
+    the ``all_visited`` outcome need it."""
+    problems: list[Problem] = []
+    has_points = spec.scenario.points is not None
+    if has_points and not several_agents:
+        message = (
+            "points of interest are played by the multi-agent game only (a spec loaded with "
+            "several_agents=True, or with a game algorithm); the one-agent env has none"
+        )
+        problems.append(sources.problem(("scenario", "points"), message))
+    if has_points:
+        return problems
+    need = "needs scenario.points (the points of interest to visit)"
+    for j, agent in enumerate(spec.scenario.agents):
+        prefix: KeyPath = (
+            ("sensors",) if agent.sensors is None else ("scenario", "agents", j, "sensors")
+        )
+        for k, sensor in enumerate(spec.agent_sensors(j)):
+            if getattr(sensor, "kind", None) == "points":
+                problems.append(sources.problem((*prefix, k, "kind"), f"sensor 'points' {need}"))
+        terms: KeyPath = (
+            ("rewards",) if agent.rewards is None else ("scenario", "agents", j, "rewards")
+        )
+        for k, term in enumerate(spec.agent_rewards(j).terms):
+            if getattr(term, "kind", None) == "points_visited":
+                where = (*terms, "terms", k, "kind")
+                problems.append(sources.problem(where, f"reward term 'points_visited' {need}"))
+    for i, outcome in enumerate(spec.outcomes):
+        if getattr(outcome, "kind", None) == "all_visited":
+            problems.append(
+                sources.problem(("outcomes", i, "kind"), f"outcome 'all_visited' {need}")
+            )
+    return problems
+
+
 def game_checks(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
     """The checks of this module; without ``several_agents``, ``outcomes`` are refused."""
     problems = outcome_problems(spec, sources) + relative_sensor_problems(spec, sources)
+    problems += points_problems(spec, sources, several_agents=several_agents)
     problems += role_problems(spec, sources) + game_stage_problems(spec, sources)
     problems += game_term_problems(spec, sources, several_agents=several_agents)
     if spec.outcomes and not several_agents:

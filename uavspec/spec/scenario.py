@@ -206,6 +206,21 @@ class Target(StrictModel):
     radius: PositiveFloat = Field(1.5, description="Success radius [m].")
 
 
+class PointsOfInterest(StrictModel):
+    """Points an agent of a game visits by coming within ``radius`` of them (a search task):
+    ``count`` points drawn per env at each reset from ``spawn``; a point stays visited for
+    the rest of the episode, whoever visited it. Games only."""
+
+    count: int = Field(ge=1, le=64, description="Points per episode.")
+    spawn: SpawnDistribution = Field(description="Where each point is drawn, per env and reset.")
+    radius: PositiveFloat = Field(description="Distance [m] within which an agent visits a point.")
+    horizontal: bool = Field(
+        True,
+        description="Distances in the horizontal plane (planar worlds: the heights are "
+        "ignored); false: in 3D.",
+    )
+
+
 class Wind(StrictModel):
     """A mean wind plus Ornstein-Uhlenbeck gusts, applied as air velocity to drag.
 
@@ -267,6 +282,12 @@ class Scenario(StrictModel):
     obstacles: Obstacles = Field(default_factory=Obstacles)
     target: Target
     wind: Wind = Field(default_factory=Wind)
+    points: PointsOfInterest | None = Field(
+        None,
+        description="Points of interest the agents of a game visit (a search task); none: no "
+        "points.",
+        exclude_if=lambda value: value is None,  # specs without it dump (and hash) as before
+    )
     agents: list[Agent] = Field(
         min_length=1, description="The aircraft; exactly one until several are supported."
     )

@@ -558,13 +558,19 @@ def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
             others=others,
         )
         if state.points is not None:
-            frame = replace(frame, **_point_fields(group, state))
+            points, visited, anyone, own = _point_fields(group, state)
+            frame = replace(
+                frame, points=points, visited=visited, new_points=anyone, own_new_points=own
+            )
         frames.append(frame)
     return tuple(frames)
 
 
-def _point_fields(group: Group, state: WorldState) -> dict[str, np.ndarray]:
-    """The group's rows' points of interest, visited flags and counts of new visits."""
+def _point_fields(
+    group: Group, state: WorldState
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The group's rows' points of interest, visited flags and counts of new visits (by
+    anyone, by the row's agent)."""
     assert state.points is not None and state.visited is not None
     assert state.new_visits is not None
     size = group.size
@@ -575,12 +581,7 @@ def _point_fields(group: Group, state: WorldState) -> dict[str, np.ndarray]:
     def rows(x: np.ndarray) -> np.ndarray:
         return x if size == 1 else np.repeat(x, size, axis=0)
 
-    return {
-        "points": rows(state.points),
-        "visited": rows(state.visited),
-        "new_points": rows(anyone),
-        "own_new_points": own,
-    }
+    return rows(state.points), rows(state.visited), rows(anyone), own
 
 
 def _acceleration(state: WorldState, g: int, body: BodyState) -> np.ndarray:

@@ -475,8 +475,8 @@ def transition(
     poi = world.spec.scenario.points
     if poi is not None and state.points is not None and state.visited is not None:
         by_agent = _agent_paths(world, paths, n)
-        new = new_visits(poi, by_agent, state.alive, state.points, state.visited)
-        after = replace(after, visited=state.visited | new.any(axis=1), new_visits=new)
+        visits = new_visits(poi, by_agent, state.alive, state.points, state.visited)
+        after = replace(after, visited=state.visited | visits.any(axis=1), new_visits=visits)
     return after, tuple(paths)
 
 

@@ -69,5 +69,5 @@ def test_every_registered_kind_is_tested_as_one_agent_or_as_a_game() -> None:
         for k in ALGORITHM_CONFIGS.names()
         if getattr(ALGORITHM_CONFIGS.get(k), "plays_games", False)
     }
-    assert games == {"independent"}
+    assert games == {"independent", "maddpg"}
     assert sorted(set(ALGORITHM_CONFIGS.names()) - games) == ONE_AGENT_KINDS

@@ -7,6 +7,7 @@ imports torch.
 from uavspec.algos.api import TrainResult, algorithm_config, load_policy, train
 from uavspec.algos.ddpg.config import DDPGConfig
 from uavspec.algos.independent.config import IndependentConfig
+from uavspec.algos.maddpg.config import MADDPGConfig
 from uavspec.algos.ppo.config import PPOConfig
 from uavspec.algos.registry import ALGORITHM_CONFIGS
 from uavspec.algos.reinforce.config import ReinforceConfig
@@ -16,6 +17,7 @@ __all__ = [
     "ALGORITHM_CONFIGS",
     "DDPGConfig",
     "IndependentConfig",
+    "MADDPGConfig",
     "PPOConfig",
     "ReinforceConfig",
     "SACConfig",

@@ -1,7 +1,7 @@
 """Game checkpoints: every learner of a game in one file, and the policies they hold.
 
 Layout (beside the one-agent keys of :mod:`uavspec.algos.common.checkpoint`): ``algorithm``
-(``independent``), ``config``, ``agents`` (member -> its agents), ``roles`` (learner -> the
+(``independent`` or ``maddpg``, whose checkpoints add ``critics``), ``config``, ``agents`` (member -> its agents), ``roles`` (learner -> the
 one-agent checkpoint dict of its trainer), ``global_step``.
 """
 
@@ -85,7 +85,7 @@ def game_members(path: Path, env: Any, *, device: str = "cpu", seed: int = 0) ->
 
     payload = load_checkpoint(Path(path))
     roles = role_payloads(payload, Path(path))
-    config = IndependentConfig.model_validate(payload["config"])
+    config: IndependentConfig | None = None  # read only for fixed roles (a MADDPG game has none)
     members: list[Any] = []
     for name, agents in payload["agents"].items():
         agents = tuple(agents)
@@ -93,6 +93,8 @@ def game_members(path: Path, env: Any, *, device: str = "cpu", seed: int = 0) ->
             policy = Policy.from_payload(roles[name], Path(path), device=device, seed=seed)
             members.append(Fixed(name, agents, dict.fromkeys(agents, policy)))
             continue
+        if config is None:
+            config = IndependentConfig.model_validate(payload["config"])
         role = config.roles[name.split(".")[0]]
         assert role.policy is not None
         members.append(Fixed(name, agents, fixed_source_policy(role.policy, agents, env, seed)))

@@ -1,0 +1,1 @@
+"""MADDPG: decentralised deterministic actors, one centralised critic per agent."""

@@ -1,0 +1,466 @@
+"""MADDPG (Lowe et al. 2017) in the games of a spec: the game loop, logs, evaluation games and
+game metrics are the independent coordinator's (:mod:`uavspec.algos.independent.trainer`);
+this module supplies the learners.
+
+Every member (a role, or ``<role>.<agent>`` without parameter sharing) has a deterministic
+tanh actor ``μ(o)`` on its agent's own observation; every agent ``i`` has a critic
+``Q_i(o_1..o_M, a_1..a_M)`` (``centralised``; otherwise ``Q_i(o_i, a_i)``: independent DDPG
+through the same code), both with Polyak-averaged targets. One joint replay buffer stores
+every agent's observation, action, reward, true next observation (``final_obs`` where a game
+ended) and termination, step by step.
+
+Critic target: ``y_i = r_i + γ (1 - d_i) Q'_i(o', μ'_1(o'_1)..μ'_M(o'_M))`` (``r_i`` the sum
+of every agent's reward with ``shared_reward``). Actor loss of agent ``i``:
+``-Q_i(o, a_1..μ(o_i)..a_M) + action_reg · mean(pre-tanh²)``, the other agents' actions from
+the buffer (as the paper); a shared actor sums the losses of its agents. A dead agent's rows
+until its game ends are terminal with reward 0 (as the independent coordinator feeds them).
+
+Behaviour: uniform random actions before ``learning_starts`` game steps, then
+``clip(μ(o) + N(0, σ²), -1, 1)``; after ``learning_starts``, every ``train_every`` game steps
+(summed over the games) runs ``gradient_steps`` updates, each on one minibatch sampled for all
+agents. ``metrics.jsonl`` adds ``<agent>/losses/value_loss``, ``<agent>/losses/qf_values`` and
+``<member>/losses/policy_loss`` to the game metrics. The checkpoint is a game checkpoint: each
+member's part is a one-agent DDPG-style policy (``actor_spec`` deterministic), the critics
+under ``critics``.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, cast
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from uavspec.algos.api import MakeEnv
+from uavspec.algos.common.checkpoint import (
+    check_compatible,
+    load_checkpoint,
+    load_module_state,
+)
+from uavspec.algos.common.episodes import final_observations
+from uavspec.algos.common.nets import DeterministicActor, QCritic, adam, frozen, polyak_update
+from uavspec.algos.common.policy import to_env_action
+from uavspec.algos.common.seeding import make_generators, resolve_device
+from uavspec.algos.independent.checkpoint import role_payloads
+from uavspec.algos.independent.members import Fixed, Learner
+from uavspec.algos.independent.trainer import Trainer as GameTrainer
+from uavspec.algos.maddpg.config import MADDPGConfig
+from uavspec.errors import CompatibilityError, DivergenceError
+
+Batch = dict[str, Any]
+"""``obs``, ``actions``, ``next_obs``: lists (one (B, D_i) tensor per agent); ``rewards``,
+``terminated``: (B, M) tensors."""
+
+
+class JointReplay:
+    """A ring of the last ``capacity`` joint transitions of M agents."""
+
+    def __init__(
+        self, capacity: int, obs_sizes: list[int], act_sizes: list[int], device: torch.device
+    ) -> None:
+        self.capacity, self.device = capacity, device
+        self.obs = [np.zeros((capacity, d), np.float32) for d in obs_sizes]
+        self.next_obs = [np.zeros((capacity, d), np.float32) for d in obs_sizes]
+        self.actions = [np.zeros((capacity, a), np.float32) for a in act_sizes]
+        self.rewards = np.zeros((capacity, len(obs_sizes)), np.float32)
+        self.terminated = np.zeros((capacity, len(obs_sizes)), np.float32)
+        self.position = 0
+        self.size = 0
+
+    def add(
+        self,
+        obs: list[np.ndarray],
+        actions: list[np.ndarray],
+        rewards: np.ndarray,
+        next_obs: list[np.ndarray],
+        terminated: np.ndarray,
+    ) -> None:
+        """Store N joint transitions (per-agent lists of (N, ...), rewards and terminated
+        (N, M)), overwriting the oldest."""
+        index = (self.position + np.arange(rewards.shape[0])) % self.capacity
+        for store, values in ((self.obs, obs), (self.next_obs, next_obs), (self.actions, actions)):
+            for array, value in zip(store, values, strict=True):
+                array[index] = value
+        self.rewards[index] = rewards
+        self.terminated[index] = terminated
+        self.position = int(index[-1] + 1) % self.capacity
+        self.size = min(self.size + rewards.shape[0], self.capacity)
+
+    def sample(self, batch_size: int, rng: np.random.Generator) -> Batch:
+        """``batch_size`` joint transitions drawn uniformly with replacement, as tensors."""
+        index = rng.integers(0, self.size, size=batch_size)
+
+        def t(array: np.ndarray) -> torch.Tensor:
+            return torch.from_numpy(array[index]).to(self.device)
+
+        return {
+            "obs": [t(a) for a in self.obs],
+            "actions": [t(a) for a in self.actions],
+            "next_obs": [t(a) for a in self.next_obs],
+            "rewards": t(self.rewards),
+            "terminated": t(self.terminated),
+        }
+
+
+@dataclass
+class ActorGroup:
+    """One actor (a member of the game) and the agents it acts for."""
+
+    name: str
+    agents: tuple[str, ...]
+    actor: DeterministicActor
+    actor_target: DeterministicActor
+    optimizer: torch.optim.Adam
+
+
+class LiveActor:
+    """The current deterministic actor of a group as a game policy (what evaluation games and
+    :class:`~uavspec.algos.independent.members.Fixed` members call)."""
+
+    needs_view = False
+
+    def __init__(self, trainer: Trainer, group: ActorGroup, agent: str) -> None:
+        self.trainer, self.group = trainer, group
+        space = trainer.env.action_spaces[agent]
+        self.low = space.low.astype(np.float64)
+        self.high = space.high.astype(np.float64)
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray, *, deterministic: bool = True, view: Any = None) -> np.ndarray:
+        action = self.group.actor(self.trainer.tensor(obs)).cpu().numpy()
+        return to_env_action(action, self.low, self.high).astype(np.float32)
+
+
+class Trainer(GameTrainer):
+    """See the module docstring and :func:`uavspec.algos.train` for the arguments."""
+
+    maddpg: MADDPGConfig
+
+    def __init__(self, config: MADDPGConfig, make_env: MakeEnv, **options: Any) -> None:
+        self.maddpg = config
+        self.losses: dict[str, list[float]] = {}
+        super().__init__(cast(Any, config), make_env, **options)
+
+    # --- members and networks ------------------------------------------------------------
+
+    def _groups(self) -> list[tuple[str, tuple[str, ...]]]:
+        """(member name, its agents): the roles resolved like the independent coordinator's."""
+        env, roles = self.env, self.maddpg.roles
+        if roles is None:
+            return [(a, (a,)) for a in env.agents]
+        out: list[tuple[str, tuple[str, ...]]] = []
+        claimed: dict[str, str] = {}
+        for role_name, role in roles.items():
+            agents = role.agents or tuple(a for a in env.agents if env.teams[a] == role.team)
+            unknown = [a for a in agents if a not in env.agents]
+            if unknown or not agents:
+                what = f"agents {unknown}" if unknown else f"team {role.team!r} (no agent)"
+                raise CompatibilityError(f"role {role_name!r} names {what} not in the game")
+            for a in agents:
+                if a in claimed:
+                    raise CompatibilityError(
+                        f"agent {a!r} is in roles {claimed[a]!r} and {role_name!r}"
+                    )
+                claimed[a] = role_name
+            if role.share_parameters or len(agents) == 1:
+                out.append((role_name, agents))
+            else:
+                out += [(f"{role_name}.{a}", (a,)) for a in agents]
+        missing = [a for a in env.agents if a not in claimed]
+        if missing:
+            raise CompatibilityError(f"agents {', '.join(missing)} have no role")
+        return out
+
+    def _members(self) -> list[Learner | Fixed]:
+        c, env = self.maddpg, self.env
+        self.torch_device = resolve_device(self.device)
+        self.gens = make_generators(self.seed, self.torch_device)
+        g, dev = self.gens.init, self.torch_device
+        self.agent_names: tuple[str, ...] = tuple(env.agents)
+        self.obs_sizes = [int(env.observation_spaces[a].shape[0]) for a in self.agent_names]
+        self.act_sizes = [int(env.action_spaces[a].shape[0]) for a in self.agent_names]
+        self.groups: list[ActorGroup] = []
+        self.group_of: list[ActorGroup] = []
+        by_agent: dict[str, ActorGroup] = {}
+        for name, agents in self._groups():
+            first = self.agent_names.index(agents[0])
+            for a in agents[1:]:
+                k = self.agent_names.index(a)
+                if (self.obs_sizes[k], self.act_sizes[k]) != (
+                    self.obs_sizes[first],
+                    self.act_sizes[first],
+                ):
+                    raise ValueError(
+                        f"role {name!r} shares parameters between {agents[0]!r} and {a!r}, "
+                        "whose observation or action sizes differ: set share_parameters: false"
+                    )
+            actor = DeterministicActor(
+                self.obs_sizes[first],
+                self.act_sizes[first],
+                c.actor.hidden,
+                c.actor.activation,
+                generator=g,
+            ).to(dev)
+            group = ActorGroup(
+                name,
+                agents,
+                actor,
+                copy.deepcopy(actor),
+                adam(list(actor.parameters()), c.actor_lr),
+            )
+            self.groups.append(group)
+            by_agent.update(dict.fromkeys(agents, group))
+        self.group_of = [by_agent[a] for a in self.agent_names]
+        self.critics: list[QCritic] = []
+        for i in range(len(self.agent_names)):
+            obs_in, act_in = self.critic_sizes(i)
+            self.critics.append(
+                QCritic(obs_in, act_in, c.critic.hidden, c.critic.activation, generator=g).to(dev)
+            )
+        self.critic_targets_nets = [copy.deepcopy(q) for q in self.critics]
+        self.critic_optimizers = [adam(list(q.parameters()), c.critic_lr) for q in self.critics]
+        self.replay = JointReplay(c.buffer_size, self.obs_sizes, self.act_sizes, dev)
+        self.phases_done = 0
+        self.updates = 0
+        return [
+            Fixed(gr.name, gr.agents, {a: LiveActor(self, gr, a) for a in gr.agents})
+            for gr in self.groups
+        ]
+
+    def critic_sizes(self, i: int) -> tuple[int, int]:
+        """(observation, action) input sizes of agent ``i``'s critic."""
+        if self.maddpg.centralised:
+            return sum(self.obs_sizes), sum(self.act_sizes)
+        return self.obs_sizes[i], self.act_sizes[i]
+
+    def critic_input(
+        self, i: int, obs: list[torch.Tensor], actions: list[torch.Tensor]
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """What agent ``i``'s critic reads: every agent's observations and actions (in the
+        game's agent order), or its own only (``centralised: false``)."""
+        if self.maddpg.centralised:
+            return torch.cat(obs, dim=-1), torch.cat(actions, dim=-1)
+        return obs[i], actions[i]
+
+    def tensor(self, array: np.ndarray) -> torch.Tensor:
+        return torch.as_tensor(array, dtype=torch.float32, device=self.torch_device)
+
+    # --- acting and storing --------------------------------------------------------------
+
+    @torch.no_grad()
+    def behaviour(self, obs: dict[str, np.ndarray]) -> list[np.ndarray]:
+        """Exploration actions in [-1, 1] of every agent (uniform before learning_starts)."""
+        c, gen, n = self.maddpg, self.gens.actions, self.env.num_envs
+        out = []
+        for a, size, group in zip(self.agent_names, self.act_sizes, self.group_of, strict=True):
+            if self.global_step < c.learning_starts:
+                action = torch.rand((n, size), generator=gen, device=self.torch_device) * 2 - 1
+            else:
+                action = group.actor(self.tensor(obs[a]))
+                noise = torch.randn(action.shape, generator=gen, device=self.torch_device)
+                action = (action + c.exploration_noise * noise).clamp(-1.0, 1.0)
+            out.append(action.cpu().numpy())
+        return out
+
+    def _step(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        env, names = self.env, self.agent_names
+        actions = self.behaviour(obs)
+        env_actions = {
+            a: to_env_action(
+                x,
+                env.action_spaces[a].low.astype(np.float64),
+                env.action_spaces[a].high.astype(np.float64),
+            ).astype(np.float32)
+            for a, x in zip(names, actions, strict=True)
+        }
+        next_obs, rewards, terminated, _, infos = env.step(env_actions)
+        real_next = [
+            np.asarray(final_observations(next_obs[a], infos[a]), np.float32) for a in names
+        ]
+        done = np.stack([terminated[a] | ~infos[a]["alive"] for a in names], axis=1)
+        reward = np.stack([rewards[a] for a in names], axis=1)
+        self.replay.add(
+            [np.asarray(obs[a], np.float32) for a in names], actions, reward, real_next, done
+        )
+        self.global_step += env.num_envs
+        self._count_games(rewards, infos)
+        self._train_due()
+        return next_obs
+
+    # --- learning ------------------------------------------------------------------------
+
+    def _train_due(self) -> None:
+        """The training phases due since the last step (one per ``train_every`` game steps
+        once past ``learning_starts``)."""
+        c = self.maddpg
+        phases = self.global_step // c.train_every - self.phases_done
+        self.phases_done += phases
+        if self.global_step < c.learning_starts or self.replay.size == 0:
+            return
+        for _ in range(phases * c.gradient_steps):
+            metrics = self.update(self.replay.sample(c.batch_size, self.gens.replay))
+            for name, value in metrics.items():
+                number = float(value)
+                if not math.isfinite(number):
+                    raise DivergenceError(
+                        f"{name} is {number} at step {self.global_step}; lower the learning "
+                        "rates or check the rewards"
+                    )
+                self.losses.setdefault(name, []).append(number)
+
+    @torch.no_grad()
+    def critic_targets(self, batch: Batch) -> torch.Tensor:
+        """``y`` (B, M): ``r_i + γ (1 - d_i) Q'_i(o', μ'_1(o'_1)..μ'_M(o'_M))``."""
+        c = self.maddpg
+        next_obs = batch["next_obs"]
+        next_actions = [
+            group.actor_target(o) for group, o in zip(self.group_of, next_obs, strict=True)
+        ]
+        rewards = batch["rewards"]
+        if c.shared_reward:
+            rewards = rewards.sum(dim=1, keepdim=True).expand_as(rewards)
+        columns = []
+        for i, target in enumerate(self.critic_targets_nets):
+            q_next = target(*self.critic_input(i, next_obs, next_actions))
+            columns.append(rewards[:, i] + c.gamma * (1.0 - batch["terminated"][:, i]) * q_next)
+        return torch.stack(columns, dim=1)
+
+    def _step_optimizer(self, optimizer: torch.optim.Adam, module: nn.Module, loss: Any) -> None:
+        optimizer.zero_grad()
+        loss.backward()
+        if self.maddpg.max_grad_norm is not None:
+            nn.utils.clip_grad_norm_(module.parameters(), self.maddpg.max_grad_norm)
+        optimizer.step()
+
+    def update(self, batch: Batch) -> dict[str, torch.Tensor]:
+        """One gradient step of every critic, then of every actor, then the targets."""
+        c = self.maddpg
+        target = self.critic_targets(batch)
+        obs, actions = batch["obs"], batch["actions"]
+        metrics: dict[str, torch.Tensor] = {}
+        for i, (agent, critic) in enumerate(zip(self.agent_names, self.critics, strict=True)):
+            q = critic(*self.critic_input(i, obs, actions))
+            loss = F.mse_loss(q, target[:, i])
+            self._step_optimizer(self.critic_optimizers[i], critic, loss)
+            metrics[f"{agent}/losses/value_loss"] = loss.detach()
+            metrics[f"{agent}/losses/qf_values"] = q.mean().detach()
+        for group in self.groups:
+            total = torch.zeros((), device=self.torch_device)
+            for agent in group.agents:
+                i = self.agent_names.index(agent)
+                pre = group.actor.mu(obs[i])
+                mine = list(actions)
+                mine[i] = torch.tanh(pre)
+                with frozen(self.critics[i]):
+                    q = self.critics[i](*self.critic_input(i, obs, mine))
+                total = total - q.mean() + c.action_reg * pre.pow(2).mean()
+            self._step_optimizer(group.optimizer, group.actor, total)
+            metrics[f"{group.name}/losses/policy_loss"] = total.detach()
+        for group in self.groups:
+            polyak_update(group.actor_target, group.actor, c.tau)
+        for critic_target, critic in zip(self.critic_targets_nets, self.critics, strict=True):
+            polyak_update(critic_target, critic, c.tau)
+        self.updates += 1
+        return metrics
+
+    # --- logging -------------------------------------------------------------------------
+
+    def _log(self, start: float) -> None:
+        import time
+
+        import psutil
+
+        elapsed = time.perf_counter() - start
+        metrics = self._recent()
+        metrics.update({k: float(np.mean(v)) for k, v in sorted(self.losses.items())})
+        self.losses.clear()
+        metrics["perf/sps"] = self.global_step / max(elapsed, 1e-9)
+        metrics["perf/wall_time_s"] = elapsed
+        metrics["perf/cpu_percent"] = float(psutil.cpu_percent(None))
+        self.logger.log(self.global_step, metrics)
+
+    # --- checkpoints ---------------------------------------------------------------------
+
+    def role_payload(self, group: ActorGroup) -> dict[str, Any]:
+        """The one-agent checkpoint dict of a member's actor (``Policy.from_payload`` reads it)."""
+        first = group.agents[0]
+        space = self.env.action_spaces[first]
+        c = self.maddpg
+        return {
+            "algorithm": c.kind,
+            "config": c.model_dump(mode="json"),
+            "observation_size": int(self.env.observation_spaces[first].shape[0]),
+            "action_size": int(space.shape[0]),
+            "action_low": space.low.astype(np.float64).tolist(),
+            "action_high": space.high.astype(np.float64).tolist(),
+            "observation_layout": list(self.env.observation_layouts[first]),
+            "actor_spec": {
+                "type": "deterministic",
+                "obs_size": int(self.env.observation_spaces[first].shape[0]),
+                "act_size": int(space.shape[0]),
+                "hidden": list(c.actor.hidden),
+                "activation": c.actor.activation,
+            },
+            "modules": {
+                "actor": group.actor.state_dict(),
+                "actor_target": group.actor_target.state_dict(),
+            },
+            "obs_normalizer": None,
+            "global_step": self.global_step,
+        }
+
+    def payload(self) -> dict[str, Any]:
+        return {
+            "algorithm": self.maddpg.kind,
+            "config": self.maddpg.model_dump(mode="json"),
+            "agents": {g.name: list(g.agents) for g in self.groups},
+            "roles": {g.name: self.role_payload(g) for g in self.groups},
+            "critics": {
+                a: {"qf": q.state_dict(), "qf_target": t.state_dict()}
+                for a, q, t in zip(
+                    self.agent_names, self.critics, self.critic_targets_nets, strict=True
+                )
+            },
+            "global_step": self.global_step,
+        }
+
+    def load_initial(self, path: Path) -> None:
+        """Start every actor (and critic) from a MADDPG game checkpoint (``init_from``); a
+        member or agent the checkpoint lacks starts fresh. CompatibilityError for a one-agent
+        checkpoint, another algorithm or other sizes."""
+        payload = load_checkpoint(path)
+        roles = role_payloads(payload, path)
+        for group in self.groups:
+            part = roles.get(group.name)
+            if part is None:
+                continue
+            try:
+                check_compatible(
+                    part,
+                    algorithm=self.maddpg.kind,
+                    observation_size=int(self.env.observation_spaces[group.agents[0]].shape[0]),
+                    action_size=int(self.env.action_spaces[group.agents[0]].shape[0]),
+                )
+                modules = part["modules"]
+                load_module_state(group.actor, modules["actor"], "actor")
+                load_module_state(
+                    group.actor_target, modules.get("actor_target", modules["actor"]), "actor"
+                )
+            except CompatibilityError as error:
+                raise CompatibilityError(f"role {group.name!r}: {error}") from None
+        critics = payload.get("critics", {})
+        for agent, critic, target in zip(
+            self.agent_names, self.critics, self.critic_targets_nets, strict=True
+        ):
+            if agent in critics:
+                load_module_state(critic, critics[agent]["qf"], f"critic of {agent}")
+                load_module_state(target, critics[agent]["qf_target"], f"critic of {agent}")
+
+
+__all__ = ["JointReplay", "LiveActor", "Trainer"]

@@ -214,3 +214,46 @@ def test_a_spec_entry_of_kind_maddpg_trains_and_a_study_runs(tmp_path: Path) -> 
     assert evaluation["episodes"] == 16 and set(evaluation["wins"]) == {"pursuers", "evaders"}
     near, full = entry["stages"]
     assert full["trials"][0]["init_from"] == near["trials"][near["selected_slot"]]["checkpoint"]
+
+
+def test_a_dead_agents_rows_are_terminal_with_reward_zero(spec: Any, tmp_path: Path) -> None:
+    trainer = _trainer(spec, tmp_path, learning_starts=10**9)
+    step = trainer.env.step
+
+    def evader_dead(actions: Any) -> Any:
+        obs, rewards, terminated, truncated, infos = step(actions)
+        infos["evader"]["alive"] = np.zeros_like(infos["evader"]["alive"])
+        rewards["evader"] = np.zeros_like(rewards["evader"])
+        terminated["evader"] = np.zeros_like(terminated["evader"])
+        return obs, rewards, terminated, truncated, infos
+
+    try:
+        obs, _ = trainer.env.reset(seed=0)
+        obs = trainer._step(obs)
+        trainer.env.step = evader_dead  # type: ignore[method-assign]
+        trainer._step(obs)
+        n = trainer.env.num_envs
+        evader = trainer.agent_names.index("evader")
+        assert not trainer.replay.terminated[n : 2 * n, 1 - evader].all()
+        assert trainer.replay.terminated[n : 2 * n, evader].all()
+        assert not trainer.replay.rewards[n : 2 * n, evader].any()
+    finally:
+        trainer.close()
+
+
+def test_the_straight_through_gumbel_softmax_is_one_hot_forward_and_soft_backward() -> None:
+    from uavspec.algos.maddpg.gumbel import gumbel_softmax_st
+
+    logits = torch.tensor([[2.0, 0.0, -1.0]]).repeat(20_000, 1).requires_grad_(True)
+    sample = gumbel_softmax_st(logits, 0.5, torch.Generator().manual_seed(0))
+    assert torch.equal(sample.sum(-1), torch.ones(20_000)) and set(sample.unique().tolist()) == {
+        0.0, 1.0
+    }  # fmt: skip
+    torch.testing.assert_close(sample.detach().mean(0), logits[0].softmax(-1).detach(),
+                               atol=0.015, rtol=0)  # fmt: skip
+    again = gumbel_softmax_st(logits, 0.5, torch.Generator().manual_seed(0))
+    assert torch.equal(sample, again)
+    (sample[:, 0] * 3.0).sum().backward()
+    assert logits.grad is not None and logits.grad.abs().sum() > 0
+    # the gradient is the relaxed sample's: rows sum to zero (softmax Jacobian)
+    torch.testing.assert_close(logits.grad.sum(-1), torch.zeros(20_000), atol=1e-5, rtol=0)

@@ -137,7 +137,9 @@ def test_training_is_deterministic_and_its_checkpoint_plays_evaluation_games(
     assert text == (tmp_path / "b" / "metrics.jsonl").read_text()
     assert "pursuer/losses/value_loss" in text and "evader/losses/policy_loss" in text
     assert "eval/win_rate/pursuers" in first.final_metrics
-    assert (tmp_path / "a" / "games.jsonl").is_file()
+    games = (tmp_path / "a" / "games.jsonl").read_text().splitlines()
+    if games:  # each member's training return: the mean of its agents' over the last games
+        assert "pursuer/charts/episodic_return" in first.final_metrics
 
     checkpoint = first.checkpoint
     assert is_game_checkpoint(checkpoint)

@@ -19,7 +19,8 @@ Behaviour: uniform random actions before ``learning_starts`` game steps, then
 ``clip(μ(o) + N(0, σ²), -1, 1)``; after ``learning_starts``, every ``train_every`` game steps
 (summed over the games) runs ``gradient_steps`` updates, each on one minibatch sampled for all
 agents. ``metrics.jsonl`` adds ``<agent>/losses/value_loss``, ``<agent>/losses/qf_values`` and
-``<member>/losses/policy_loss`` to the game metrics. The checkpoint is a game checkpoint: each
+``<member>/losses/policy_loss`` and ``<member>/charts/episodic_return`` (over the last 100
+games) to the game metrics. The checkpoint is a game checkpoint: each
 member's part is a one-agent DDPG-style policy (``actor_spec`` deterministic), the critics
 under ``critics``.
 """
@@ -28,6 +29,7 @@ from __future__ import annotations
 
 import copy
 import math
+from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, cast
@@ -51,6 +53,7 @@ from uavspec.algos.independent.checkpoint import role_payloads
 from uavspec.algos.independent.members import Fixed, Learner
 from uavspec.algos.independent.trainer import Trainer as GameTrainer
 from uavspec.algos.maddpg.config import MADDPGConfig
+from uavspec.envs.multi_vector import GAME
 from uavspec.errors import CompatibilityError, DivergenceError
 
 Batch = dict[str, Any]
@@ -145,6 +148,7 @@ class Trainer(GameTrainer):
     def __init__(self, config: MADDPGConfig, make_env: MakeEnv, **options: Any) -> None:
         self.maddpg = config
         self.losses: dict[str, list[float]] = {}
+        self.recent_returns: deque[np.ndarray] = deque(maxlen=100)
         super().__init__(cast(Any, config), make_env, **options)
 
     # --- members and networks ------------------------------------------------------------
@@ -370,6 +374,28 @@ class Trainer(GameTrainer):
         return metrics
 
     # --- logging -------------------------------------------------------------------------
+
+    def _count_games(self, rewards: dict[str, np.ndarray], infos: dict[str, Any]) -> None:
+        """The coordinator's game log, and the returns (M,) of the last 100 finished games."""
+        done = infos[GAME]["done"]
+        if done.any():
+            step = np.stack([rewards[a] for a in self.agent_names], axis=1)
+            self.recent_returns.extend((self.game_returns + step)[done])
+        super()._count_games(rewards, infos)
+
+    def _recent(self) -> dict[str, float]:
+        """The game metrics and each member's ``<member>/charts/episodic_return`` (the mean
+        return of its agents over the last 100 finished games) and ``success_rate`` (its
+        team's win rate)."""
+        out = super()._recent()
+        if self.recent_returns:
+            returns = np.stack(list(self.recent_returns))
+            for group in self.groups:
+                columns = [self.agent_names.index(a) for a in group.agents]
+                out[f"{group.name}/charts/episodic_return"] = float(returns[:, columns].mean())
+                team = self.env.teams[group.agents[0]]
+                out[f"{group.name}/charts/success_rate"] = out.get(f"charts/win_rate/{team}", 0.0)
+        return out
 
     def _log(self, start: float) -> None:
         import time

@@ -343,7 +343,8 @@ class Trainer:
                 assert isinstance(made, GameVectorEnv)
                 self.eval_env = made
             played = play_evaluation(self.eval_env, self.members, seed=eval_seed)
-            primary = self.env.teams[self.learners[0].agents[0]]
+            first = self.learners[0] if self.learners else self.members[0]
+            primary = self.env.teams[first.agents[0]]
             metrics.update(evaluation_metrics(played, self.members, self.teams, primary))
             self.logger.log(step, {k: v for k, v in metrics.items() if k.startswith("eval/")})
         if at_start:

@@ -56,9 +56,15 @@ outcomes:
   - {kind: all_visited, name: searched, winner: blue}
   - {kind: time_limit, name: time_up, winner: tie}
 
-# The baseline of the paper's Table III (independent DDPG); MADDPG is its method. gamma 0.95,
-# Adam 1e-2, actors 2 x 64 ReLU (the paper); the rest the original MADDPG code's defaults.
+# MADDPG (the paper's method) and independent DDPG (its baseline): gamma 0.95, Adam 1e-2,
+# 2 x 64 ReLU (the paper); the rest the original MADDPG code's defaults.
 algorithms:
+  - kind: maddpg
+    name: maddpg
+    num_envs: 16
+    total_timesteps: 200000   # a short run; the paper trains 50,000 episodes per run
+    roles:
+      aircraft: {team: blue}    # one actor for both aircraft, a critic each
   - kind: independent
     name: ddpg
     num_envs: 16

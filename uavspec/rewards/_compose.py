@@ -8,7 +8,9 @@ For terms ``i`` with weights ``w_i`` and objectives ``o(i)`` (default ``"main"``
     reward   = sum_k theta_k * v_k                       (scalarisation: fixed or sampled theta)
 
 Sampled weights ``theta`` are drawn per episode, uniform in each objective's range, then
-normalised to sum to 1; with ``observe`` they are appended to the observation.
+normalised to sum to 1; a ``preference`` draws one ``theta`` per episode and weights its two
+objectives ``theta`` and ``1 - theta`` (the others fixed); with ``observe`` the weights (or the
+preference's theta) are appended to the observation.
 """
 
 from __future__ import annotations
@@ -51,9 +53,14 @@ def objective_names(rewards: Rewards) -> list[str]:
 
 def observed_objectives(rewards: Rewards) -> list[str]:
     """The objectives whose sampled weights are appended to the observation, in order (none
-    without ``scalarisation.sample`` and ``observe``)."""
+    without ``scalarisation.sample`` or ``preference`` and ``observe``); a preference appends
+    one value, theta, named by its ``first`` objective."""
     s = rewards.scalarisation
-    if s is None or s.sample is None or not s.observe:
+    if s is None or not s.observe:
+        return []
+    if s.preference is not None:
+        return [s.preference.first]
+    if s.sample is None:
         return []
     return objective_names(rewards)
 
@@ -93,6 +100,7 @@ class RewardFunction:
         ]
         self._ranges = self._sample_ranges()
         self._weights = self._initial_weights()
+        self._theta = np.zeros(num_envs)  # a preference's per-episode theta
         self.reset(np.ones(num_envs, dtype=bool))
 
     def _initial_weights(self) -> np.ndarray | None:
@@ -131,14 +139,31 @@ class RewardFunction:
             if self._weights is None:
                 self._weights = np.zeros((self.num_envs, self._ranges.shape[0]))
             self._weights[mask] = self._sample_weights(self._ranges, int(mask.sum()))
+        preference = None if self.scalarisation is None else self.scalarisation.preference
+        if preference is not None:
+            m = int(mask.sum())
+            theta = self._rng.uniform(preference.range[0], preference.range[1], m)
+            if self._weights is None:
+                self._weights = np.zeros((self.num_envs, len(self.objective_names)))
+            self._theta[mask] = theta
+            for k, name in enumerate(self.objective_names):
+                if name == preference.first:
+                    self._weights[mask, k] = theta
+                elif name == preference.second:
+                    self._weights[mask, k] = 1.0 - theta
+                else:
+                    self._weights[mask, k] = preference.fixed[name]
 
     def weights(self) -> np.ndarray | None:
         """(N, K) current objective weights (a copy), or None without scalarisation."""
         return None if self._weights is None else self._weights.copy()
 
     def observed_weights(self) -> np.ndarray | None:
-        """(N, K) float32 sampled weights when ``scalarisation.observe``, else None."""
+        """(N, K) float32 sampled weights (or (N, 1) theta of a preference) when
+        ``scalarisation.observe``, else None."""
         s = self.scalarisation
+        if s is not None and s.preference is not None:
+            return self._theta.astype(np.float32)[:, None] if s.observe else None
         if self._weights is None or self._ranges is None or s is None or not s.observe:
             return None
         return self._weights.astype(np.float32)

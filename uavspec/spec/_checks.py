@@ -269,6 +269,8 @@ def _objectives(rewards: Rewards, path: KeyPath, data: Any, sources: SourceMap) 
         return []
     objectives = rewards.scalarisation.objectives
     which = "weights" if rewards.scalarisation.weights is not None else "sample"
+    if rewards.scalarisation.preference is not None:
+        which = "preference"
     problems, used = [], set()
     for i, term in enumerate(rewards.terms):
         objective = term.objective or "main"
@@ -284,7 +286,10 @@ def _objectives(rewards: Rewards, path: KeyPath, data: Any, sources: SourceMap) 
     for objective in objectives:
         if objective not in used:
             message = f"objective {objective!r} has no reward term (set 'objective: {objective}')"
-            problems.append(sources.problem((*path, "scalarisation", which, objective), message))
+            where: KeyPath = (*path, "scalarisation", which)
+            if which != "preference":
+                where = (*where, objective)
+            problems.append(sources.problem(where, message))
     return problems
 
 

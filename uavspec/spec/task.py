@@ -18,22 +18,54 @@ class Actions(StrictModel):
     locked: list[str] = Field(default_factory=list, description="Channels held at neutral (0).")
 
 
+class Preference(StrictModel):
+    """One preference ``theta`` between two objectives: ``theta * first + (1 - theta) *
+    second``, ``theta`` drawn uniformly from ``range`` per episode (Källström & Heintz 2020,
+    Eq. 15: ``theta * time + (1 - theta) * safe + tgt``)."""
+
+    first: str = Field(description="The objective weighted by theta.")
+    second: str = Field(description="The objective weighted by 1 - theta.")
+    range: Range = Field(
+        description="theta's per-episode range, within [0, 1] (equal ends: fixed)."
+    )
+    fixed: dict[str, float] = Field(
+        default_factory=dict,
+        description="Weights of the other objectives (e.g. a shaping term at 1.0).",
+    )
+
+    @model_validator(mode="after")
+    def _valid(self) -> Preference:
+        low, high = self.range
+        if not 0.0 <= low <= high <= 1.0:
+            raise ValueError(f"range must lie within [0, 1], but got {list(self.range)}")
+        if self.first == self.second or {self.first, self.second} & set(self.fixed):
+            raise ValueError("first, second and the fixed objectives must all differ")
+        return self
+
+
 class Scalarisation(StrictModel):
     """How objectives (groups of reward terms) combine into the scalar reward.
 
-    Either fixed ``weights`` per objective, or weights drawn per episode from ``sample`` ranges
-    (normalised to sum to 1, so each in [0, 1]) and, with ``observe``, appended to the
-    observation.
+    Fixed ``weights`` per objective; or weights drawn per episode from ``sample`` ranges
+    (normalised to sum to 1, so each in [0, 1]); or one ``preference`` theta between two
+    objectives drawn per episode. With ``observe`` the drawn weights (sample) or theta
+    (preference) are appended to the observation.
     """
 
     weights: dict[str, float] | None = Field(None, description="Fixed weight per objective.")
     sample: dict[str, Range] | None = Field(None, description="Per-episode weight ranges.")
-    observe: bool = Field(True, description="Append sampled weights to the observation.")
+    preference: Preference | None = Field(
+        None,
+        description="One per-episode preference theta between two objectives.",
+        exclude_if=lambda value: value is None,
+    )
+    observe: bool = Field(True, description="Append sampled weights (or theta) to the observation.")
 
     @model_validator(mode="after")
     def _one_of(self) -> Scalarisation:
-        if (self.weights is None) == (self.sample is None):
-            raise ValueError("give exactly one of 'weights' or 'sample'")
+        given = [x is not None for x in (self.weights, self.sample, self.preference)]
+        if sum(given) != 1:
+            raise ValueError("give exactly one of 'weights', 'sample' or 'preference'")
         negative = {k: list(r) for k, r in (self.sample or {}).items() if r[0] < 0}
         if negative:
             raise ValueError(
@@ -44,6 +76,9 @@ class Scalarisation(StrictModel):
 
     @property
     def objectives(self) -> list[str]:
+        if self.preference is not None:
+            p = self.preference
+            return sorted([p.first, p.second, *p.fixed])
         return sorted((self.weights or self.sample or {}).keys())
 
 

@@ -7,12 +7,14 @@ reset by mask. The gymnasium adapters in :mod:`uavspec.envs.vector` and
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from uavspec.envs.compiler import CompiledAgent, compile_agent
-from uavspec.envs.randomise import DomainRandomiser, agent_parameters
+from uavspec.envs.randomise import DomainRandomiser, agent_parameters, spawn_parameters
+from uavspec.envs.schedule import ParameterSchedule, schedule_of
 from uavspec.envs.spaces import AgentSpaces, compiled_spaces
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
@@ -27,6 +29,7 @@ from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
 from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
 from uavspec.spec.models import Spec
 from uavspec.spec.scenario import SpawnDistribution
+from uavspec.spec.study import ScheduleSegment
 
 _OUTCOME_NAMES = np.asarray(OUTCOMES, dtype=object)
 
@@ -86,6 +89,11 @@ class BatchedSim:
     ``backend`` (``"numba"`` or ``"numpy"``, :mod:`uavspec.sim._jit`) fixes the implementation
     every reset and step of this sim runs (dynamics, sensors, events), whatever the
     process-wide choice; ``None`` (the default) follows the process-wide one.
+
+    ``schedule`` (a stage's ``parameter_schedule``, :mod:`uavspec.envs.schedule`) draws its
+    paths per env and episode from the segment current at the sim's count of finished
+    episodes (or env steps); :attr:`schedule` holds the counts and :meth:`scheduled` each
+    env's segment.
     """
 
     def __init__(
@@ -96,6 +104,7 @@ class BatchedSim:
         agent_index: int = 0,
         *,
         backend: Backend | None = None,
+        schedule: Sequence[ScheduleSegment] = (),
     ) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be >= 1, but got num_envs={num_envs}")
@@ -111,7 +120,11 @@ class BatchedSim:
             np.random.default_rng(s) for s in streams
         )
         self.pipeline = ObservationPipeline(self.compiled.sensors, num_envs, rng_obs)
-        self.randomiser = DomainRandomiser(agent_parameters(spec, agent_index), num_envs, seed)
+        self.schedule: ParameterSchedule | None = schedule_of(schedule, num_envs)
+        self.randomiser = DomainRandomiser(
+            agent_parameters(spec, agent_index), num_envs, seed, self.schedule
+        )
+        self._running = np.zeros(num_envs, dtype=bool)  # an episode goes on (for the counts)
         self._plant = (
             f"scenario.agents.{agent_index}.mass_scale",
             f"scenario.agents.{agent_index}.thrust_scale",
@@ -168,16 +181,17 @@ class BatchedSim:
         scenario = self.spec.scenario
         world, rng = scenario.world, self._rng_scenario
         agent = self.compiled.agent
-        target = sample_spawn(scenario.target.spawn, world, m, rng)
-        start = sample_spawn(agent.spawn, world, m, rng)
+        params = spawn_parameters(self.randomiser.values, mask)
+        target = sample_spawn(scenario.target.spawn, world, m, rng, params)
+        start = sample_spawn(agent.spawn, world, m, rng, params)
         keep_out = np.stack([start, target], axis=1)
         layout = _padded(
             sample_obstacles(scenario.obstacles, world, m, rng, keep_out), self._obstacle_widths
         )
         self._size_fixed_obstacles(layout, mask)
         keep_out = float(getattr(scenario.obstacles, "keep_out", 0.0))
-        start = self._clear(start, agent.spawn, layout, max(keep_out, self._spawn_gap))
-        target = self._clear(target, scenario.target.spawn, layout, keep_out)
+        start = self._clear(start, agent.spawn, layout, max(keep_out, self._spawn_gap), params)
+        target = self._clear(target, scenario.target.spawn, layout, keep_out, params)
         yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
         if agent.face_target:
             delta = target - start
@@ -194,6 +208,7 @@ class BatchedSim:
             getattr(self.obstacles, name)[mask] = getattr(layout, name)
         self.action[mask] = 0.0
         self.steps[mask] = 0
+        self._running[mask] = True
         self.gust[mask] = wind_init(self.wind.take(mask), m, self._rng_wind)
         self.rewards.reset(mask)
 
@@ -249,18 +264,28 @@ class BatchedSim:
         (empty when the spec randomises nothing)."""
         return self.randomiser.current()
 
+    def scheduled(self) -> dict[str, np.ndarray]:
+        """Each scheduled path -> (N,) the segment index its env's current episode was drawn
+        from (empty without a schedule)."""
+        return {} if self.schedule is None else self.schedule.current()
+
     @property
     def _spawn_gap(self) -> float:
         return self.scene.collision_radius + self.scene.trigger_margin
 
     def _clear(
-        self, points: np.ndarray, spawn: SpawnDistribution, layout: ObstacleArrays, gap: float
+        self,
+        points: np.ndarray,
+        spawn: SpawnDistribution,
+        layout: ObstacleArrays,
+        gap: float,
+        params: dict[str, np.ndarray],
     ) -> np.ndarray:
         """Redraw the ``points`` (spawns or targets) within ``gap`` [m] of an obstacle's
         surface (:func:`~uavspec.sim.placement.clear_of_obstacles`)."""
         return clear_of_obstacles(
             points, spawn, layout, gap, self.spec.scenario.world, self.scene.ground,
-            self._rng_scenario,
+            self._rng_scenario, params,
         )  # fmt: skip
 
     # --- step -----------------------------------------------------------------------------
@@ -310,6 +335,10 @@ class BatchedSim:
         self.frame = after
         terminated, truncated = events.terminated, events.truncated
         finished = terminated | truncated
+        if self.schedule is not None:  # count the running episodes' steps and ends
+            live = self._running
+            self.schedule.record(np.count_nonzero(finished & live), np.count_nonzero(live))
+            self._running = live & ~finished
         outcome = (
             np.where(finished, events.outcome_codes(), 0)
             if finished.any()

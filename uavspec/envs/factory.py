@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from gymnasium.vector import AutoresetMode
@@ -10,6 +11,7 @@ from uavspec.envs.single import UavEnv
 from uavspec.envs.stages import spec_for_stage
 from uavspec.envs.vector import UavVectorEnv
 from uavspec.spec.models import Spec
+from uavspec.spec.study import ScheduleSegment
 
 
 def _resolve(spec: Spec | str | Path, stage: str | int | None) -> Spec:
@@ -40,12 +42,15 @@ def make_vec_env(
     seed: int | None = None,
     autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     render_mode: str | None = None,
+    schedule: Sequence[ScheduleSegment] = (),
 ) -> UavVectorEnv:
-    """A natively batched ``gymnasium.vector.VectorEnv`` of ``num_envs`` envs of ``spec``."""
+    """A natively batched ``gymnasium.vector.VectorEnv`` of ``num_envs`` envs of ``spec``;
+    ``schedule``: a stage's ``parameter_schedule`` (:mod:`uavspec.envs.schedule`)."""
     return UavVectorEnv(
         _resolve(spec, stage),
         num_envs,
         seed=seed,
         autoreset_mode=autoreset_mode,
         render_mode=render_mode,
+        schedule=schedule,
     )

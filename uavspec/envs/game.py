@@ -11,6 +11,9 @@ by mask (no autoreset): ``done`` says which are over.
 >>> obs, reward, terminated, truncated, infos = game.step({"pursuer": a, "evader": b})
 >>> game.reset(game.done)                                # start the finished games again
 
+``schedule`` (a stage's ``parameter_schedule``, :mod:`uavspec.envs.schedule`) draws its paths
+per game from the segment current at the count of finished games (or env steps).
+
 Randomness: the seed's streams are the one-agent simulator's (scenario, wind, observation
 noise, reward weights, and the per-parameter randomisation streams), so a one-agent spec gives
 :class:`~uavspec.envs.core.BatchedSim`'s numbers.
@@ -18,7 +21,7 @@ noise, reward weights, and the per-parameter randomisation streams), so a one-ag
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -27,6 +30,7 @@ import numpy as np
 
 from uavspec.envs.compiler import compile_world
 from uavspec.envs.randomise import DomainRandomiser, agent_parameters
+from uavspec.envs.schedule import ParameterSchedule, schedule_of
 from uavspec.envs.spaces import AgentSpaces, compiled_spaces
 from uavspec.errors import Problem, SpecError
 from uavspec.rewards._compose import RewardFunction
@@ -50,6 +54,7 @@ from uavspec.sim.world import (
     transition,
 )
 from uavspec.spec.models import Spec
+from uavspec.spec.study import ScheduleSegment
 
 if TYPE_CHECKING:
     from uavspec.policies.base import GameView
@@ -87,7 +92,13 @@ class BatchedGame:
     """N independent games of every agent of ``spec``; see the module docstring."""
 
     def __init__(
-        self, spec: Spec, num_envs: int, seed: int, *, backend: Backend | None = None
+        self,
+        spec: Spec,
+        num_envs: int,
+        seed: int,
+        *,
+        backend: Backend | None = None,
+        schedule: Sequence[ScheduleSegment] = (),
     ) -> None:
         if num_envs < 1:
             raise ValueError(f"num_envs must be >= 1, but got num_envs={num_envs}")
@@ -106,7 +117,8 @@ class BatchedGame:
         parameters: dict[str, Any] = {}
         for i in range(len(self.agents)):
             parameters.update(agent_parameters(spec, i))
-        self.randomiser = DomainRandomiser(parameters, num_envs, seed)
+        self.schedule: ParameterSchedule | None = schedule_of(schedule, num_envs)
+        self.randomiser = DomainRandomiser(parameters, num_envs, seed, self.schedule)
         self._check_plant_factors()
         self._apply_levels(np.ones(num_envs, dtype=bool), fixed_too=True)
         self.rewards: dict[str, RewardFunction] = {}
@@ -218,6 +230,9 @@ class BatchedGame:
         if self._reads_end_code:
             frames = self._with_end_codes(frames, end)
         self.frames = frames
+        if self.schedule is not None:  # a game is one episode: count the running ones
+            live = ~self.done
+            self.schedule.record(np.count_nonzero(end.done & live), np.count_nonzero(live))
         self.done = self.done | end.done
         outcome = self._outcome_names[end.outcome]
         rewards, infos = self._rewards(frames_before, frames, end, outcome, before.alive)
@@ -287,6 +302,15 @@ class BatchedGame:
         return {n: rewards[n] for n in self.agents}, {n: infos[n] for n in self.agents}
 
     # --- views ----------------------------------------------------------------------------
+
+    def scheduled(self) -> dict[str, np.ndarray]:
+        """Each scheduled path -> (N,) the segment index its game was drawn from (empty
+        without a schedule); :attr:`schedule` holds the counts (finished games, steps)."""
+        return {} if self.schedule is None else self.schedule.current()
+
+    def randomised(self) -> dict[str, np.ndarray]:
+        """The current per-env values of every randomised (or scheduled) parameter."""
+        return self.randomiser.current()
 
     def _observe(self, reset_mask: np.ndarray | None) -> Obs:
         """Every agent's observation of the current frames (after a reset of ``reset_mask``)."""

@@ -17,12 +17,14 @@ event and, where its episode ended, ``episode`` (masked by ``_episode``) with ``
 (its team won the game), ``outcome`` (the game's outcome name; the agent's own event when it
 ended before the game), ``winner``, ``r`` and ``l``.
 ``infos["game"]`` holds ``done`` (N,), and ``outcome`` / ``winner`` (N,) of the games that
-ended this step ("" elsewhere).
+ended this step ("" elsewhere) and, with a ``schedule`` (:mod:`uavspec.envs.schedule`),
+``schedule`` (path -> (N,) the segment index each game was drawn from; the counts are
+``env.game.schedule.episodes`` / ``.steps``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -30,6 +32,7 @@ from gymnasium.vector import AutoresetMode
 
 from uavspec.envs.game import BatchedGame, gymnasium_spaces, teams_of
 from uavspec.spec.models import Spec
+from uavspec.spec.study import ScheduleSegment
 
 Obs = dict[str, np.ndarray]
 GAME = "game"
@@ -41,11 +44,19 @@ class GameVectorEnv:
 
     metadata = {"autoreset_mode": AutoresetMode.SAME_STEP}  # noqa: RUF012
 
-    def __init__(self, spec: Spec, num_envs: int, *, seed: int | None = None) -> None:
+    def __init__(
+        self,
+        spec: Spec,
+        num_envs: int,
+        *,
+        seed: int | None = None,
+        schedule: Sequence[ScheduleSegment] = (),
+    ) -> None:
         self.uav_spec = spec
         self.num_envs = num_envs
         self._seed = spec.seed if seed is None else seed
-        self.game = BatchedGame(spec, num_envs, self._seed)
+        self.parameter_schedule = tuple(schedule)
+        self.game = BatchedGame(spec, num_envs, self._seed, schedule=self.parameter_schedule)
         self.agents: tuple[str, ...] = self.game.agents
         if GAME in self.agents:
             raise ValueError(f"no agent may be named {GAME!r} (the game's infos key)")
@@ -62,7 +73,9 @@ class GameVectorEnv:
         """Start every game (with a new ``seed``, the streams start again from it)."""
         if seed is not None and (seed != self._seed or self._started):
             self._seed = seed
-            self.game = BatchedGame(self.uav_spec, self.num_envs, seed)
+            self.game = BatchedGame(
+                self.uav_spec, self.num_envs, seed, schedule=self.parameter_schedule
+            )
         self._started = True
         for a in self.agents:
             self._returns[a][:] = 0.0
@@ -99,6 +112,8 @@ class GameVectorEnv:
                 self._lengths[a][ended] = 0
             infos[a] = info
         infos[GAME] = {"done": done, "outcome": game_outcome, "winner": game_winner}
+        if self.game.schedule is not None:  # before the reset: the ending games' segments
+            infos[GAME]["schedule"] = self.game.scheduled()
         obs = step.observation
         if done.any():
             reset_obs = self.game.reset(done)
@@ -112,10 +127,17 @@ class GameVectorEnv:
         """Nothing to release (the games are arrays)."""
 
 
-def make_game_vec_env(spec: Spec, num_envs: int, *, seed: int | None = None) -> GameVectorEnv:
+def make_game_vec_env(
+    spec: Spec,
+    num_envs: int,
+    *,
+    seed: int | None = None,
+    schedule: Sequence[ScheduleSegment] = (),
+) -> GameVectorEnv:
     """The batched multi-agent env of ``spec`` (the factory beside
-    :func:`~uavspec.envs.factory.make_vec_env`)."""
-    return GameVectorEnv(spec, num_envs, seed=seed)
+    :func:`~uavspec.envs.factory.make_vec_env`); ``schedule``: a stage's
+    ``parameter_schedule`` (:mod:`uavspec.envs.schedule`)."""
+    return GameVectorEnv(spec, num_envs, seed=seed, schedule=schedule)
 
 
 __all__ = ["GAME", "GameVectorEnv", "make_game_vec_env"]

@@ -9,11 +9,15 @@ the reward), ``reward_vector`` (N, K) per objective and ``outcome`` (N,) names (
 an episode goes on); at the end of an episode, ``episode`` with ``r`` (return), ``l`` (length),
 ``success`` and ``outcome``, masked by ``_episode``, and, when the spec randomises parameters
 per episode, ``randomised`` (dotted path -> (N,) value the ending episode drew; the reset's
-``infos["randomised"]`` holds the first episodes' values).
+``infos["randomised"]`` holds the first episodes' values). With a ``schedule`` (a stage's
+``parameter_schedule``, :mod:`uavspec.envs.schedule`) the scheduled paths are among the
+randomised ones and ``episode`` also holds ``schedule`` (path -> (N,) the segment index the
+ending episode was drawn from; the counts are ``env.sim.schedule.episodes`` / ``.steps``).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import gymnasium
@@ -23,6 +27,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from uavspec.envs.core import BatchedSim
 from uavspec.sim.types import OUTCOMES
 from uavspec.spec.models import Spec
+from uavspec.spec.study import ScheduleSegment
 
 _SUCCESS = OUTCOMES.index("success")
 
@@ -38,11 +43,13 @@ class UavVectorEnv(VectorEnv):
         seed: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         render_mode: str | None = None,
+        schedule: Sequence[ScheduleSegment] = (),
     ) -> None:
         self.uav_spec = spec
         self.num_envs = num_envs
         self._seed = spec.seed if seed is None else seed
-        self.sim = BatchedSim(spec, num_envs, self._seed)
+        self.parameter_schedule = tuple(schedule)
+        self.sim = BatchedSim(spec, num_envs, self._seed, schedule=self.parameter_schedule)
         mode = AutoresetMode(autoreset_mode)
         if mode == AutoresetMode.DISABLED:
             raise ValueError("autoreset_mode must be NEXT_STEP or SAME_STEP, but got DISABLED")
@@ -69,13 +76,20 @@ class UavVectorEnv(VectorEnv):
         if seed is not None:
             if not isinstance(seed, int):
                 raise ValueError("UavVectorEnv takes one int seed for the whole batch")
-            self.sim = BatchedSim(self.uav_spec, self.num_envs, seed)
+            self.sim = BatchedSim(
+                self.uav_spec, self.num_envs, seed, schedule=self.parameter_schedule
+            )
         obs = self.sim.reset()
         self._needs_reset[:] = False
         self._return[:] = 0.0
         self._length[:] = 0
+        infos: dict[str, Any] = {}
         randomised = self.sim.randomised()
-        return obs, ({"randomised": randomised} if randomised else {})
+        if randomised:
+            infos["randomised"] = randomised
+        if self.sim.schedule is not None:
+            infos["schedule"] = self.sim.scheduled()
+        return obs, infos
 
     def step(
         self, actions: np.ndarray
@@ -116,6 +130,8 @@ class UavVectorEnv(VectorEnv):
             randomised = self.sim.randomised()  # before SAME_STEP resets: the ending episodes'
             if randomised:
                 infos["episode"]["randomised"] = randomised
+            if self.sim.schedule is not None:  # the segment each ending episode was drawn from
+                infos["episode"]["schedule"] = self.sim.scheduled()
             infos["_episode"] = done
             self._return[done], self._length[done] = 0.0, 0
         if self.autoreset_mode == AutoresetMode.SAME_STEP:

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from uavspec.sim.geometry import obstacle_clearance
-from uavspec.sim.spawn import sample_spawn
+from uavspec.sim.spawn import Parameters, sample_spawn
 from uavspec.sim.types import ObstacleArrays
 from uavspec.spec.scenario import FixedSpawn, SpawnDistribution, World
 
@@ -87,16 +87,19 @@ def clear_of_obstacles(
     world: World,
     ground: float,
     rng: np.random.Generator,
+    parameters: Parameters | None = None,
 ) -> np.ndarray:
     """Redraw the ``points`` (spawns or targets) that lie within ``gap`` [m] of an obstacle's
     surface. Random tree layouts keep ``keep_out`` from them already; this is for fixed
     layouts (``layout_seed``), whose trees do not move for each episode's draw, so that both
-    mean the same. A fixed spawn is left where it is."""
+    mean the same. A fixed spawn is left where it is. ``parameters``: the points' values of
+    the scenario parameters the spawn reads (:func:`~uavspec.sim.spawn.sample_spawn`)."""
     for _ in range(SPAWN_RETRIES):
         bad = obstacle_clearance(points, layout, ground=ground) <= gap
         if not bad.any() or isinstance(spawn, FixedSpawn):
             break
-        redraw = sample_spawn(spawn, world, int(bad.sum()), rng)
+        rows = None if parameters is None else {k: v[bad] for k, v in parameters.items()}
+        redraw = sample_spawn(spawn, world, int(bad.sum()), rng, rows)
         points = points.copy()
         points[bad] = redraw
     return points

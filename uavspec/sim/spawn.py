@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from uavspec.spec.scenario import (
@@ -13,10 +15,44 @@ from uavspec.spec.scenario import (
     World,
 )
 
+Parameters = Mapping[str, np.ndarray]
+"""Scenario parameter name -> (n,) values of the rows being drawn (``scenario.parameters``)."""
 
-def _annulus(dist: AnnulusSpawn, world: World, n: int, rng: np.random.Generator) -> np.ndarray:
-    """Area-uniform in the annulus: ``rho = sqrt(U(r0^2, r1^2))``, ``phi = U(0, 2 pi)``."""
-    r0, r1 = dist.radius
+
+PARAMETERS = "scenario.parameters"
+"""The path prefix of the named scenario parameters."""
+
+
+def spawn_parameters(values: Mapping[str, np.ndarray], mask: np.ndarray) -> dict[str, np.ndarray]:
+    """Scenario parameter name -> the values of the envs of ``mask`` (what
+    :func:`~uavspec.sim.spawn.sample_spawn` reads), from the randomiser's ``values``."""
+    prefix = PARAMETERS + "."
+    return {p[len(prefix) :]: v[mask] for p, v in values.items() if p.startswith(prefix)}
+
+
+def _end(value: float | str, n: int, parameters: Parameters | None) -> float | np.ndarray:
+    """A radius end: the number itself, or the (n,) values of the scenario parameter named."""
+    if isinstance(value, str):
+        if parameters is None or value not in parameters:
+            raise ValueError(f"the spawn's radius names the scenario parameter {value!r}, "
+                             "but no values of it were given")  # fmt: skip
+        values = np.asarray(parameters[value], dtype=np.float64)
+        if values.shape != (n,):
+            raise ValueError(f"scenario parameter {value!r} needs {n} values, got {values.shape}")
+        return values
+    return float(value)
+
+
+def _annulus(
+    dist: AnnulusSpawn,
+    world: World,
+    n: int,
+    rng: np.random.Generator,
+    parameters: Parameters | None = None,
+) -> np.ndarray:
+    """Area-uniform in the annulus: ``rho = sqrt(U(r0^2, r1^2))``, ``phi = U(0, 2 pi)``; a
+    named end is each row's value of that scenario parameter (the same number of draws)."""
+    r0, r1 = (_end(r, n, parameters) for r in dist.radius)
     rho = np.sqrt(rng.uniform(r0 * r0, r1 * r1, n))
     phi = rng.uniform(0.0, 2.0 * np.pi, n)
     z = world.ground + rng.uniform(dist.height[0], dist.height[1], n)
@@ -47,23 +83,28 @@ def _perimeter(dist: PerimeterSpawn, world: World, n: int, rng: np.random.Genera
 
 
 def sample_spawn(
-    dist: SpawnDistribution, world: World, n: int, rng: np.random.Generator
+    dist: SpawnDistribution,
+    world: World,
+    n: int,
+    rng: np.random.Generator,
+    parameters: Parameters | None = None,
 ) -> np.ndarray:
     """(n, 3) positions [m] drawn from ``dist``.
 
     ``fixed`` and ``uniform_box`` are absolute world coordinates; the heights of ``annulus`` and
     ``perimeter`` are above ``world.ground``. ``perimeter`` lies on the world's boundary moved
     ``margin`` inwards, uniform along its length (box: the rectangle, cylinder: the circle).
+    ``parameters`` gives the rows' values of the scenario parameters an annulus' radius names.
     """
     if isinstance(dist, FixedSpawn):
         return np.tile(np.asarray(dist.position, dtype=np.float64), (n, 1))
     if isinstance(dist, UniformBoxSpawn):
         return rng.uniform(np.asarray(dist.low), np.asarray(dist.high), (n, 3))
     if isinstance(dist, AnnulusSpawn):
-        return _annulus(dist, world, n, rng)
+        return _annulus(dist, world, n, rng, parameters)
     if isinstance(dist, PerimeterSpawn):
         return _perimeter(dist, world, n, rng)
     raise TypeError(f"unknown spawn distribution {type(dist).__name__}")
 
 
-__all__ = ["sample_spawn"]
+__all__ = ["PARAMETERS", "Parameters", "sample_spawn", "spawn_parameters"]

@@ -51,7 +51,7 @@ from uavspec.sim.placement import (
     padded_obstacles,
     size_fixed_obstacles,
 )
-from uavspec.sim.spawn import sample_spawn
+from uavspec.sim.spawn import sample_spawn, spawn_parameters
 from uavspec.sim.types import (
     OUTCOMES,
     BodyState,
@@ -238,8 +238,9 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     scenario, m = world.spec.scenario, int(mask.sum())
     agents = scenario.agents
     ground = world.groups[0].scene.ground
-    target = sample_spawn(scenario.target.spawn, scenario.world, m, rng)
-    starts = [sample_spawn(a.spawn, scenario.world, m, rng) for a in agents]
+    params = spawn_parameters(draws.values, mask)
+    target = sample_spawn(scenario.target.spawn, scenario.world, m, rng, params)
+    starts = [sample_spawn(a.spawn, scenario.world, m, rng, params) for a in agents]
     if world.obstacle_widths == (0, 0, 0):  # an open field: nothing to lay out or clear of
         layout = ObstacleArrays.empty(m)
         return target, layout, starts, _yaws(agents, starts, target, m, rng)
@@ -254,10 +255,10 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     for i, agent in enumerate(agents):
         gap = max(keep_out, scenes[i].collision_radius + scenes[i].trigger_margin)
         starts[i] = clear_of_obstacles(
-            starts[i], agent.spawn, layout, gap, scenario.world, ground, rng
+            starts[i], agent.spawn, layout, gap, scenario.world, ground, rng, params
         )
     target = clear_of_obstacles(
-        target, scenario.target.spawn, layout, keep_out, scenario.world, ground, rng
+        target, scenario.target.spawn, layout, keep_out, scenario.world, ground, rng, params
     )
     return target, layout, starts, _yaws(agents, starts, target, m, rng)
 

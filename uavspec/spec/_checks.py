@@ -6,7 +6,7 @@ a problem's key path is the data path of the offending entry.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from pydantic import ValidationError
@@ -17,6 +17,7 @@ from uavspec.errors import Problem, did_you_mean
 from uavspec.sim.dynamics import DYNAMICS
 from uavspec.spec._problems import problems_from, show
 from uavspec.spec._yaml import KeyPath, SourceMap
+from uavspec.spec.distributions import largest
 from uavspec.spec.models import Spec
 from uavspec.spec.scenario import AnnulusSpawn, FixedSpawn, PerimeterSpawn, UniformBoxSpawn, World
 from uavspec.spec.task import Rewards
@@ -180,10 +181,22 @@ def _heights_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMa
 
 
 def _annulus_problems(
-    spawn: AnnulusSpawn, world: World, path: KeyPath, sources: SourceMap
+    spawn: AnnulusSpawn,
+    world: World,
+    path: KeyPath,
+    sources: SourceMap,
+    parameters: Mapping[str, Any] | None = None,
 ) -> list[Problem]:
-    """The whole annulus (its outer circle) lies inside the world's horizontal extent."""
-    (cx, cy), outer = spawn.center, spawn.radius[1]
+    """The whole annulus (its outer circle) lies inside the world's horizontal extent; an
+    outer radius naming a scenario parameter at the largest value that can take."""
+    (cx, cy), end = spawn.center, spawn.radius[1]
+    if isinstance(end, str):
+        value = (parameters or {}).get(end)
+        if value is None:
+            return _heights_problems(spawn, world, path, sources)  # the model reports it
+        outer = largest(value)
+    else:
+        outer = float(end)
     if world.shape == "box":
         inside = (
             world.x[0] <= cx - outer and cx + outer <= world.x[1]
@@ -221,10 +234,16 @@ def _perimeter_problems(
     return problems
 
 
-def _region_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
+def _region_problems(
+    spawn: Any,
+    world: World,
+    path: KeyPath,
+    sources: SourceMap,
+    parameters: Mapping[str, Any] | None = None,
+) -> list[Problem]:
     """Every spawn kind's region lies inside the world."""
     if isinstance(spawn, AnnulusSpawn):
-        return _annulus_problems(spawn, world, path, sources)
+        return _annulus_problems(spawn, world, path, sources, parameters)
     if isinstance(spawn, PerimeterSpawn):
         return _perimeter_problems(spawn, world, path, sources)
     return _spawn_problems(spawn, world, path, sources)
@@ -236,13 +255,13 @@ def positions_in_world(spec: Spec, sources: SourceMap) -> list[Problem]:
     ``fixed`` positions and every corner of a ``uniform_box``; an ``annulus`` entirely (outer
     circle and height range); a ``perimeter`` whose margin leaves a boundary to spawn on.
     """
-    world = spec.scenario.world
+    world, parameters = spec.scenario.world, spec.scenario.parameters
     problems = _region_problems(
-        spec.scenario.target.spawn, world, ("scenario", "target", "spawn"), sources
+        spec.scenario.target.spawn, world, ("scenario", "target", "spawn"), sources, parameters
     )
     for j, agent in enumerate(spec.scenario.agents):
         problems += _region_problems(
-            agent.spawn, world, ("scenario", "agents", j, "spawn"), sources
+            agent.spawn, world, ("scenario", "agents", j, "spawn"), sources, parameters
         )
     return problems
 

@@ -190,6 +190,13 @@ def largest(value: float | UniformDist | NormalDist | ChoiceDist) -> float:
     return value.support[1] if is_random(value) else float(value)  # type: ignore[union-attr, arg-type]
 
 
+def support(value: float | UniformDist | NormalDist | ChoiceDist) -> tuple[float, float]:
+    """The smallest and largest value ``value`` can take (a number: itself twice)."""
+    if is_random(value):
+        return value.support  # type: ignore[union-attr]
+    return (float(value), float(value))  # type: ignore[arg-type]
+
+
 def describe(value: object) -> str:
     """A short text of a number or distribution: ``0.05``, ``uniform[0, 0.08]``."""
     if is_random(value):
@@ -211,4 +218,5 @@ __all__ = [
     "draw",
     "is_random",
     "largest",
+    "support",
 ]

@@ -11,6 +11,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from uavspec.spec.base import (
+    MAX_MAGNITUDE,
     Count,
     NonNegativeFloat,
     PositiveFloat,
@@ -20,7 +21,14 @@ from uavspec.spec.base import (
     Vec2,
     Vec3,
 )
-from uavspec.spec.distributions import FloatOrDist, NonNegativeOrDist, PositiveOrDist, SizeOrDist
+from uavspec.spec.distributions import (
+    FloatOrDist,
+    NonNegativeOrDist,
+    PositiveOrDist,
+    SizeOrDist,
+    describe,
+    support,
+)
 from uavspec.spec.plugins import DynamicsConfig, SensorSpec
 from uavspec.spec.task import Rewards
 
@@ -76,13 +84,41 @@ class UniformBoxSpawn(StrictModel):
         return self
 
 
+ParameterName = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+"""The name of a scenario parameter (``scenario.parameters``): a letter or ``_`` first, then
+letters, digits or ``_``."""
+
+RadiusEnd = Annotated[
+    Annotated[float, Field(ge=0, le=MAX_MAGNITUDE)] | ParameterName,
+    Field(union_mode="left_to_right"),
+]
+"""One end of an annulus radius: a number >= 0 [m], or the name of a scenario parameter
+(``scenario.parameters``) whose per-env value it takes."""
+
+
 class AnnulusSpawn(StrictModel):
     """Uniform in a horizontal annulus around ``center``, height from a range."""
 
     kind: Literal["annulus"] = "annulus"
     center: Vec2 = Field((0.0, 0.0), description="Centre (x, y) [m].")
-    radius: Range = Field(description="Inner and outer radius [m].")
+    radius: tuple[RadiusEnd, RadiusEnd] = Field(
+        description="Inner and outer radius [m]; each a number or the name of a scenario "
+        "parameter (`scenario.parameters`), whose value is drawn once per env and episode and "
+        "shared by every spawn naming it: `radius: [R, R]` is the circle of radius R, "
+        "`radius: [0, R]` the disc inside it."
+    )
     height: Range = Field(description="Height above the ground [m].")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> AnnulusSpawn:
+        r0, r1 = self.radius
+        if isinstance(r0, float) and isinstance(r1, float) and r0 > r1:
+            raise ValueError(f"radius must be [inner, outer] with inner <= outer, but got {r0, r1}")
+        return self
+
+    def names(self) -> list[str]:
+        """The scenario parameters the radius names."""
+        return [r for r in self.radius if isinstance(r, str)]
 
 
 class PerimeterSpawn(StrictModel):
@@ -262,6 +298,11 @@ class Physics(StrictModel):
         return self.dt * self.action_repeat
 
 
+def spawn_parameters(spawn: object) -> list[str]:
+    """The scenario parameters a spawn distribution reads (an annulus' named radius ends)."""
+    return spawn.names() if isinstance(spawn, AnnulusSpawn) else []
+
+
 class Scenario(StrictModel):
     world: World = Field(default_factory=World)
     obstacles: Obstacles = Field(default_factory=Obstacles)
@@ -272,6 +313,36 @@ class Scenario(StrictModel):
     )
 
     physics: Physics = Field(default_factory=lambda: Physics())
+    parameters: dict[ParameterName, FloatOrDist] = Field(
+        default_factory=dict,
+        description="Named per-env scenario parameters, name -> a number or a distribution "
+        "(drawn per env at each reset, from its own stream, path "
+        "`scenario.parameters.<name>`). Spawns refer to one by name (an annulus' `radius: "
+        "[R, R]`), so one draw per env and episode drives every spawn that names it (agents "
+        "on the circle of radius R, the target inside the same R); overrides set it by path "
+        "and a curriculum stage's `parameter_schedule` may draw it per episode.",
+    )
+
+    @model_validator(mode="after")
+    def _known_parameters(self) -> Scenario:
+        spawns = [("target.spawn", self.target.spawn)] + [
+            (f"agents.{j}.spawn", a.spawn) for j, a in enumerate(self.agents)
+        ]
+        for where, spawn in spawns:
+            for name in spawn_parameters(spawn):
+                if name not in self.parameters:
+                    known = ", ".join(sorted(self.parameters)) or "none"
+                    raise ValueError(
+                        f"{where}.radius names the scenario parameter {name!r}, which "
+                        f"scenario.parameters does not define (defined: {known})"
+                    )
+                lo, _ = support(self.parameters[name])
+                if lo < 0:
+                    raise ValueError(
+                        f"{where}.radius names {name!r}, which can be negative "
+                        f"({describe(self.parameters[name])}); a radius must be >= 0"
+                    )
+        return self
 
     @model_validator(mode="after")
     def _unique_names(self) -> Scenario:

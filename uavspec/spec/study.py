@@ -193,7 +193,8 @@ class ScheduleSegment(StrictModel):
     episode until an episode or step count (the last segment may run to the end)."""
 
     path: str = Field(
-        description="Dotted path of a numeric spec value, e.g. scenario.world.radius."
+        description="Dotted path of a per-env parameter, e.g. scenario.parameters.R (a named "
+        "scenario parameter that spawns read) or scenario.wind.speed."
     )
     low: float = Field(description="Lower bound of the per-episode draw.")
     high: float = Field(description="Upper bound of the per-episode draw.")
@@ -256,8 +257,14 @@ class Stage(StrictModel):
     advance: Advance | None = Field(None, description="End a trial once the stage is mastered.")
     parameter_schedule: list[ScheduleSegment] = Field(
         default_factory=list,
-        description="Per-episode parameter intervals that switch at episode or step counts "
-        "(validated; the simulator does not sample them yet).",
+        description="Per-episode parameter intervals that switch at episode or step counts: "
+        "each segment's path (a per-env parameter: a named scenario parameter "
+        "`scenario.parameters.<name>`, sensor noise/dropout, wind, airframe factors, fixed "
+        "obstacles' sizes/yaw) is drawn per env at each episode start uniformly from "
+        "[low, high] of its current segment; a segment lasts until the training env's count "
+        "of finished episodes (summed over its envs) reaches until_episode, or its env steps "
+        "until_step; a path's last segment runs to the end. Training only: evaluation envs "
+        "keep the stage's value of the path.",
     )
 
     def budget_for(self, label: str) -> Budget:

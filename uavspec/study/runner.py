@@ -37,7 +37,8 @@ from typing import Any
 import optuna
 from optuna.trial import TrialState
 
-from uavspec.errors import UavspecError
+from uavspec.errors import Problem, SpecError, UavspecError, did_you_mean
+from uavspec.spec._yaml import SourceMap
 from uavspec.spec.loader import load_spec_with_source
 from uavspec.study import repeats as chains
 from uavspec.study import storage as store
@@ -67,20 +68,51 @@ def load_plan(
     file that names it."""
     spec, info = load_spec_with_source(spec_file, overrides, overrides_origin="--set")
     base, scenario_bases = evaluation_bases(spec, info)
-    if spec.curriculum is not None:
-        for stage in spec.curriculum.stages:
-            if stage.parameter_schedule:
-                raise UavspecError(
-                    f"stage {stage.name!r}: parameter_schedule is validated but the simulator "
-                    "cannot sample parameters per episode yet (planned for a later issue); "
-                    "split the schedule into stages with fixed overrides meanwhile"
-                )
     if not spec.active_algorithms:
         raise UavspecError(
             "the spec has no enabled `algorithms` entry: nothing to train"
             + (" (every entry has enabled: false)" if spec.algorithms else "")
         )
-    return build_plan(spec, evaluation_base=base, scenario_bases=scenario_bases, quick=quick)
+    plan = build_plan(spec, evaluation_base=base, scenario_bases=scenario_bases, quick=quick)
+    problems = schedule_problems(plan, info.sources)
+    if problems:
+        raise SpecError(problems)
+    return plan
+
+
+def schedule_problems(plan: Plan, sources: SourceMap) -> list[Problem]:
+    """A ``parameter_schedule`` path the stage's simulator cannot draw per episode: it must be
+    one of its per-env parameters (:func:`~uavspec.envs.randomise.agent_parameters`: a named
+    scenario parameter ``scenario.parameters.<name>``, sensor noise and dropout, wind, airframe
+    factors, fixed obstacles' sizes and yaw)."""
+    from uavspec.envs.randomise import agent_parameters
+
+    problems: list[Problem] = []
+    seen: set[int] = set()
+    for unit in plan.units:
+        stage, index = unit.stage, unit.stage_index
+        if index in seen or not stage.parameter_schedule:
+            continue
+        seen.add(index)
+        spec = unit.spec
+        supported: dict[str, None] = {}
+        for i in range(len(spec.scenario.agents)):
+            supported.update(dict.fromkeys(agent_parameters(spec, i)))
+        for j, segment in enumerate(stage.parameter_schedule):
+            if segment.path in supported:
+                continue
+            names = ", ".join(sorted(p for p in supported if p.startswith("scenario.parameters")))
+            message = (
+                f"stage {stage.name!r}: parameter_schedule cannot draw {segment.path!r} per "
+                "episode; schedulable are the per-env parameters: a named scenario parameter "
+                f"(scenario.parameters.<name>: {names or 'none defined'}), sensors' noise_std "
+                "and dropout, scenario.wind.speed / direction_deg / gust_std, agents' "
+                "mass_scale / thrust_scale, fixed obstacles' sizes and yaw_deg"
+            )
+            message += did_you_mean(segment.path, list(supported))
+            here = ("curriculum", "stages", index, "parameter_schedule", j, "path")
+            problems.append(sources.problem(here, message, at_value=True))
+    return problems
 
 
 def default_run_dir(plan: Plan) -> Path:

@@ -205,16 +205,26 @@ def _move(attempt: Path, target: Path) -> None:
 
 def env_factory(unit: Unit, window_size: int | None) -> tuple[Callable[..., VectorEnv], list[Any]]:
     """``make_env(num_envs, seed)`` for the trainer; the first env (the training env) is
-    wrapped in an :class:`EpisodeWindow` when the stage has an advance criterion."""
+    wrapped in an :class:`EpisodeWindow` when the stage has an advance criterion, and it alone
+    draws the stage's ``parameter_schedule`` (:mod:`uavspec.envs.schedule`)."""
     windows: list[Any] = []
+    made: list[int] = []
 
     game = is_game(unit.spec)
 
     def make_env(num_envs: int, seed: int) -> Any:
+        # the stage's parameter_schedule drives the training env only (the first made): the
+        # evaluation envs keep the stage spec's values
+        schedule = unit.stage.parameter_schedule if not made else []
+        made.append(num_envs)
         if game:
-            return make_game_vec_env(unit.spec, num_envs, seed=seed)
+            return make_game_vec_env(unit.spec, num_envs, seed=seed, schedule=schedule)
         env: VectorEnv = make_vec_env(
-            unit.spec, num_envs, seed=seed, autoreset_mode=AutoresetMode.SAME_STEP
+            unit.spec,
+            num_envs,
+            seed=seed,
+            autoreset_mode=AutoresetMode.SAME_STEP,
+            schedule=schedule,
         )
         if window_size is not None and not windows:
             env = EpisodeWindow(env, window_size)

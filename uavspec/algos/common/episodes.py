@@ -75,6 +75,8 @@ class EpisodeTracker:
             record["terms"] = {name: float(s[i]) for name, s in self.term_sums.items()}
             if mask[i] and "randomised" in episode:
                 record["randomised"] = {k: float(v[i]) for k, v in episode["randomised"].items()}
+            if mask[i] and "schedule" in episode:
+                record["schedule"] = {k: int(v[i]) for k, v in episode["schedule"].items()}
             self.finished.append(record)
             self.recent.append(record)
         self.episodes += int(dones.sum())
@@ -114,8 +116,9 @@ def outcome_fractions(records: list[dict[str, Any]], prefix: str) -> dict[str, f
 def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
     """``charts/episodic_return``, ``charts/episode_length``, ``charts/success_rate``,
     ``charts/outcomes/<name>`` (fractions summing to 1, see :func:`outcome_fractions`),
-    ``reward_terms/<name>`` (mean summed contribution) and ``randomised/<path>`` (mean drawn
-    value of each per-episode randomised parameter). Evaluation renames ``charts/`` to
+    ``reward_terms/<name>`` (mean summed contribution), ``randomised/<path>`` (mean drawn
+    value of each per-episode randomised parameter) and ``charts/schedule/<path>`` (the mean
+    segment index of a stage's ``parameter_schedule`` the episodes drew from). Evaluation renames ``charts/`` to
     ``eval/``, so evaluation outcomes are ``eval/outcomes/<name>``."""
     if not records:
         return {}
@@ -133,4 +136,7 @@ def summarise(records: list[dict[str, Any]]) -> dict[str, float]:
     drawn = [r["randomised"] for r in records if "randomised" in r]
     for name in sorted(drawn[-1] if drawn else []):
         metrics[f"randomised/{name}"] = fmean([d[name] for d in drawn if name in d])
+    segments = [r["schedule"] for r in records if "schedule" in r]
+    for name in sorted(segments[-1] if segments else []):
+        metrics[f"charts/schedule/{name}"] = fmean([s[name] for s in segments if name in s])
     return metrics

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from uavspec.cli import main
+from uavspec.envs.summary import describe_spec
 from uavspec.errors import SpecError
 from uavspec.study.runner import load_plan
 from uavspec.study.trial import env_factory
@@ -47,6 +48,7 @@ curriculum:
         - {{path: {R}, low: 5, high: 10, until_episode: 10}}
         - {{path: {R}, low: 10, high: 15}}
 evaluation:
+  overrides: {{scenario.target.spawn.radius: [0, R]}}
   episodes: 2
   trajectories: 0
   scenarios:
@@ -93,6 +95,11 @@ def test_only_the_training_env_draws_the_schedule(tmp_path: Path) -> None:
     np.testing.assert_array_equal(evaluation.sim.randomiser.values[R], [6.0, 6.0])
     values = {s.name: s.spec.scenario.parameters["R"] for s in plan.scenarios}
     assert values == {"fix12": 12.0, "base": 6.0}
+    assert f"{R} ~ schedule uniform[5, 5] until 4 episodes, uniform[5, 10] until 10 " in (
+        describe_spec(plan.spec)
+    )
+    for scenario in plan.scenarios:  # the final test reads R for every spawn
+        assert scenario.spec.scenario.target.spawn.radius == (0.0, "R")
 
 
 def test_a_tiny_scheduled_study_runs(tmp_path: Path) -> None:
@@ -112,3 +119,44 @@ def test_a_tiny_scheduled_study_runs(tmp_path: Path) -> None:
     assert max(segments) > 0  # 256 steps of 4 envs of 20 steps: past the first 4 episodes
     assert all(5.0 <= d <= 15.0 for d in drawn)
     assert not any(k.startswith("eval/") and "schedule" in k for m in metrics for k in m)
+
+
+def test_a_tiny_scheduled_game_study_runs(tmp_path: Path) -> None:
+    from study_helpers import HERE
+
+    from uavspec.study import run_study
+
+    annulus = {"kind": "annulus", "height": [3, 6]}
+    overrides = {
+        "scenario.parameters": {"R": 8.0},
+        "scenario.agents.0.spawn": {**annulus, "radius": ["R", "R"]},
+        "scenario.agents.1.spawn": {**annulus, "radius": [0, "R"]},
+        "termination.max_steps": 20,
+        "algorithms.ppo_vs_sac.enabled": False,
+        "curriculum.stages": [
+            {
+                "name": "cur",
+                "trials": 1,
+                "eval_every": 512,
+                "eval_episodes": 2,
+                "select": {"metric": "eval/pursuer/episodic_return", "mode": "max"},
+                "sampler": {"kind": "random"},
+                "pruner": {"kind": "none"},
+                "parameter_schedule": [
+                    {"path": R, "low": 5, "high": 5, "until_episode": 8},
+                    {"path": R, "low": 5, "high": 10},
+                ],
+            }
+        ],
+        "evaluation.episodes": 2,
+    }
+    out = tmp_path / "run"
+    run_study(HERE / "specs" / "tiny_game.yaml", out=out, overrides=overrides, progress=False,
+              render=False)  # fmt: skip
+    metrics = [
+        json.loads(line)
+        for path in sorted(out.rglob("metrics.jsonl"))
+        for line in path.read_text().splitlines()
+    ]
+    segments = [m[f"charts/schedule/{R}"] for m in metrics if f"charts/schedule/{R}" in m]
+    assert segments and segments[-1] == 1.0

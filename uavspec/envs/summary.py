@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from uavspec.spec.models import Spec
+from uavspec.spec.study import ScheduleSegment
 
 
 def _ranges(layout: list[tuple[str, slice]]) -> list[tuple[str, int, int, int]]:
@@ -20,6 +23,21 @@ def _ranges(layout: list[tuple[str, slice]]) -> list[tuple[str, int, int, int]]:
     return groups
 
 
+def _schedule_rows(segments: Sequence[ScheduleSegment]) -> list[str]:
+    """One line per scheduled path: ``path ~ schedule uniform[5, 5] until 4 episodes, ...``."""
+    by_path: dict[str, list[str]] = {}
+    for segment in segments:
+        if segment.until_episode is not None:
+            until = f" until {segment.until_episode} episodes"
+        elif segment.until_step is not None:
+            until = f" until {segment.until_step} steps"
+        else:
+            until = " to the end"
+        text = f"uniform[{segment.low:g}, {segment.high:g}]{until}"
+        by_path.setdefault(segment.path, []).append(text)
+    return [f"{path} ~ schedule " + ", ".join(parts) for path, parts in by_path.items()]
+
+
 def _randomised_lines(spec: Spec) -> list[str]:
     """The parameters drawn per env at each reset, of the spec and of each curriculum stage
     that adds or changes some (stage specs are resolved for this)."""
@@ -32,6 +50,7 @@ def _randomised_lines(spec: Spec) -> list[str]:
     if spec.curriculum is not None:
         for index, stage in enumerate(stage_list(spec)):
             rows = describe_randomised(spec_for_stage(spec, index))
+            rows += _schedule_rows(stage.parameter_schedule)
             if rows != own:
                 lines.append(f"  stage {stage.name!r}: " + ("none" if not rows else ""))
                 lines += [f"    {row}" for row in rows]

@@ -321,6 +321,10 @@ class Trainer:
     def _log(self, start: float) -> None:
         elapsed = time.perf_counter() - start
         metrics = self._recent()
+        schedule = self.env.game.schedule  # a stage's parameter_schedule: its current segments
+        if schedule is not None:
+            for path in schedule.paths:
+                metrics[f"charts/schedule/{path}"] = float(schedule.segment(path))
         metrics["perf/sps"] = self.global_step / max(elapsed, 1e-9)
         metrics["perf/wall_time_s"] = elapsed
         metrics["perf/cpu_percent"] = float(psutil.cpu_percent(None))

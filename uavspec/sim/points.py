@@ -4,7 +4,7 @@ between two decisions). Pure array functions over N envs, M agents and K points.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -13,11 +13,16 @@ from uavspec.spec.scenario import PointsOfInterest, World
 
 
 def sample_points(
-    config: PointsOfInterest, world: World, m: int, rng: np.random.Generator
+    config: PointsOfInterest,
+    world: World,
+    m: int,
+    rng: np.random.Generator,
+    parameters: Mapping[str, np.ndarray] | None = None,
 ) -> np.ndarray:
     """(m, K, 3) points [m] for ``m`` envs: point k of every env drawn from ``config.spawn``,
-    points in order (point 0 of every env, then point 1, ...)."""
-    points = [sample_spawn(config.spawn, world, m, rng) for _ in range(config.count)]
+    points in order (point 0 of every env, then point 1, ...); ``parameters``: the envs'
+    values of the scenario parameters the spawn names (``radius: [0, R]``)."""
+    points = [sample_spawn(config.spawn, world, m, rng, parameters) for _ in range(config.count)]
     return np.stack(points, axis=1)
 
 

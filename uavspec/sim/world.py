@@ -52,7 +52,7 @@ from uavspec.sim.placement import (
     size_fixed_obstacles,
 )
 from uavspec.sim.points import new_visits, sample_points
-from uavspec.sim.spawn import sample_spawn
+from uavspec.sim.spawn import sample_spawn, spawn_parameters
 from uavspec.sim.types import (
     OUTCOMES,
     BodyState,
@@ -242,8 +242,9 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     scenario, m = world.spec.scenario, int(mask.sum())
     agents = scenario.agents
     ground = world.groups[0].scene.ground
-    target = sample_spawn(scenario.target.spawn, scenario.world, m, rng)
-    starts = [sample_spawn(a.spawn, scenario.world, m, rng) for a in agents]
+    params = spawn_parameters(draws.values, mask)
+    target = sample_spawn(scenario.target.spawn, scenario.world, m, rng, params)
+    starts = [sample_spawn(a.spawn, scenario.world, m, rng, params) for a in agents]
     if world.obstacle_widths == (0, 0, 0):  # an open field: nothing to lay out or clear of
         layout = ObstacleArrays.empty(m)
         return target, layout, starts, _yaws(agents, starts, target, m, rng)
@@ -258,10 +259,10 @@ def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generat
     for i, agent in enumerate(agents):
         gap = max(keep_out, scenes[i].collision_radius + scenes[i].trigger_margin)
         starts[i] = clear_of_obstacles(
-            starts[i], agent.spawn, layout, gap, scenario.world, ground, rng
+            starts[i], agent.spawn, layout, gap, scenario.world, ground, rng, params
         )
     target = clear_of_obstacles(
-        target, scenario.target.spawn, layout, keep_out, scenario.world, ground, rng
+        target, scenario.target.spawn, layout, keep_out, scenario.world, ground, rng, params
     )
     return target, layout, starts, _yaws(agents, starts, target, m, rng)
 
@@ -343,7 +344,8 @@ def initial(
     points = visited = new = None
     poi = world.spec.scenario.points
     if poi is not None:  # drawn last: the other draws of the scenario stream are as without
-        fresh_points = sample_points(poi, world.spec.scenario.world, m, streams.scenario)
+        params = spawn_parameters(draws.values, mask)
+        fresh_points = sample_points(poi, world.spec.scenario.world, m, streams.scenario, params)
         old_points = None if state is None else state.points
         points = _assign(old_points, envs, fresh_points, n)
         old_visited = None if state is None else state.visited

@@ -318,13 +318,17 @@ class Trainer:
         rates = game_metrics([w for w, _ in recent], [o for _, o in recent], self.teams, "")
         return " ".join(f"{t} {rates[f'win_rate/{t}']:.0%}" for t in self.teams)
 
+    def _schedule_metrics(self) -> dict[str, float]:
+        """``charts/schedule/<path>``: the current segment of each path of a stage's
+        parameter_schedule (none without one)."""
+        schedule = self.env.game.schedule
+        if schedule is None:
+            return {}
+        return {f"charts/schedule/{p}": float(schedule.segment(p)) for p in schedule.paths}
+
     def _log(self, start: float) -> None:
         elapsed = time.perf_counter() - start
-        metrics = self._recent()
-        schedule = self.env.game.schedule  # a stage's parameter_schedule: its current segments
-        if schedule is not None:
-            for path in schedule.paths:
-                metrics[f"charts/schedule/{path}"] = float(schedule.segment(path))
+        metrics = {**self._recent(), **self._schedule_metrics()}
         metrics["perf/sps"] = self.global_step / max(elapsed, 1e-9)
         metrics["perf/wall_time_s"] = elapsed
         metrics["perf/cpu_percent"] = float(psutil.cpu_percent(None))

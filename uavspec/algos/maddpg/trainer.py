@@ -403,7 +403,7 @@ class Trainer(GameTrainer):
         import psutil
 
         elapsed = time.perf_counter() - start
-        metrics = self._recent()
+        metrics = {**self._recent(), **self._schedule_metrics()}
         metrics.update({k: float(np.mean(v)) for k, v in sorted(self.losses.items())})
         self.losses.clear()
         metrics["perf/sps"] = self.global_step / max(elapsed, 1e-9)

@@ -13,6 +13,7 @@ role's algorithm entry leaves them out.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any, ClassVar, Literal
 
 from pydantic import Field, ValidationError, model_validator
@@ -97,17 +98,23 @@ def _brief(error: ValidationError, cls: type[StrictModel]) -> str:
     return "; ".join(parts)
 
 
-@ALGORITHM_CONFIGS.register("independent")
-class IndependentConfig(StrictModel):
-    """Independent learners in the same games: one entry per role (see the module)."""
+RESERVED_ROLE_NAMES = ("game", "eval", "charts", "losses", "perf")
+
+
+def check_role_names(names: Iterable[str]) -> None:
+    """A role's name heads its metrics (``<role>/charts/...``): no reserved word, no ``/``."""
+    for name in names:
+        if name in RESERVED_ROLE_NAMES or "/" in name:
+            raise ValueError(f"role name {name!r} is reserved or has a '/'")
+
+
+class GameAlgorithmConfig(StrictModel):
+    """Fields every algorithm that plays games has (``independent``, ``maddpg``): the game's
+    budget, its games at once, its evaluations, logging and torch settings."""
 
     plays_games: ClassVar[bool] = True
 
-    kind: Literal["independent"] = "independent"
     name: str | None = Field(None, description="Unique name in the study; default: kind.")
-    roles: dict[str, RoleConfig] = Field(
-        ..., min_length=1, description="Role name -> who it controls and what acts for it."
-    )
     total_timesteps: int = Field(
         200_000, ge=1, description="Training budget in game steps, summed over the games."
     )
@@ -132,16 +139,30 @@ class IndependentConfig(StrictModel):
 
     @property
     def label(self) -> str:
-        return self.name or self.kind
+        return self.name or str(getattr(self, "kind"))  # noqa: B009
+
+
+@ALGORITHM_CONFIGS.register("independent")
+class IndependentConfig(GameAlgorithmConfig):
+    """Independent learners in the same games: one entry per role (see the module)."""
+
+    kind: Literal["independent"] = "independent"
+    roles: dict[str, RoleConfig] = Field(
+        ..., min_length=1, description="Role name -> who it controls and what acts for it."
+    )
 
     @model_validator(mode="after")
     def _names(self) -> IndependentConfig:
-        for name in self.roles:
-            if name in ("game", "eval", "charts", "losses", "perf") or "/" in name:
-                raise ValueError(f"role name {name!r} is reserved or has a '/'")
+        check_role_names(self.roles)
         if all(r.algorithm is None for r in self.roles.values()):
             raise ValueError("at least one role must learn (have an `algorithm`)")
         return self
 
 
-__all__ = ["SET_BY_GAME", "IndependentConfig", "RoleConfig"]
+__all__ = [
+    "SET_BY_GAME",
+    "GameAlgorithmConfig",
+    "IndependentConfig",
+    "RoleConfig",
+    "check_role_names",
+]

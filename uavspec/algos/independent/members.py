@@ -4,6 +4,7 @@ agent-major: rows ``[k * N, (k + 1) * N)`` are agent ``agents[k]`` in the N game
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,7 @@ from gymnasium.vector import AutoresetMode
 from uavspec.algos.api import build_trainer
 from uavspec.algos.common.trainer import BaseTrainer
 from uavspec.envs.multi_vector import GameVectorEnv
+from uavspec.errors import CompatibilityError
 from uavspec.policies.base import GameView, Policy
 from uavspec.spec.base import StrictModel
 
@@ -153,6 +155,38 @@ class Fixed:
             )
             for a in self.agents
         }
+
+
+def member_groups(env: Any, roles: Mapping[str, Any]) -> list[tuple[str, tuple[str, ...], str]]:
+    """``(member name, its agents, role name)`` for the ``roles`` of a game ``env``: a role's
+    ``agents``, or every agent of its ``team``; one member for all of them
+    (``share_parameters``) or one per agent, named ``<role>.<agent>``. CompatibilityError for
+    an unknown agent or team, an agent in two roles, or an agent in none."""
+    out: list[tuple[str, tuple[str, ...], str]] = []
+    claimed: dict[str, str] = {}
+    for role_name, role in roles.items():
+        agents = role.agents or tuple(a for a in env.agents if env.teams[a] == role.team)
+        unknown = [a for a in agents if a not in env.agents]
+        if unknown or not agents:
+            what = f"agents {unknown}" if unknown else f"team {role.team!r} (no agent)"
+            raise CompatibilityError(f"role {role_name!r} names {what} not in the game")
+        for a in agents:
+            if a in claimed:
+                raise CompatibilityError(
+                    f"agent {a!r} is in roles {claimed[a]!r} and {role_name!r}"
+                )
+            claimed[a] = role_name
+        if role.share_parameters or len(agents) == 1:
+            out.append((role_name, tuple(agents), role_name))
+        else:
+            out += [(f"{role_name}.{a}", (a,), role_name) for a in agents]
+    missing = [a for a in env.agents if a not in claimed]
+    if missing:
+        raise CompatibilityError(
+            f"agents {', '.join(missing)} have no role: every agent needs a learner or a "
+            "fixed policy"
+        )
+    return out
 
 
 def build_learner(

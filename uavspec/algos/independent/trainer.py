@@ -51,6 +51,7 @@ from uavspec.algos.independent.members import (
     Fixed,
     Learner,
     build_learner,
+    member_groups,
     stack_infos,
     stack_rows,
 )
@@ -115,45 +116,24 @@ class Trainer:
     def _members(self) -> list[Learner | Fixed]:
         env = self.env
         out: list[Learner | Fixed] = []
-        claimed: dict[str, str] = {}
-        for role_name, role in self.config.roles.items():
-            agents = role.agents or tuple(a for a in env.agents if env.teams[a] == role.team)
-            unknown = [a for a in agents if a not in env.agents]
-            if unknown or not agents:
-                what = f"agents {unknown}" if unknown else f"team {role.team!r} (no agent)"
-                raise CompatibilityError(f"role {role_name!r} names {what} not in the game")
-            for a in agents:
-                if a in claimed:
-                    raise CompatibilityError(
-                        f"agent {a!r} is in roles {claimed[a]!r} and {role_name!r}"
-                    )
-                claimed[a] = role_name
-            split = role.share_parameters or len(agents) == 1
-            groups = [agents] if split else [(a,) for a in agents]
-            for group in groups:
-                name = role_name if split else f"{role_name}.{group[0]}"
-                if role.policy is not None:
-                    out.append(Fixed(name, group, fixed_policy(role.policy, group, env, self)))
-                    continue
-                k = len(group)
-                config = role.learner_config(num_envs=env.num_envs * k)
-                out.append(
-                    build_learner(
-                        name,
-                        group,
-                        config,
-                        env,
-                        seed=member_seed(self.seed, len(out)),
-                        logdir=self.logdir / "roles" / name,
-                        total_timesteps=self.total_timesteps * k,
-                        device=self.device,
-                    )
+        for name, group, role_name in member_groups(env, self.config.roles):
+            role = self.config.roles[role_name]
+            if role.policy is not None:
+                out.append(Fixed(name, group, fixed_policy(role.policy, group, env, self)))
+                continue
+            k = len(group)
+            config = role.learner_config(num_envs=env.num_envs * k)
+            out.append(
+                build_learner(
+                    name,
+                    group,
+                    config,
+                    env,
+                    seed=member_seed(self.seed, len(out)),
+                    logdir=self.logdir / "roles" / name,
+                    total_timesteps=self.total_timesteps * k,
+                    device=self.device,
                 )
-        missing = [a for a in env.agents if a not in claimed]
-        if missing:
-            raise CompatibilityError(
-                f"agents {', '.join(missing)} have no role: every agent needs a learner or a "
-                "fixed policy"
             )
         return out
 

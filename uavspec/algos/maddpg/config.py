@@ -7,11 +7,12 @@ every 100 steps, gradient norms clipped at 0.5, the actor regulariser 1e-3 x mea
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import Literal
 
 from pydantic import Field, model_validator
 
 from uavspec.algos.common.config import NetConfig, net
+from uavspec.algos.independent.config import GameAlgorithmConfig, check_role_names
 from uavspec.algos.registry import ALGORITHM_CONFIGS
 from uavspec.spec.base import StrictModel
 
@@ -37,29 +38,16 @@ class MADDPGRole(StrictModel):
 
 
 @ALGORITHM_CONFIGS.register("maddpg")
-class MADDPGConfig(StrictModel):
+class MADDPGConfig(GameAlgorithmConfig):
     """Multi-Agent DDPG (Lowe et al. 2017): decentralised deterministic actors trained with
     one centralised critic per agent, Q_i(o_1..o_M, a_1..a_M), in the same games."""
 
-    plays_games: ClassVar[bool] = True
-
     kind: Literal["maddpg"] = "maddpg"
-    name: str | None = Field(None, description="Unique name in the study; default: kind.")
     roles: dict[str, MADDPGRole] | None = Field(
         None,
         description="Role name -> the agents it controls (all learn); null: every agent is a "
         "role of its own, named after it.",
     )
-    total_timesteps: int = Field(
-        200_000, ge=1, description="Training budget in game steps, summed over the games."
-    )
-    total_games: int | None = Field(
-        None,
-        ge=1,
-        description="Stop once this many games have finished; `total_timesteps` still caps "
-        "the steps. null: no game budget.",
-    )
-    num_envs: int = Field(64, ge=1, description="Games stepped at once.")
     gamma: float = Field(0.95, gt=0, le=1, description="Discount factor per decision (0.95).")
     tau: float = Field(
         0.01, gt=0, le=1, description="Polyak factor of the targets per update (0.01)."
@@ -115,26 +103,10 @@ class MADDPGConfig(StrictModel):
         description="Critics see every agent's observation and action; false: each critic "
         "sees only its own (independent DDPG learners through the same code).",
     )
-    eval_episodes: int = Field(
-        0, ge=0, description="Deterministic evaluation games at each `eval_every`; 0: none."
-    )
-    log_every: int = Field(
-        2_048, ge=1, description="Game steps between the game's metric lines (win rates)."
-    )
-    device: Literal["auto", "cpu", "cuda"] = Field("cpu", description="Torch device.")
-    torch_threads: int = Field(
-        1, ge=1, le=256, description="torch.set_num_threads while training (determinism)."
-    )
-
-    @property
-    def label(self) -> str:
-        return self.name or self.kind
 
     @model_validator(mode="after")
     def _names(self) -> MADDPGConfig:
-        for name in self.roles or {}:
-            if name in ("game", "eval", "charts", "losses", "perf") or "/" in name:
-                raise ValueError(f"role name {name!r} is reserved or has a '/'")
+        check_role_names(self.roles or {})
         return self
 
 

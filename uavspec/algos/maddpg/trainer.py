@@ -50,7 +50,7 @@ from uavspec.algos.common.nets import DeterministicActor, QCritic, adam, frozen,
 from uavspec.algos.common.policy import to_env_action
 from uavspec.algos.common.seeding import make_generators, resolve_device
 from uavspec.algos.independent.checkpoint import role_payloads
-from uavspec.algos.independent.members import Fixed, Learner
+from uavspec.algos.independent.members import Fixed, Learner, member_groups
 from uavspec.algos.independent.trainer import Trainer as GameTrainer
 from uavspec.algos.maddpg.config import MADDPGConfig
 from uavspec.envs.multi_vector import GAME
@@ -154,32 +154,12 @@ class Trainer(GameTrainer):
     # --- members and networks ------------------------------------------------------------
 
     def _groups(self) -> list[tuple[str, tuple[str, ...]]]:
-        """(member name, its agents): the roles resolved like the independent coordinator's."""
+        """(member name, its agents): the roles resolved like the independent coordinator's;
+        without roles every agent is a member of its own."""
         env, roles = self.env, self.maddpg.roles
         if roles is None:
             return [(a, (a,)) for a in env.agents]
-        out: list[tuple[str, tuple[str, ...]]] = []
-        claimed: dict[str, str] = {}
-        for role_name, role in roles.items():
-            agents = role.agents or tuple(a for a in env.agents if env.teams[a] == role.team)
-            unknown = [a for a in agents if a not in env.agents]
-            if unknown or not agents:
-                what = f"agents {unknown}" if unknown else f"team {role.team!r} (no agent)"
-                raise CompatibilityError(f"role {role_name!r} names {what} not in the game")
-            for a in agents:
-                if a in claimed:
-                    raise CompatibilityError(
-                        f"agent {a!r} is in roles {claimed[a]!r} and {role_name!r}"
-                    )
-                claimed[a] = role_name
-            if role.share_parameters or len(agents) == 1:
-                out.append((role_name, agents))
-            else:
-                out += [(f"{role_name}.{a}", (a,)) for a in agents]
-        missing = [a for a in env.agents if a not in claimed]
-        if missing:
-            raise CompatibilityError(f"agents {', '.join(missing)} have no role")
-        return out
+        return [(name, agents) for name, agents, _ in member_groups(env, roles)]
 
     def _members(self) -> list[Learner | Fixed]:
         c, env = self.maddpg, self.env

@@ -127,24 +127,33 @@ class Trainer(OffPolicyTrainer):
             target = c.reward_scale * batch["rewards"] + c.gamma * (1.0 - batch["terminated"]) * (
                 q_next - alpha * next_logp
             )
+        metrics = self._critic_step(batch, target)
+        self._actor_steps(batch, metrics)
+        if self.updates % c.target_network_frequency == 0:
+            polyak_update(self.qf1_target, self.qf1, c.tau)
+            polyak_update(self.qf2_target, self.qf2, c.tau)
+        return metrics
+
+    def _critic_step(
+        self, batch: dict[str, torch.Tensor], target: torch.Tensor
+    ) -> dict[str, torch.Tensor]:
+        """One step of both Q critics towards ``target``; their loss and mean value."""
         q1 = self.qf1(batch["obs"], batch["actions"])
         q2 = self.qf2(batch["obs"], batch["actions"])
         qf_loss = F.mse_loss(q1, target) + F.mse_loss(q2, target)
         self.q_optimizer.zero_grad()
         qf_loss.backward()
         self.q_optimizer.step()
-        metrics = {
-            "losses/value_loss": qf_loss.detach() / 2,
-            "losses/qf_values": q1.mean().detach(),
-        }
+        return {"losses/value_loss": qf_loss.detach() / 2, "losses/qf_values": q1.mean().detach()}
 
+    def _actor_steps(
+        self, batch: dict[str, torch.Tensor], metrics: dict[str, torch.Tensor]
+    ) -> None:
+        """The delayed actor steps, every ``policy_frequency`` updates (their metrics added)."""
+        c = self.config
         if self.updates % c.policy_frequency == 0:
             for _ in range(c.policy_frequency):  # compensate for the delay (CleanRL)
                 metrics.update(self.update_actor(batch["obs"]))
-        if self.updates % c.target_network_frequency == 0:
-            polyak_update(self.qf1_target, self.qf1, c.tau)
-            polyak_update(self.qf2_target, self.qf2, c.tau)
-        return metrics
 
     @torch.no_grad()
     def v1_targets(self, batch: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
@@ -169,21 +178,10 @@ class Trainer(OffPolicyTrainer):
         self.vf_optimizer.zero_grad()
         vf_loss.backward()
         self.vf_optimizer.step()
-        q1 = self.qf1(batch["obs"], batch["actions"])
-        q2 = self.qf2(batch["obs"], batch["actions"])
-        qf_loss = F.mse_loss(q1, q_target) + F.mse_loss(q2, q_target)
-        self.q_optimizer.zero_grad()
-        qf_loss.backward()
-        self.q_optimizer.step()
-        metrics = {
-            "losses/value_loss": qf_loss.detach() / 2,
-            "losses/qf_values": q1.mean().detach(),
-            "losses/vf_loss": vf_loss.detach(),
-            "losses/vf_values": v.mean().detach(),
-        }
-        if self.updates % c.policy_frequency == 0:
-            for _ in range(c.policy_frequency):  # compensate for the delay (CleanRL)
-                metrics.update(self.update_actor(batch["obs"]))
+        metrics = self._critic_step(batch, q_target)
+        metrics["losses/vf_loss"] = vf_loss.detach()
+        metrics["losses/vf_values"] = v.mean().detach()
+        self._actor_steps(batch, metrics)
         if self.updates % c.target_network_frequency == 0:
             polyak_update(self.vf_target, self.vf, c.tau)
         return metrics

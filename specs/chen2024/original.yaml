@@ -84,7 +84,8 @@ sensors:
   - {kind: time_fraction}                                           # state 14
   - {kind: acceleration, frame: world, acceleration_scale: 4.0}     # states 15-17
 
-# Each drone names its own reward terms above; this spec-wide default is required and unused.
+# Each drone names its own reward terms above; this spec-wide block is unused (no longer
+# required: it stays so that the spec hash of the committed results in reports/chen2024 holds).
 rewards: {terms: [{kind: time_penalty, weight: 0.0}]}
 
 actions: {locked: [yaw_rate]}

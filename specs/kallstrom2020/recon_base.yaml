@@ -45,7 +45,6 @@ scenario:
         - *own
 
 # Table/Section IV: 50 per point visited (by either aircraft: a shared reward), -1 per step.
-sensors: [{kind: time_fraction}]  # every aircraft names its own
 rewards:
   terms:
     - {kind: points_visited, name: visits, by: any, weight: 50.0}

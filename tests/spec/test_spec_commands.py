@@ -68,7 +68,7 @@ def test_schema_is_json_with_dialect_title_and_loader_keys(
     assert {"name", "scenario", "sensors", "rewards", "extends", "overrides"} <= set(
         schema["properties"]
     )
-    assert set(schema["required"]) == {"name", "scenario", "sensors", "rewards"}
+    assert set(schema["required"]) == {"name", "scenario"}  # sensors, rewards: or per agent
     out = tmp_path / "editor" / "uavspec.schema.json"
     assert main(["schema", "--out", str(out)]) == 0
     assert out.read_text() == printed

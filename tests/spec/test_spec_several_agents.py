@@ -164,3 +164,17 @@ def test_a_one_agent_spec_reads_only_self_and_the_target_between() -> None:
     over["rewards.terms"][0]["between"] = ["target", "self"]
     spec = load_spec(quickstart, over)
     assert [t.kind for t in spec.rewards.terms] == ["axis_inverse_exp", "axis_distance"]
+
+
+def test_spec_wide_sensors_and_rewards_are_needed_only_by_agents_without_their_own() -> None:
+    from pathlib import Path
+
+    from uavspec.errors import SpecError
+    from uavspec.spec.loader import load_spec
+
+    specs = Path(__file__).resolve().parents[2] / "specs"
+    spec = load_spec(specs / "pursuit_1v1.yaml", {"rewards": None, "sensors": None})
+    assert spec.rewards is None and spec.sensors is None
+    assert spec.agent_rewards(1).terms[0].kind == "team_outcome"
+    with pytest.raises(SpecError, match="agents \\['uav'\\] name no rewards of their own"):
+        load_spec(specs / "quickstart.yaml", {"rewards": None})

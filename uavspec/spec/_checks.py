@@ -84,9 +84,9 @@ def _get(data: Any, *path: str | int) -> Any:
 def unique_names(spec: Spec, data: dict[str, Any], sources: SourceMap) -> list[Problem]:
     """Sensor names per agent, reward term names per reward set, algorithm labels, the fixed
     obstacles' names (where given)."""
-    problems = _unique(spec.sensors, ("sensors",), data.get("sensors"), sources, "sensor")
+    problems = _unique(spec.sensors or [], ("sensors",), data.get("sensors"), sources, "sensor")
     problems += _unique(
-        spec.rewards.terms,
+        spec.rewards.terms if spec.rewards is not None else [],
         ("rewards", "terms"),
         _get(data, "rewards", "terms"),
         sources,
@@ -288,8 +288,10 @@ def single_agent(spec: Spec, sources: SourceMap) -> list[Problem]:
     return problems
 
 
-def _objectives(rewards: Rewards, path: KeyPath, data: Any, sources: SourceMap) -> list[Problem]:
-    if rewards.scalarisation is None:
+def _objectives(
+    rewards: Rewards | None, path: KeyPath, data: Any, sources: SourceMap
+) -> list[Problem]:
+    if rewards is None or rewards.scalarisation is None:
         return []
     objectives = rewards.scalarisation.objectives
     which = "weights" if rewards.scalarisation.weights is not None else "sample"

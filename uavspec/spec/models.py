@@ -13,6 +13,7 @@ from pydantic import (
     GetJsonSchemaHandler,
     TypeAdapter,
     create_model,
+    model_validator,
 )
 from pydantic.json_schema import JsonSchemaValue
 from pydantic_core import CoreSchema
@@ -108,9 +109,20 @@ class Spec(StrictModel):
     seed: int = Field(0, ge=0, description="Master seed; every generator derives from it.")
     description: str = Field("", description="Free text for reports.")
     scenario: Scenario
-    sensors: list[SensorSpec] = Field(min_length=1, description="Observation sensors, in order.")
+    sensors: list[SensorSpec] | None = Field(
+        None,
+        min_length=1,
+        description="Observation sensors, in order: every agent's that names none of its own "
+        "(required unless every agent names its own).",
+        exclude_if=lambda value: value is None,
+    )
     actions: Actions = Field(default_factory=Actions)
-    rewards: Rewards
+    rewards: Rewards | None = Field(
+        None,
+        description="Reward terms of every agent that names none of its own (required unless "
+        "every agent names its own).",
+        exclude_if=lambda value: value is None,
+    )
     termination: Termination = Field(default_factory=Termination)
     outcomes: list[OutcomeSpec] = Field(
         default_factory=list,
@@ -133,10 +145,27 @@ class Spec(StrictModel):
         """The algorithms the study trains: those not switched off with ``enabled: false``."""
         return [a for a in self.algorithms if a.enabled]
 
+    @model_validator(mode="after")
+    def _every_agent_sensed_and_rewarded(self) -> Spec:
+        for what in ("sensors", "rewards"):
+            if getattr(self, what) is not None:
+                continue
+            bare = [a.name for a in self.scenario.agents if getattr(a, what) is None]
+            if bare:
+                raise ValueError(
+                    f"missing required key '{what}': agents {bare} name no {what} of their "
+                    f"own, so the spec needs its spec-wide '{what}'"
+                )
+        return self
+
     def agent_sensors(self, agent_index: int = 0) -> list[Any]:
         agent = self.scenario.agents[agent_index]
-        return list(agent.sensors if agent.sensors is not None else self.sensors)
+        chosen = agent.sensors if agent.sensors is not None else self.sensors
+        assert chosen is not None  # the validator's promise
+        return list(chosen)
 
     def agent_rewards(self, agent_index: int = 0) -> Rewards:
         agent = self.scenario.agents[agent_index]
-        return agent.rewards if agent.rewards is not None else self.rewards
+        chosen = agent.rewards if agent.rewards is not None else self.rewards
+        assert chosen is not None  # the validator's promise
+        return chosen

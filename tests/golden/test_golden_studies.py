@@ -109,3 +109,19 @@ def test_reduced_attacker_defender_study_matches_its_golden_file(tmp_path: Path)
     args = ["run", str(CHEN_SPEC), "--out", str(out), "--no-progress", "--no-report"]
     assert main(args) == 0
     assert main(["verify", str(out), "--golden", str(CHEN_GOLDEN)]) == 0
+
+
+RECON_SPEC = HERE / "specs" / "kallstrom2020_recon_reduced.yaml"
+RECON_GOLDEN = HERE / "golden_kallstrom2020_recon_reduced.yaml"
+
+
+def test_reduced_reconnaissance_study_matches_its_golden_file(tmp_path: Path) -> None:
+    """Fixed-wing aircraft, points of interest, a parameter schedule over the area's radius,
+    MADDPG and independent DDPG, tested at three radii: at a reduced budget, two local jobs,
+    against a golden file written by one process."""
+    if not RECON_GOLDEN.is_file():
+        pytest.fail(f"{RECON_GOLDEN.name} is missing: generate it as README.md here says")
+    out = tmp_path / "run"
+    args = ["run", str(RECON_SPEC), "--out", str(out), "--no-progress", "--no-report"]
+    assert main([*args, "--jobs", "2"]) == 0
+    assert main(["verify", str(out), "--golden", str(RECON_GOLDEN)]) == 0

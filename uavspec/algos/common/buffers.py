@@ -9,7 +9,8 @@ import torch
 class RolloutBuffer:
     """One rollout of ``T`` steps from ``N`` envs, filled in place step by step.
 
-    ``final_values[t]`` holds ``V(final_obs_t)`` on truncated steps (0 elsewhere).
+    ``final_values[t]`` holds ``V(final_obs_t)`` on truncated steps (0 elsewhere);
+    ``valid[t]`` whether the row's agent played step ``t`` (a game's dead agent did not).
     """
 
     def __init__(self, num_steps: int, num_envs: int, obs_size: int, act_size: int) -> None:
@@ -22,6 +23,7 @@ class RolloutBuffer:
         self.final_values = np.zeros((t, n), dtype=np.float64)
         self.terminated = np.zeros((t, n), dtype=bool)
         self.dones = np.zeros((t, n), dtype=bool)
+        self.valid = np.ones((t, n), dtype=bool)
 
 
 class ReplayBuffer:

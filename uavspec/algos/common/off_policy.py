@@ -79,11 +79,17 @@ class OffPolicyTrainer(BaseTrainer):
         terminated: np.ndarray,
         truncated: np.ndarray,
         infos: dict[str, Any],
+        valid: np.ndarray | None = None,
     ) -> None:
-        """Store the transitions (true next observations where episodes ended) and move on to
-        ``next_obs`` (raw, as the env returns them)."""
+        """Store the transitions (true next observations where episodes ended) of the
+        ``valid`` rows (all when None) and move on to ``next_obs`` (raw, as the env returns
+        them)."""
         real_next = self.observe(final_observations(next_obs, infos), update=False)
-        self.replay.add(self.last_obs, self.last_action, rewards, real_next, terminated)
+        if valid is None or valid.all():
+            self.replay.add(self.last_obs, self.last_action, rewards, real_next, terminated)
+        elif valid.any():
+            self.replay.add(self.last_obs[valid], self.last_action[valid], rewards[valid],
+                            real_next[valid], terminated[valid])  # fmt: skip
         self.obs = self.observe(next_obs)
         self.vector_steps += 1
 

@@ -163,7 +163,11 @@ class BaseTrainer(ABC):
         terminated: np.ndarray,
         truncated: np.ndarray,
         infos: dict[str, Any],
+        valid: np.ndarray | None = None,
     ) -> None:
+        """Take the step's outcome. ``valid`` (N,) bool: the rows whose agent played the step
+        (a game's agent that died earlier did not: its row is kept out of learning); None:
+        every row."""
         raise NotImplementedError(f"{type(self).__module__} has no step interface")
 
     def ready(self) -> bool:

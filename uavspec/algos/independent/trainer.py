@@ -6,7 +6,8 @@ Each step every member acts for its agents (learners explore through their train
 full, an off-policy training phase is due). One learner's data never enter another's.
 
 A dead agent's rows until its game ends are fed to its learner as terminal steps with reward
-0 (no value is bootstrapped past a death) and are not counted as episodes.
+0 (no value is bootstrapped past a death), are not counted as episodes and are kept out of
+learning (``valid``: no replay entry, no PPO sample); the step it died in is learned from.
 
 Training stops at ``total_timesteps`` game steps, or once ``total_games`` games have finished.
 
@@ -109,6 +110,7 @@ class Trainer:
         self.game_returns = np.zeros((env.num_envs, len(env.agents)))
         self.game_lengths = np.zeros(env.num_envs, dtype=np.int64)
         self.game_terms: dict[str, dict[str, np.ndarray]] = {}  # agent -> term -> (N,) sums
+        self.in_play = {a: np.ones(env.num_envs, dtype=bool) for a in env.agents}  # this step
         self.games_log = (logdir / GAMES_FILE).open("w", encoding="utf-8")
 
     # --- members ------------------------------------------------------------------------
@@ -208,6 +210,8 @@ class Trainer:
         n = self.env.num_envs
         for learner in self.learners:
             self._feed(learner, next_obs, rewards, terminated, truncated, infos, n)
+        restarted = infos[GAME]["done"]  # a game that ended starts again with everyone in play
+        self.in_play = {a: infos[a]["alive"] | restarted for a in self.env.agents}
         self.global_step += n
         self._count_games(rewards, infos)
         return next_obs
@@ -260,6 +264,7 @@ class Trainer:
     ) -> None:
         agents, trainer = learner.agents, learner.trainer
         alive = stack_rows({a: infos[a]["alive"] for a in agents}, agents)
+        played = stack_rows({a: self.in_play[a] for a in agents}, agents)
         reward = stack_rows(rewards, agents).astype(np.float64)
         term = stack_rows(terminated, agents)
         trunc = stack_rows(truncated, agents)
@@ -268,7 +273,9 @@ class Trainer:
         if not alive.all():
             trainer.tracker.lengths[~alive] -= 1  # a dead agent's steps are no episode's
         trainer.global_step += reward.shape[0]
-        trainer.record(stack_rows(next_obs, agents), reward, term | ~alive, trunc & alive, mine)
+        trainer.record(
+            stack_rows(next_obs, agents), reward, term | ~alive, trunc & alive, mine, played
+        )
         if trainer.ready():
             metrics = trainer.learn()
             for name, value in metrics.items():

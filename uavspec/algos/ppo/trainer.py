@@ -102,10 +102,13 @@ class Trainer(BaseTrainer):
         terminated: np.ndarray,
         truncated: np.ndarray,
         infos: dict[str, Any],
+        valid: np.ndarray | None = None,
     ) -> None:
-        """Buffer the step's rewards and ends (``V(final_obs)`` where truncated) and move on to
-        ``next_obs`` (raw, as the env returns them)."""
+        """Buffer the step's rewards and ends (``V(final_obs)`` where truncated) and which rows
+        played it (``valid``; all when None), and move on to ``next_obs`` (raw, as the env
+        returns them)."""
         b, t = self.buffer, self.step_in_rollout
+        b.valid[t] = True if valid is None else valid
         dones = terminated | truncated
         if self.reward_normalizer is not None:
             rewards = self.reward_normalizer(rewards, dones)
@@ -139,8 +142,24 @@ class Trainer(BaseTrainer):
         self.updates += 1
         return metrics
 
+    def _minibatches(self) -> list[torch.Tensor]:
+        """One epoch's shuffled minibatch indices into the flattened batch: every sample, or
+        only the valid ones when some row sat a step out (the same number of minibatches)."""
+        c, valid = self.config, self.buffer.valid
+        if valid.all():
+            order = torch.randperm(c.batch_size, generator=self.gens.minibatch, device=self.device)
+            size = c.minibatch_size
+        else:
+            rows = torch.as_tensor(np.flatnonzero(valid.reshape(-1)), device=self.device)
+            shuffle = torch.randperm(
+                rows.shape[0], generator=self.gens.minibatch, device=self.device
+            )
+            order, size = rows[shuffle], max(1, rows.shape[0] // c.num_minibatches)
+        return [order[s : s + size] for s in range(0, order.shape[0] - size + 1, size)]
+
     def update(self, advantages: np.ndarray, returns: np.ndarray) -> dict[str, float]:
-        """``update_epochs`` passes of shuffled minibatches over the flattened batch."""
+        """``update_epochs`` passes of shuffled minibatches over the flattened batch (its valid
+        samples: a game's dead agents' rows are left out)."""
         c, b = self.config, self.buffer
         obs = self.tensor(b.obs.reshape(-1, self.obs_size))
         actions = self.tensor(b.actions.reshape(-1, self.act_size))
@@ -152,9 +171,7 @@ class Trainer(BaseTrainer):
         count = 0
         approx_kl = torch.zeros(())
         for _ in range(c.update_epochs):
-            order = torch.randperm(c.batch_size, generator=self.gens.minibatch, device=self.device)
-            for start in range(0, c.batch_size - c.minibatch_size + 1, c.minibatch_size):
-                mb = order[start : start + c.minibatch_size]
+            for mb in self._minibatches():
                 mean, log_std = self.actor(obs[mb])
                 logratio = gaussian_log_prob(actions[mb], mean, log_std) - old_logprobs[mb]
                 ratio = logratio.exp()

@@ -28,3 +28,19 @@ def fast_config(kind: str, **overrides: Any) -> dict[str, Any]:
         **FAST[kind],
         **overrides,
     }
+
+
+def fast_trainer(kind: str, make_env: Any, logdir: Any, **overrides: Any) -> Any:
+    """The trainer of ``fast_config(kind, **overrides)`` on ``make_env`` (seed 3, CPU, no
+    evaluations), before training: what the checkpoint and loss tests step by hand."""
+    import importlib
+
+    from uavspec.algos import algorithm_config
+    from uavspec.spec.models import AlgorithmSpec
+
+    config = algorithm_config(AlgorithmSpec.model_validate(fast_config(kind, **overrides)))
+    module = importlib.import_module(f"uavspec.algos.{kind}.trainer")
+    return module.Trainer(
+        config, make_env, seed=3, logdir=logdir, total_timesteps=None, device="cpu",
+        eval_every=None, on_eval=None, progress=False,
+    )  # fmt: skip

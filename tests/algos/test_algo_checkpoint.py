@@ -9,32 +9,17 @@ import numpy as np
 import pytest
 import torch
 from algo_envs import make_pendulum
-from algo_fast_configs import fast_config
+from algo_fast_configs import ONE_AGENT_KINDS, fast_config, fast_trainer
 from gymnasium.vector import VectorEnv
 
-from tests.algos.algo_fast_configs import ONE_AGENT_KINDS
-from uavspec.algos import algorithm_config, load_policy, train
+from uavspec.algos import load_policy, train
 from uavspec.algos.common.checkpoint import load_checkpoint, save_checkpoint
 from uavspec.errors import CompatibilityError
 from uavspec.spec.models import AlgorithmSpec
 
 
 def _trainer(kind: str, make_env: Callable[[int, int], VectorEnv], logdir: Path, **kw: object):  # type: ignore[no-untyped-def]
-    import importlib
-
-    config = algorithm_config(AlgorithmSpec.model_validate(fast_config(kind, **kw)))
-    module = importlib.import_module(f"uavspec.algos.{kind}.trainer")
-    return module.Trainer(
-        config,
-        make_env,
-        seed=3,
-        logdir=logdir,
-        total_timesteps=None,
-        device="cpu",
-        eval_every=None,
-        on_eval=None,
-        progress=False,
-    )
+    return fast_trainer(kind, make_env, logdir, **kw)
 
 
 @pytest.mark.parametrize("kind", ONE_AGENT_KINDS)

@@ -4,7 +4,6 @@ torch computations, deterministic training, learning, checkpoints and carry-over
 from __future__ import annotations
 
 import copy
-import importlib
 import json
 from collections.abc import Callable
 from pathlib import Path
@@ -14,10 +13,10 @@ import numpy as np
 import pytest
 import torch
 from algo_envs import make_pendulum
-from algo_fast_configs import fast_config
+from algo_fast_configs import fast_config, fast_trainer
 from gymnasium.vector import VectorEnv
 
-from uavspec.algos import algorithm_config, load_policy, train
+from uavspec.algos import load_policy, train
 from uavspec.algos.common.checkpoint import load_checkpoint
 from uavspec.spec.models import AlgorithmSpec
 
@@ -29,19 +28,7 @@ V1_LOSSES = {"alpha", "entropy", "policy_loss", "qf_values", "value_loss", "vf_l
 def _trainer(
     logdir: Path, make_env: Callable[[int, int], VectorEnv] = make_pendulum, **kw: Any
 ) -> Any:
-    config = algorithm_config(AlgorithmSpec.model_validate(fast_config("sac", **kw)))
-    module = importlib.import_module("uavspec.algos.sac.trainer")
-    return module.Trainer(
-        config,
-        make_env,
-        seed=3,
-        logdir=logdir,
-        total_timesteps=None,
-        device="cpu",
-        eval_every=None,
-        on_eval=None,
-        progress=False,
-    )
+    return fast_trainer("sac", make_env, logdir, **kw)
 
 
 def _batch() -> dict[str, torch.Tensor]:

@@ -9,6 +9,7 @@ import numpy as np
 
 from uavspec.sim import _jit
 from uavspec.sim._jit import Backend
+from uavspec.sim.rotation import quat_from_yaw
 from uavspec.sim.types import BodyState, State
 from uavspec.spec.base import StrictModel
 
@@ -88,3 +89,16 @@ class Dynamics(ABC, Generic[ConfigT]):
     @abstractmethod
     def body(self, state: State) -> BodyState:
         """Rigid-body view of ``state``."""
+
+
+def yaw_only_body(state: State) -> BodyState:
+    """The body of a model whose attitude is its heading alone (``yaw`` (N,) [rad], turning at
+    ``yaw_rate`` (N,) [rad/s]): level, with body rates ``(0, 0, yaw_rate)``."""
+    omega = np.zeros((state["yaw"].shape[0], 3))
+    omega[:, 2] = state["yaw_rate"]
+    return BodyState(
+        position=state["position"],
+        velocity=state["velocity"],
+        attitude=quat_from_yaw(state["yaw"]),
+        angular_velocity=omega,
+    )

@@ -62,9 +62,8 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, model_validator
 
-from uavspec.sim.dynamics.base import Dynamics
+from uavspec.sim.dynamics.base import Dynamics, yaw_only_body
 from uavspec.sim.dynamics.registry import DYNAMICS
-from uavspec.sim.rotation import quat_from_yaw
 from uavspec.sim.types import BodyState, State
 from uavspec.spec.base import PositiveFloat, Scalar, StrictModel
 
@@ -235,15 +234,7 @@ class FixedWingPlanar(Dynamics[FixedWingPlanarConfig]):
         return state["position"]
 
     def body(self, state: State) -> BodyState:
-        n = state["yaw"].shape[0]
-        omega = np.zeros((n, 3))
-        omega[:, 2] = state["yaw_rate"]
-        return BodyState(
-            position=state["position"],
-            velocity=state["velocity"],
-            attitude=quat_from_yaw(state["yaw"]),
-            angular_velocity=omega,
-        )
+        return yaw_only_body(state)
 
 
 def _velocity(speed: np.ndarray, yaw: np.ndarray) -> np.ndarray:

@@ -19,9 +19,9 @@ import numpy as np
 from pydantic import Field
 
 from uavspec.sim.dynamics import _point_mass_kernel
-from uavspec.sim.dynamics.base import Dynamics
+from uavspec.sim.dynamics.base import Dynamics, yaw_only_body
 from uavspec.sim.dynamics.registry import DYNAMICS
-from uavspec.sim.rotation import quat_from_yaw, rotate_by_yaw
+from uavspec.sim.rotation import rotate_by_yaw
 from uavspec.sim.types import BodyState, State
 from uavspec.spec.base import NonNegativeFloat, PositiveFloat, StrictModel
 
@@ -130,12 +130,4 @@ class PointMass(Dynamics[PointMassConfig]):
                 np.ascontiguousarray(state["yaw_rate"], dtype=np.float64),
             )
             return BodyState(state["position"], state["velocity"], attitude, omega)
-        n = state["yaw"].shape[0]
-        omega = np.zeros((n, 3))
-        omega[:, 2] = state["yaw_rate"]
-        return BodyState(
-            position=state["position"],
-            velocity=state["velocity"],
-            attitude=quat_from_yaw(state["yaw"]),
-            angular_velocity=omega,
-        )
+        return yaw_only_body(state)

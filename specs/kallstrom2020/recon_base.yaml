@@ -6,7 +6,16 @@
 # for each aircraft); the episode ends when every point is visited, or after 300 steps.
 #   uavspec run specs/kallstrom2020/recon_fix10.yaml     (or recon_fix5, recon_fix20, recon_cur1-3)
 # Choices where the paper is silent: Mach 0.6 (the speed is not stated; the speed channel is
-# locked), decisions every 1 s in two physics steps, altitude 5 km, the world a 80 km square.
+# locked), decisions every 1 s in two physics steps, altitude 5 km, the world a 200 km square:
+# from the edge of the largest area (20 km) an aircraft flies at most 61 km in 300 s, so none
+# can leave it (an aircraft that left the world would stop paying -1 per step: leaving would
+# pay better than searching).
+#
+# The budget (the paper: 50,000 episodes per run, about 15M env steps): 400,000 env steps per
+# run (1/37), trained twice as often as the original MADDPG code (a gradient step per agent
+# every 50 env steps instead of 100) so that fewer episodes are used harder; the curricula
+# switch at the paper's fractions of the run (recon_cur*.yaml). reports/kallstrom2020/ argues
+# it and shows what it changes.
 name: kallstrom2020_recon
 seed: 0
 description: >
@@ -14,7 +23,7 @@ description: >
   radius R.
 
 scenario:
-  world: {shape: box, x: [-40000, 40000], y: [-40000, 40000], ground: 0.0, ceiling: 10000.0}
+  world: {shape: box, x: [-100000, 100000], y: [-100000, 100000], ground: 0.0, ceiling: 10000.0}
   target: {spawn: {kind: fixed, position: [0, 0, 9000]}, radius: 1.0}  # unused: points instead
   physics: {dt: 0.5, action_repeat: 2}   # a decision every 1 s
   parameters: {R: 10000.0}                # the area's radius [m]: one value per env and episode
@@ -56,25 +65,16 @@ outcomes:
   - {kind: all_visited, name: searched, winner: blue}
   - {kind: time_limit, name: time_up, winner: tie}
 
-# MADDPG (the paper's method) and independent DDPG (its baseline): gamma 0.95, Adam 1e-2,
-# 2 x 64 ReLU (the paper); the rest the original MADDPG code's defaults.
+# MADDPG (the paper's method for this task): gamma 0.95, Adam 1e-2, 2 x 64 ReLU (the paper);
+# the rest the original MADDPG code's defaults, but for train_every (see the budget above).
 algorithms:
   - kind: maddpg
     name: maddpg
-    num_envs: 16
-    total_timesteps: 200000   # a short run; the paper trains 50,000 episodes per run
+    num_envs: 128
+    total_timesteps: 400000   # the paper trains 50,000 episodes per run (about 15M steps)
+    train_every: 50
     roles:
       aircraft: {team: blue}    # one actor for both aircraft, a critic each
-  - kind: independent
-    name: ddpg
-    num_envs: 16
-    total_timesteps: 200000   # a short run; the paper trains 50,000 episodes per run
-    roles:
-      aircraft:
-        team: blue
-        algorithm: {kind: ddpg, gamma: 0.95, policy_lr: 1.0e-2, q_lr: 1.0e-2, batch_size: 1024,
-                    tau: 0.01, learning_starts: 10000, actor: {hidden: [64, 64], activation: relu},
-                    critic: {hidden: [64, 64], activation: relu}}
 
 curriculum:
   stages:
@@ -85,9 +85,11 @@ curriculum:
       eval_episodes: 20
       select: {metric: eval/aircraft/episodic_return, mode: max}
 
-# Table II: the trained aircraft at R = 5, 10 and 20 km (1000 evaluations in the paper).
+# Table II: the trained aircraft at R = 5, 10 and 20 km, 1000 test games each (the paper's
+# 1000 evaluations), the same games for every variant.
 evaluation:
-  episodes: 200
+  episodes: 1000
+  num_envs: 500
   deterministic: true
   scenarios:
     - {name: r5km, overrides: {scenario.parameters.R: 5000.0}, set: final}

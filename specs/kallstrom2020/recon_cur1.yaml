@@ -1,7 +1,7 @@
 # Källström & Heintz (2020), reconnaissance, curriculum Cur1 (Table I): the area radius R is
 # drawn per episode, uniformly from [5,5], [5,10], [10,15], [10,20] km, switching at
 # episodes 0/10k/20k/30k of the paper's 50,000. Here the switches come at the same fractions of
-# the run's env steps (20 %, 40 %, 60 % of 200,000), the last interval to the end.
+# the run's env steps (20 %, 40 %, 60 % of 400,000), the last interval to the end.
 # Tested at 5, 10 and 20 km (recon_base.yaml).
 #   uavspec run specs/kallstrom2020/recon_cur1.yaml
 extends: recon_base.yaml
@@ -16,7 +16,7 @@ curriculum:
       eval_episodes: 20
       select: {metric: eval/aircraft/episodic_return, mode: max}
       parameter_schedule:
-        - {path: scenario.parameters.R, low: 5000.0, high: 5000.0, until_step: 40000}
-        - {path: scenario.parameters.R, low: 5000.0, high: 10000.0, until_step: 80000}
-        - {path: scenario.parameters.R, low: 10000.0, high: 15000.0, until_step: 120000}
+        - {path: scenario.parameters.R, low: 5000.0, high: 5000.0, until_step: 80000}
+        - {path: scenario.parameters.R, low: 5000.0, high: 10000.0, until_step: 160000}
+        - {path: scenario.parameters.R, low: 10000.0, high: 15000.0, until_step: 240000}
         - {path: scenario.parameters.R, low: 10000.0, high: 20000.0}

@@ -282,6 +282,12 @@ def test_evaluate_plays_a_game_checkpoint_and_a_script_in_its_place(
     assert record["episodes"] == 12
     assert sum(w["count"] for w in record["wins"].values()) + record["ties"]["count"] <= 12
     assert set(record["returns_by_role"]) == {"pursuer", "evader"}
+    # one team per side here: a team's per-game returns are its role's
+    for role, team in (("pursuer", "pursuers"), ("evader", "evaders")):
+        games = record["returns_by_team"][team]["games"]
+        assert len(games) == 12
+        assert np.mean(games) == pytest.approx(record["returns_by_role"][role])
+        assert record["returns_by_team"][team]["std"] == pytest.approx(np.std(games))
     assert main(["evaluate", str(result.checkpoint), str(PURSUIT), "--play", "x=script:hold"]) == 2
 
 

@@ -338,6 +338,13 @@ class BatchedGame:
             raise RuntimeError("call reset() before reading positions")
         return {n: b.position for n, b in bodies(self.world, self.state).items()}
 
+    def points_of_interest(self) -> np.ndarray | None:
+        """(N, K, 3) points of interest [m] of the games now (``scenario.points``); None
+        without them."""
+        if self.state is None:
+            raise RuntimeError("call reset() before reading points")
+        return None if self.state.points is None else self.state.points.copy()
+
     def view(self, agent: str) -> GameView:
         """What a policy of ``agent`` may read of the N games now: every body, the target, the
         agent's action channels (its group's ``scene.action_names``) and the alive masks."""

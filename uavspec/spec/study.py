@@ -198,8 +198,18 @@ class ScheduleSegment(StrictModel):
     )
     low: float = Field(description="Lower bound of the per-episode draw.")
     high: float = Field(description="Upper bound of the per-episode draw.")
-    until_episode: int | None = Field(None, ge=1, description="Episodes (all envs) it lasts.")
-    until_step: int | None = Field(None, ge=1, description="Env steps (all envs) it lasts.")
+    until_episode: int | None = Field(
+        None,
+        ge=1,
+        description="Current until this many episodes have finished since the stage began "
+        "(summed over the envs).",
+    )
+    until_step: int | None = Field(
+        None,
+        ge=1,
+        description="Current until this many env steps were taken since the stage began "
+        "(summed over the envs).",
+    )
 
     @model_validator(mode="after")
     def _valid(self) -> ScheduleSegment:

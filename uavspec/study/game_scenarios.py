@@ -5,7 +5,9 @@ The record keeps the one-agent schema's headline fields, read for the *primary* 
 team of the first learning role): ``successes`` / ``success_rate`` / ``success_interval``
 are its wins. ``wins`` holds every team's (count, rate, Wilson interval), ``ties`` the
 ties', ``outcomes`` the count of each game outcome, ``returns_by_role`` each role's mean
-episode return.
+episode return (over its agents and games), ``returns_by_team`` each team's return per game
+(summed over its agents, as papers of cooperative teams report it): its mean, standard
+deviation and every game's value, in the order the games were played.
 """
 
 from __future__ import annotations
@@ -72,6 +74,7 @@ def evaluate_games(
     winners: list[str] = []
     outcomes: list[str] = []
     returns: dict[str, list[float]] = {}
+    team_returns: dict[str, list[float]] = {}
     lengths: list[float] = []
     left, batch = episodes, 0
     teams: list[str] = []
@@ -89,6 +92,12 @@ def evaluate_games(
         for member in members:
             values = np.concatenate([played["returns"][a] for a in member.agents])
             returns.setdefault(member.name, []).extend(values.tolist())
+        for team in teams:
+            summed = sum(
+                (played["returns"][a] for a in env.agents if env.teams[a] == team),
+                start=np.zeros(n),
+            )
+            team_returns.setdefault(team, []).extend(summed.tolist())
         left -= n
         batch += 1
     assert primary is not None
@@ -105,8 +114,20 @@ def evaluate_games(
         "interval_method": "wilson",
         **{k: v for k, v in counts.items() if k != "games"},
         "returns_by_role": {name: fmean(v) for name, v in returns.items()},
+        "returns_by_team": {team: return_summary(v) for team, v in team_returns.items()},
         "mean_return": fmean(next(iter(returns.values()))),
         "mean_length": fmean(lengths),
+    }
+
+
+def return_summary(values: list[float]) -> dict[str, Any]:
+    """``mean``, ``std`` (population, as over the games played) and ``games`` (every value,
+    rounded to 6 decimals) of per-game returns."""
+    array = np.asarray(values, dtype=np.float64)
+    return {
+        "mean": float(array.mean()),
+        "std": float(array.std()),
+        "games": [round(float(v), 6) for v in array],
     }
 
 

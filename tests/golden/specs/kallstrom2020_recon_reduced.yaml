@@ -1,7 +1,7 @@
 # The reconnaissance task of Källström & Heintz 2020 (specs/kallstrom2020/recon_cur1.yaml) at a
 # reduced budget for `make test`: two fixed-wing aircraft, points of interest, curriculum Cur1
-# over the area radius (parameter_schedule), MADDPG beside independent DDPG, tested at 5, 10
-# and 20 km; 3,000 game steps per algorithm, 10 test episodes per radius (seconds).
+# over the area radius (parameter_schedule), MADDPG, tested at 5, 10
+# and 20 km; 3,000 game steps, 10 test episodes per radius (seconds).
 extends: ../../../specs/kallstrom2020/recon_cur1.yaml
 name: kallstrom2020-recon-reduced
 overrides:
@@ -11,10 +11,6 @@ overrides:
   algorithms.maddpg.learning_starts: 512
   algorithms.maddpg.batch_size: 64
   algorithms.maddpg.train_every: 50
-  algorithms.ddpg.total_timesteps: 3000
-  algorithms.ddpg.num_envs: 8
-  algorithms.ddpg.roles.aircraft.algorithm.learning_starts: 512
-  algorithms.ddpg.roles.aircraft.algorithm.batch_size: 64
   evaluation.episodes: 10
   evaluation.num_envs: 10
 curriculum:

@@ -1,0 +1,226 @@
+"""The reconnaissance study of Källström & Heintz (2020), end to end: train, collect, render.
+
+1. **Train.** ``uavspec run`` of each variant ``specs/kallstrom2020/recon_VARIANT.yaml``
+   (Fix5, Fix10, Fix20: a fixed area radius; Cur1-3: the radius drawn per episode from the
+   intervals of Table I) for each seed (``--set seed=S``), ``--jobs`` runs at a time, each in
+   ``RUNS/VARIANT/seed-S`` (a killed study resumes: a finished run is read back, an unfinished
+   one goes on).
+2. **Collect** into ``OUT`` (``reports/kallstrom2020``) the files every number of the report
+   is read from: ``results/VARIANT-seedS.json`` (the run's results.json: its final test at
+   R = 5, 10 and 20 km, every test game's return summed over both aircraft),
+   ``curves/VARIANT-seedS.json`` (the training games in windows of ``WINDOW``: mean summed
+   return, share searched, the radii drawn), ``checkpoints/VARIANT-seedS.pt`` (the trained
+   actor and critics) and ``trajectories.json`` (a few test games of the seed-0 checkpoints
+   replayed with their paths).
+3. **Render** ``OUT/README.md`` and ``OUT/plots/`` with ``runners/kallstrom2020_report.py``.
+
+Usage: python runners/kallstrom2020.py [--seeds 0 1 2 3 4] [--jobs 2]
+       [--variants fix5 ...] [--runs runs/kallstrom2020] [--out reports/kallstrom2020]
+       [--collect-only] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+SPECS = ROOT / "specs" / "kallstrom2020"
+VARIANTS = ("fix5", "fix10", "fix20", "cur1", "cur2", "cur3")
+STAGE, ALGORITHM = "main", "maddpg"
+WINDOW = 50  # training games per point of the learning curves
+TRAJECTORY_GAMES = 3  # per test radius, from the seed-0 checkpoint of each variant
+
+
+def run_dir(runs: Path, variant: str, seed: int) -> Path:
+    return runs / variant / f"seed-{seed}"
+
+
+def train_one(
+    runs: Path, variant: str, seed: int, quick: bool = False
+) -> tuple[str, int, float, int]:
+    """One ``uavspec run`` (resumed if its folder exists; ``quick``: its smoke-run budget);
+    (variant, seed, wall s, exit code)."""
+    out = run_dir(runs, variant, seed)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    command = [
+        sys.executable, "-m", "uavspec", "run", str(SPECS / f"recon_{variant}.yaml"),
+        "--set", f"seed={seed}", "--out", str(out), "--no-report", "--no-progress", "--quiet",
+    ]  # fmt: skip
+    if quick:
+        command.append("--quick")
+    start = time.perf_counter()
+    log = (out.parent / f"seed-{seed}.log").open("w", encoding="utf-8")
+    with log:
+        code = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
+    return variant, seed, time.perf_counter() - start, code
+
+
+def train_all(
+    runs: Path, variants: list[str], seeds: list[int], jobs: int, quick: bool = False
+) -> dict[str, float]:
+    """Every (variant, seed) run, ``jobs`` at a time, the slowest variants (the largest areas,
+    the longest episodes) first; their wall times [s] by ``VARIANT-seedS``."""
+    order = sorted(variants, key=lambda v: v in ("fix5", "fix10"))
+    chains = [(v, s) for s in seeds for v in order]
+    walls: dict[str, float] = {}
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        for variant, seed, wall, code in pool.map(lambda c: train_one(runs, *c, quick=quick), chains):
+            name = f"{variant}-seed{seed}"
+            if code != 0:
+                log = run_dir(runs, variant, seed).parent / f"seed-{seed}.log"
+                sys.exit(f"{name} failed (exit {code}); see {log}")
+            walls[name] = wall
+            print(f"{name}: {wall / 60:.1f} min", flush=True)
+    return walls
+
+
+def _slot(runs: Path, variant: str, seed: int) -> Path:
+    """The run's one trial folder (one stage, one trial)."""
+    slots = sorted((run_dir(runs, variant, seed) / "tb" / STAGE / ALGORITHM).glob("slot-*"))
+    if len(slots) != 1:
+        raise SystemExit(f"{run_dir(runs, variant, seed)}: expected one trial, found {slots}")
+    return slots[0]
+
+
+def curve(games_file: Path) -> dict[str, Any]:
+    """The training games of a run in windows of ``WINDOW`` games (in the order they ended):
+    the games and env steps done at each window's end, the mean return summed over the
+    aircraft, the share of games where every point was visited, and the mean length."""
+    games = [json.loads(line) for line in games_file.read_text().splitlines() if line]
+    steps = np.cumsum([g["length"] for g in games])
+    points: dict[str, list[float]] = {k: [] for k in ("games", "steps", "return", "searched",
+                                                        "length")}  # fmt: skip
+    for end in range(WINDOW, len(games) + 1, WINDOW):
+        window = games[end - WINDOW : end]
+        points["games"].append(end)
+        points["steps"].append(int(steps[end - 1]) * 1.0)
+        points["return"].append(round(float(np.mean([sum(g["returns"].values()) for g in window])), 3))
+        points["searched"].append(float(np.mean([g["outcome"] == "searched" for g in window])))
+        points["length"].append(round(float(np.mean([g["length"] for g in window])), 2))
+    return {"window": WINDOW, "total_games": len(games), **points}
+
+
+def collect(
+    runs: Path, out: Path, variants: list[str], seeds: list[int], walls: dict[str, float]
+) -> None:
+    for sub in ("results", "curves", "checkpoints"):
+        (out / sub).mkdir(parents=True, exist_ok=True)
+    for variant in variants:
+        for seed in seeds:
+            name, slot = f"{variant}-seed{seed}", _slot(runs, variant, seed)
+            results = json.loads((run_dir(runs, variant, seed) / "results.json").read_text())
+            _write(out / "results" / f"{name}.json", results)
+            _write(out / "curves" / f"{name}.json", curve(slot / "games.jsonl"))
+            shutil.copyfile(slot / "checkpoint.pt", out / "checkpoints" / f"{name}.pt")
+    if walls:
+        previous = out / "timing.json"
+        timing = json.loads(previous.read_text()) if previous.exists() else {"runs": {}}
+        timing["runs"].update(walls)
+        timing["seeds"] = seeds
+        _write(previous, timing)
+    _write(out / "trajectories.json", trajectories(out, variants, seeds[0]))
+
+
+def _write(path: Path, value: Any) -> None:
+    path.write_text(json.dumps(value, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+
+
+def trajectories(out: Path, variants: list[str], seed: int) -> dict[str, Any]:
+    """A few test games (deterministic actions, the final test's seed) of each variant's
+    seed-``seed`` checkpoint with both aircraft's paths and the points of interest:
+    variant -> scenario -> list of games."""
+    from uavspec.study.runner import load_plan
+    from uavspec.study.scenario_cells import evaluation_seed
+
+    found: dict[str, Any] = {}
+    for variant in variants:
+        checkpoint = out / "checkpoints" / f"{variant}-seed{seed}.pt"
+        plan = load_plan(SPECS / f"recon_{variant}.yaml")
+        test_seed = int(evaluation_seed(plan)) + seed
+        found[variant] = {
+            scenario.name: _play(checkpoint, scenario.spec, seed=test_seed)
+            for scenario in plan.scenarios
+        }
+    return found
+
+
+def _play(checkpoint: Path, spec: Any, *, seed: int) -> list[dict[str, Any]]:
+    """``TRAJECTORY_GAMES`` games of the checkpoint's aircraft on ``spec`` with each
+    aircraft's position after every decision, the points and when each was visited."""
+    from uavspec.algos.independent.checkpoint import game_members
+    from uavspec.envs.game import BatchedGame
+    from uavspec.envs.multi_vector import GameVectorEnv
+
+    n = TRAJECTORY_GAMES
+    members = game_members(checkpoint, GameVectorEnv(spec, n, seed=seed), seed=seed)
+    game = BatchedGame(spec, n, seed)
+    obs = game.reset()
+    points = game.points_of_interest()
+    paths = {a: [p.copy()] for a, p in game.positions().items()}
+    lengths = np.zeros(n, dtype=np.int64)
+    ends: list[dict[str, str]] = [{} for _ in range(n)]
+    while not game.done.all():
+        running = ~game.done
+        actions: dict[str, np.ndarray] = {}
+        for member in members:
+            actions.update(member.evaluate(obs, {}, deterministic=True))
+        step = game.step(actions)
+        obs = step.observation
+        for a, p in game.positions().items():
+            paths[a].append(p.copy())
+        lengths += running
+        info = next(iter(step.infos.values()))
+        for i in np.flatnonzero(running & game.done):
+            ends[i] = {"outcome": str(info["outcome"][i]), "winner": str(info["winner"][i])}
+    return [
+        {
+            **ends[i],
+            "length": int(lengths[i]),
+            "points": points[i].round(1).tolist(),
+            "paths": {
+                a: np.stack(p)[: lengths[i] + 1, i, :2].round(1).tolist()
+                for a, p in paths.items()
+            },
+        }
+        for i in range(n)
+    ]
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS)
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--runs", type=Path, default=ROOT / "runs" / "kallstrom2020")
+    p.add_argument("--out", type=Path, default=ROOT / "reports" / "kallstrom2020")
+    p.add_argument("--collect-only", action="store_true", help="skip training (runs exist)")
+    p.add_argument("--quick", action="store_true", help="smoke-run budgets (checks the chain)")
+    args = p.parse_args()
+    start = time.perf_counter()
+    walls = (
+        {}
+        if args.collect_only
+        else train_all(args.runs, args.variants, args.seeds, args.jobs, args.quick)
+    )
+    collect(args.runs, args.out, args.variants, args.seeds, walls)
+    if walls:
+        timing = json.loads((args.out / "timing.json").read_text())
+        timing["study_wall_s"] = time.perf_counter() - start
+        timing["jobs"] = args.jobs
+        _write(args.out / "timing.json", timing)
+    subprocess.check_call([sys.executable, str(ROOT / "runners" / "kallstrom2020_report.py"),
+                           "--out", str(args.out)])  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

@@ -71,3 +71,47 @@ def test_two_workers_share_the_study(tmp_path: Path) -> None:
         for summary in optuna.get_all_study_summaries(storage):
             if summary.study_name.startswith(f"{name}:"):
                 optuna.delete_study(study_name=summary.study_name, storage=storage)
+
+
+RECON = ROOT / "tests" / "golden" / "specs" / "kallstrom2020_recon_reduced.yaml"
+
+
+def test_workers_share_a_game_study_and_its_seed_chains(tmp_path: Path) -> None:
+    """How the reconnaissance study runs at full scale: one PostgreSQL study of a spec with
+    `evaluation.repeat_seeds`; every worker takes trials, then the seeds' chains."""
+    assert URL is not None
+    name = f"pg-recon-{uuid.uuid4().hex[:8]}"
+    args = ("--out", str(tmp_path), "--storage", URL, "--set", f"name={name}",
+            "--set", "evaluation.repeat_seeds=[1, 2]", "--no-progress", "--poll", "0.5")  # fmt: skip
+    workers = [
+        subprocess.Popen(
+            cli("worker", str(RECON), *args), env=cli_env(), stderr=subprocess.PIPE, text=True
+        )
+        for _ in range(2)
+    ]
+    storage = open_storage(URL, heartbeat=False)
+    try:
+        for worker in workers:
+            _, stderr = worker.communicate(timeout=300)
+            assert worker.returncode == 0, stderr
+        # every chain is finished: the final `uavspec run` only gathers the results
+        for seed in (1, 2):
+            assert (tmp_path / "repeats" / f"seed-{seed}" / "maddpg.evaluation.json").is_file()
+        final = run_cli("run", str(RECON), *args, "--no-report")
+        assert final.returncode == 0, final.stderr
+        algorithm = read_results(tmp_path)["algorithms"]["maddpg"]
+        (stage,) = algorithm["stages"]
+        assert [t["state"] for t in stage["trials"]] == ["COMPLETE"]
+        study = optuna.load_study(study_name=stage["study_name"], storage=storage)
+        assert [t.state for t in study.get_trials()] == [TrialState.COMPLETE]  # run once
+        for scenario in ("r5km", "r10km", "r20km"):
+            repeats = algorithm["scenarios"][scenario]["seed_repeats"]
+            assert repeats["seeds"] == [1, 2]
+            assert [e["episodes"] for e in repeats["evaluations"]] == [10, 10]
+    finally:
+        for worker in workers:
+            if worker.poll() is None:
+                worker.kill()
+        for summary in optuna.get_all_study_summaries(storage):
+            if summary.study_name.startswith(f"{name}:"):
+                optuna.delete_study(study_name=summary.study_name, storage=storage)

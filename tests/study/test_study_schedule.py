@@ -160,3 +160,14 @@ def test_a_tiny_scheduled_game_study_runs(tmp_path: Path) -> None:
     ]
     segments = [m[f"charts/schedule/{R}"] for m in metrics if f"charts/schedule/{R}" in m]
     assert segments and segments[-1] == 1.0
+
+
+def test_a_quick_run_divides_the_switch_points_like_the_budget() -> None:
+    spec = Path(__file__).resolve().parents[2] / "specs" / "kallstrom2020" / "recon_cur1.yaml"
+    full, quick = load_plan(spec), load_plan(spec, quick=True)
+    steps = [s.until_step for s in full.units[0].stage.parameter_schedule]
+    assert steps[:3] == [80_000, 160_000, 240_000] and steps[3] is None
+    assert [s.until_step for s in quick.units[0].stage.parameter_schedule] == [
+        8_000, 16_000, 24_000, None
+    ]
+    assert quick.units[0].total_timesteps == full.units[0].total_timesteps // 10

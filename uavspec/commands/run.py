@@ -24,8 +24,9 @@ Output: progress bars and the summary tables on a terminal; redirected, the summ
 plain text at their full width. --no-progress keeps the summary, --quiet prints nothing on
 success (warnings and errors go to stderr).
 
---quick: budgets (timesteps, episodes) and eval_every / 10, at most 2 trials per stage,
-at most 10 episodes per training evaluation, 20 final evaluation episodes, 2 repeat seeds;
+--quick: budgets (timesteps, episodes), eval_every and schedule switch points / 10, at most
+2 trials per stage, at most 10 episodes per training evaluation, 20 final evaluation
+episodes, 2 repeat seeds;
 default --out runs/NAME-quick.
 
 Outputs in RUN: manifest.json, optuna.db (default storage), tb/STAGE/ALGO/slot-K/ (TensorBoard

@@ -20,7 +20,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="run trials of a study shared through an Optuna RDB storage",
         description="Loop: take the first (algorithm, stage) with a free trial slot whose "
         "previous stage is finished, run one trial, repeat; wait while the only work left runs "
-        "elsewhere; exit when every planned trial is finished.",
+        "elsewhere; then retrain the selected chains with the evaluation's repeat_seeds that "
+        "no other process has claimed (claims live in the shared --out folder); exit when "
+        "every planned trial and chain is finished.",
     )
     add_study_arguments(p)
     p.add_argument(

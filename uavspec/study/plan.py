@@ -43,7 +43,8 @@ QUICK = {
     "max_layouts": 4,
     "max_episodes_per_layout": 5,
 }
-"""``--quick``: budgets (timesteps, episodes) and ``eval_every`` divided by 10, at most 2
+"""``--quick``: budgets (timesteps, episodes), ``eval_every`` and the switch points of a
+``parameter_schedule`` divided by 10, at most 2
 trials per stage, at most 10 episodes per evaluation during training, at most 20 final
 evaluation episodes per scenario (at most 4 layouts x 5 episodes) and 2 repeat seeds."""
 
@@ -203,6 +204,7 @@ def _unit(spec: Spec, algo: AlgorithmSpec, index: int, stage: Stage, quick: bool
     if quick:
         trials = min(trials, QUICK["max_trials"])
         eval_episodes = min(eval_episodes, QUICK["max_eval_episodes"])
+        stage = _quick_schedule(stage, divisor)
     return Unit(
         algo=algo,
         stage_index=index,
@@ -215,6 +217,24 @@ def _unit(spec: Spec, algo: AlgorithmSpec, index: int, stage: Stage, quick: bool
         eval_every=max(1, eval_every),
         eval_episodes=eval_episodes,
     )
+
+
+def _quick_schedule(stage: Stage, divisor: int) -> Stage:
+    """The stage with its ``parameter_schedule`` switch points divided like its budget (a
+    curriculum keeps its shape in a smoke run)."""
+    if not stage.parameter_schedule:
+        return stage
+    segments = [
+        segment.model_copy(
+            update={
+                key: max(1, value // divisor)
+                for key in ("until_episode", "until_step")
+                if (value := getattr(segment, key)) is not None
+            }
+        )
+        for segment in stage.parameter_schedule
+    ]
+    return stage.model_copy(update={"parameter_schedule": segments})
 
 
 def _quick_evaluation(evaluation: Evaluation) -> Evaluation:

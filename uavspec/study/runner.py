@@ -7,8 +7,10 @@ running elsewhere it polls (sleeping ``poll_s``), and gives up after ``max_idle_
 any trial finishing. Stage ``s + 1`` of an algorithm starts only once every slot of stage
 ``s`` is finished, whichever worker finished it.
 
-Once an algorithm's last stage is finished, the processes of ``uavspec run`` (not the
-``uavspec worker`` ones) also take its repeated-seed chains (:mod:`uavspec.study.repeats`).
+Once an algorithm's last stage is finished, every process (``uavspec run``, its ``--jobs``
+helpers and ``uavspec worker``) also takes its repeated-seed chains
+(:mod:`uavspec.study.repeats`; claimed by files in the shared run folder), so a study's seeds
+spread over the machines as its trials do.
 
 ``jobs=J`` runs J - 1 more local processes beside this one, on the same storage. Results are
 identical to one process: a slot whose sampling or pruning could depend on the other trials of
@@ -269,17 +271,18 @@ def run_worker(
     poll_s: float = 2.0,
     max_idle_s: float = 6 * 3600,
 ) -> dict[str, str]:
-    """Run trials of the study in ``storage`` (shared with other workers) until none is left.
+    """Run trials of the study in ``storage`` (shared with other workers) until none is left,
+    then the repeated-seed chains nobody else has claimed.
 
-    ``out`` is the shared run folder (checkpoints, TensorBoard): the same path for every
-    worker. Returns the failed chains (label -> message)."""
+    ``out`` is the shared run folder (checkpoints, TensorBoard, the chains' claims): the same
+    path for every worker. Returns the failed chains (label -> message)."""
     plan = load_plan(spec_file, overrides, quick=quick)
     run_dir = Path(out) if out is not None else default_run_dir(plan)
     ctx, _ = _context(plan, run_dir, storage, Hooks(), device)
     units, trials = _progress_start(ctx)
     with progress_hooks(plan, progress, units, trials) as hooks:
         ctx.hooks = hooks
-        return work(ctx, poll_s=poll_s, max_idle_s=max_idle_s)
+        return work(ctx, poll_s=poll_s, max_idle_s=max_idle_s, repeats=True)
 
 
 def run_study(

@@ -87,15 +87,16 @@ def compile_agent(
 
 
 def group_agents(spec: Spec) -> list[list[int]]:
-    """The agents' indexes in groups: equal dynamics config and sensors (so equal action
-    channels) share a group, in order of first appearance; each group in scenario order."""
+    """The agents' indexes in groups: equal dynamics config, sensors and goal choice (so equal
+    action channels) share a group, in order of first appearance; each group in scenario order."""
     groups: list[list[int]] = []
     agents = spec.scenario.agents
     for i, agent in enumerate(agents):
         for group in groups:
             first = group[0]
             same_sensors = spec.agent_sensors(first) == spec.agent_sensors(i)
-            if agents[first].dynamics == agent.dynamics and same_sensors:
+            same_goals = agents[first].goal_choice == agent.goal_choice
+            if agents[first].dynamics == agent.dynamics and same_sensors and same_goals:
                 group.append(i)
                 break
         else:
@@ -115,7 +116,7 @@ def compile_world(spec: Spec, *, backend: Backend | None = None) -> World:
         groups.append(
             Group(
                 names, tuple(indices), compiled.dynamics, compiled.scene, compiled.sensors,
-                compiled.locked,
+                compiled.locked, spec.scenario.agents[indices[0]].goal_choice,
             )
         )  # fmt: skip
     obstacles = spec.scenario.obstacles

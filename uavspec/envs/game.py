@@ -37,6 +37,7 @@ from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
 from uavspec.sim import _jit
 from uavspec.sim._jit import Backend
+from uavspec.sim.goals import flat_action
 from uavspec.sim.types import OUTCOMES, Frame, GameResult, Transition
 from uavspec.sim.world import (
     GAME_EVENTS,
@@ -63,6 +64,8 @@ _EVENT_NAMES = np.asarray(GAME_EVENTS, dtype=object)
 _CRASH_AGENT = len(OUTCOMES)  # the code of crash_agent in GAME_EVENTS
 
 Obs = dict[str, np.ndarray]
+Action = np.ndarray | tuple[np.ndarray, np.ndarray]
+"""One agent's batched action: (N, A), or a goal-choice agent's ``(index (N,), box (N, C))``."""
 
 
 class GameStep(NamedTuple):
@@ -128,7 +131,8 @@ class BatchedGame:
             rewards = spec.agent_rewards(i)
             self.rewards[name] = RewardFunction(rewards, group.scene, num_envs, rng_reward)
             compiled = _Compiled(group.sensors, group.scene.action_names)
-            self.spaces[name] = compiled_spaces(compiled, rewards)  # type: ignore[arg-type]
+            goals = () if group.goal_choice is None else group.goal_choice.names
+            self.spaces[name] = compiled_spaces(compiled, rewards, goals)  # type: ignore[arg-type]
         self._outcome_names = np.asarray(self.world.outcome_names, dtype=object)
         self.state: WorldState | None = None
         self.frames: tuple[Frame, ...] = ()
@@ -153,10 +157,23 @@ class BatchedGame:
             self.state = initial(self.world, draws, mask, self.streams, self.state)
             for reward in self.rewards.values():
                 reward.reset(mask)
+            shared = self._shared_preferences
+            for reward in shared[1:]:  # one theta per game: the first shared agent's draw
+                reward.share_preference(shared[0], mask)
             self.done = self.done & ~mask
             self.frames = frames_of(self.world, self.state)
         assert self.state is not None  # set by the first reset (mask all true)
         return self._observe(mask)
+
+    @cached_property
+    def _shared_preferences(self) -> list[RewardFunction]:
+        """The reward functions whose preference is ``shared``, in scenario order."""
+        out = []
+        for reward in self.rewards.values():
+            s = reward.scalarisation
+            if s is not None and s.preference is not None and s.preference.shared:
+                out.append(reward)
+        return out
 
     def _apply_levels(self, mask: np.ndarray, *, fixed_too: bool = False) -> None:
         """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws);
@@ -213,11 +230,26 @@ class BatchedGame:
 
     # --- step -----------------------------------------------------------------------------
 
-    def step(self, actions: Mapping[str, np.ndarray]) -> GameStep:
+    def step(self, actions: Mapping[str, Action]) -> GameStep:
         """Advance every game one decision with ``actions`` (agent name -> (N, A) in [-1, 1];
-        every agent, dead ones too: their actions are ignored)."""
+        every agent, dead ones too: their actions are ignored). A goal-choice agent's action
+        (a tuple action) is its flat (N, 1 + C) array, a goal index then its Box channels, or
+        the tuple ``(index (N,), box (N, C))`` (gymnasium's batched Tuple)."""
+        flat = {name: self._flat(name, a) for name, a in actions.items()}
         with _jit.backend_scope(self.backend):
-            return self._step(actions)
+            return self._step(flat)
+
+    def _flat(self, agent: str, action: Action) -> np.ndarray:
+        """``action`` of ``agent`` as one array (a tuple action's index and Box joined)."""
+        if isinstance(action, tuple):
+            spaces = self.spaces.get(agent)
+            if spaces is None or not spaces.goals or len(action) != 2:
+                raise ValueError(
+                    f"a tuple action is (goal index, box) of an agent with goal_choice, but "
+                    f"got a tuple of {len(action)} for {agent!r}"
+                )
+            return flat_action(action[0], action[1])
+        return np.asarray(action)
 
     def _step(self, actions: Mapping[str, np.ndarray]) -> GameStep:
         if self.state is None:
@@ -373,10 +405,21 @@ class _Compiled(NamedTuple):
     action_names: tuple[str, ...]
 
 
+def action_space(spaces: AgentSpaces) -> Any:
+    """The gymnasium action space of one agent: a Box of its channels (each in [-1, 1]), or
+    with a goal choice ``Tuple((Discrete(K), Box(-1, 1, (C,))))``."""
+    import gymnasium
+
+    box = gymnasium.spaces.Box(-1.0, 1.0, (len(spaces.box_names),), np.float32)
+    if not spaces.goals:
+        return box
+    return gymnasium.spaces.Tuple((gymnasium.spaces.Discrete(len(spaces.goals)), box))
+
+
 def gymnasium_spaces(
     spaces: Mapping[str, AgentSpaces],
 ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """Agent -> its gymnasium observation Box and action Box (each channel in [-1, 1])."""
+    """Agent -> its gymnasium observation Box and action space (:func:`action_space`)."""
     import gymnasium
 
     observations = {
@@ -385,10 +428,7 @@ def gymnasium_spaces(
         )
         for a, s in spaces.items()
     }
-    actions = {
-        a: gymnasium.spaces.Box(-1.0, 1.0, (s.action_size,), np.float32) for a, s in spaces.items()
-    }
-    return observations, actions
+    return observations, {a: action_space(s) for a, s in spaces.items()}
 
 
-__all__ = ["BatchedGame", "GameStep", "gymnasium_spaces", "teams_of"]
+__all__ = ["Action", "BatchedGame", "GameStep", "action_space", "gymnasium_spaces", "teams_of"]

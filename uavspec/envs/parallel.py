@@ -24,10 +24,11 @@ import numpy as np
 from pettingzoo import ParallelEnv
 
 from uavspec.envs.game import BatchedGame, gymnasium_spaces
+from uavspec.sim.goals import flat_action
 from uavspec.spec.models import Spec
 
 
-class UavParallelEnv(ParallelEnv[str, np.ndarray, np.ndarray]):
+class UavParallelEnv(ParallelEnv[str, np.ndarray, Any]):
     """One game of ``spec``; ``seed`` (default: the spec's) seeds the first reset."""
 
     metadata = {"render_modes": [], "name": "uavspec_game_v0", "is_parallelizable": True}  # noqa: RUF012
@@ -45,8 +46,10 @@ class UavParallelEnv(ParallelEnv[str, np.ndarray, np.ndarray]):
         """The agent's observation space (the same object every call)."""
         return self._observation_spaces[agent]
 
-    def action_space(self, agent: str) -> gymnasium.spaces.Box:
-        """The agent's action space, each channel in [-1, 1] (the same object every call)."""
+    def action_space(self, agent: str) -> gymnasium.spaces.Space[Any]:
+        """The agent's action space (the same object every call): a Box, each channel in
+        [-1, 1], or with a goal choice ``Tuple((Discrete(K), Box))``, whose actions are
+        ``(goal index, box)``."""
         return self._action_spaces[agent]
 
     def reset(
@@ -61,24 +64,21 @@ class UavParallelEnv(ParallelEnv[str, np.ndarray, np.ndarray]):
         infos = {a: {"team": self.game.teams[a]} for a in self.agents}
         return {a: observations[a][0] for a in self.agents}, infos
 
-    def step(self, actions: dict[str, np.ndarray]) -> tuple[
+    def step(self, actions: dict[str, Any]) -> tuple[
         dict[str, np.ndarray],
         dict[str, float],
         dict[str, bool],
         dict[str, bool],
         dict[str, dict[str, Any]],
     ]:  # fmt: skip
-        """One decision of every agent in play; agents not in ``actions`` hold zero."""
+        """One decision of every agent in play; agents not in ``actions`` hold zero (goal 0
+        and a zero Box with a goal choice)."""
         if not self.agents:
             raise RuntimeError("the game is over: call reset()")
         unknown = sorted(set(actions) - set(self.agents))
         if unknown:
             raise KeyError(f"actions for agents not in play {unknown}; in play: {self.agents}")
-        full = {
-            a: np.asarray(actions.get(a, np.zeros(self.action_space(a).shape)), np.float64)
-            .reshape(1, -1)
-            for a in self.possible_agents
-        }  # fmt: skip
+        full = {a: self._batched(a, actions.get(a)) for a in self.possible_agents}
         obs, reward, terminated, truncated, infos = self.game.step(full)
         live = self.agents
         out = (
@@ -90,6 +90,16 @@ class UavParallelEnv(ParallelEnv[str, np.ndarray, np.ndarray]):
         )
         self.agents = [a for a in live if not (out[2][a] or out[3][a])]
         return out
+
+    def _batched(self, agent: str, action: Any) -> np.ndarray:
+        """One agent's action as the batched game's (1, A) array."""
+        space = self.action_space(agent)
+        if isinstance(space, gymnasium.spaces.Tuple):
+            index, box = (0, np.zeros(space[1].shape or ())) if action is None else action
+            return flat_action(np.asarray(index).reshape(1), np.asarray(box).reshape(1, -1))
+        if action is None:
+            return np.zeros((1, *(space.shape or ())))
+        return np.asarray(action, np.float64).reshape(1, -1)
 
 
 def _info(info: dict[str, Any], team: str) -> dict[str, Any]:

@@ -20,6 +20,7 @@ import numpy as np
 from uavspec.envs.compiler import CompiledAgent, compile_agent
 from uavspec.rewards._compose import observed_objectives
 from uavspec.sensors._pipeline import observation_bounds, observation_layout
+from uavspec.sim.goals import box_channels
 from uavspec.spec.models import Spec
 from uavspec.spec.task import Rewards
 
@@ -34,8 +35,15 @@ class AgentSpaces:
     observation_layout: tuple[tuple[str, slice], ...]  # (full name, slice), in order
     observation_low: np.ndarray  # (D,) float32
     observation_high: np.ndarray  # (D,) float32
-    action_names: tuple[str, ...]  # (A,) channels, each in [-1, 1]
+    action_names: tuple[str, ...]  # (A,) the dynamics' channels, each in [-1, 1]
     weights_size: int  # trailing observed objective weights (part of D)
+    goals: tuple[str, ...] = ()  # a goal choice's K goal names (a tuple action); () for a Box
+
+    @property
+    def box_names(self) -> tuple[str, ...]:
+        """The channels of the action's Box: every dynamics channel, or those other than
+        ``heading`` with a goal choice (:mod:`uavspec.sim.goals`)."""
+        return box_channels(self.action_names) if self.goals else self.action_names
 
     @property
     def observation_size(self) -> int:
@@ -44,12 +52,16 @@ class AgentSpaces:
 
     @property
     def action_size(self) -> int:
-        """A, the action's width."""
-        return len(self.action_names)
+        """A, the width of the (flat) action: the Box's channels, or a goal index and the
+        Box's C channels with a goal choice (A = 1 + C)."""
+        return len(self.box_names) + (1 if self.goals else 0)
 
 
-def compiled_spaces(compiled: CompiledAgent, rewards: Rewards) -> AgentSpaces:
-    """The spaces of a compiled agent whose reward is ``rewards``."""
+def compiled_spaces(
+    compiled: CompiledAgent, rewards: Rewards, goals: tuple[str, ...] = ()
+) -> AgentSpaces:
+    """The spaces of a compiled agent whose reward is ``rewards`` (``goals``: a goal choice's
+    goal names)."""
     sensors = compiled.sensors
     low, high = observation_bounds(sensors)
     layout = observation_layout(sensors)
@@ -66,6 +78,7 @@ def compiled_spaces(compiled: CompiledAgent, rewards: Rewards) -> AgentSpaces:
         observation_high=np.concatenate([high, np.ones(k, np.float32)]),
         action_names=compiled.action_names,
         weights_size=k,
+        goals=goals,
     )
 
 

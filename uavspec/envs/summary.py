@@ -87,7 +87,15 @@ def describe_spec(spec: Spec, *, layout: bool = False) -> str:
             f"{n} (locked)" if n in locked else n for n in compiled.scene.action_names
         )
         lines.append(f"agent {agent.name!r}: {agent.dynamics.kind} dynamics")  # type: ignore[attr-defined]
-        lines.append(f"  actions: Box([-1, 1], ({spaces.action_size},)): {channels}")
+        choice = agent.goal_choice
+        if choice is None:
+            lines.append(f"  actions: Box([-1, 1], ({spaces.action_size},)): {channels}")
+        else:
+            box = [n for n in channels.split(", ") if n != "heading"]
+            lines.append(
+                f"  actions: Tuple(Discrete({len(choice.goals)}), Box([-1, 1], ({len(box)},))): "
+                f"goal ({', '.join(choice.names)}) flown by heading; {', '.join(box)}"
+            )
         lines.append(f"  observation: Box(({spaces.observation_size},)) float32")
         for head, start, stop, count in _ranges(list(spaces.observation_layout)):
             lines.append(

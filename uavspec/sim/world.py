@@ -43,6 +43,7 @@ from uavspec.sim import _jit, _rows_kernel
 from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
+from uavspec.sim.goals import dynamics_action
 from uavspec.sim.layout import sample_obstacles
 from uavspec.sim.outcomes import TIE, Bodies, Outcome, elimination, first_outcome
 from uavspec.sim.placement import (
@@ -52,6 +53,7 @@ from uavspec.sim.placement import (
     size_fixed_obstacles,
 )
 from uavspec.sim.points import new_visits, sample_points
+from uavspec.sim.rotation import quat_yaw
 from uavspec.sim.spawn import sample_spawn, spawn_parameters
 from uavspec.sim.types import (
     OUTCOMES,
@@ -65,6 +67,7 @@ from uavspec.sim.types import (
 )
 from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
 from uavspec.spec.models import Spec
+from uavspec.spec.scenario import GoalChoice
 
 ELIMINATED = "eliminated"
 """The game outcome when no outcome fired and every agent of some team is out of play (its
@@ -94,6 +97,7 @@ class Group:
     scene: SceneInfo
     sensors: list[Sensor]
     locked: np.ndarray  # (A,) bool: channels held at neutral
+    goal_choice: GoalChoice | None = None  # a tuple action (:mod:`uavspec.sim.goals`)
 
     @property
     def size(self) -> int:
@@ -410,16 +414,31 @@ def take_state(world: World, state: WorldState, envs: np.ndarray) -> WorldState:
 
 
 def _group_action(
-    group: Group, actions: Mapping[str, np.ndarray], alive: np.ndarray, n: int
+    group: Group,
+    actions: Mapping[str, np.ndarray],
+    alive: np.ndarray,
+    n: int,
+    goal_view: tuple[dict[str, np.ndarray], dict[str, BodyState]] | None = None,
 ) -> np.ndarray:
     """(N * M_g, A) the group's actions: clipped to [-1, 1], locked channels and dead agents
-    at zero."""
+    at zero. A goal-choice group's flat actions (:mod:`uavspec.sim.goals`) become its
+    dynamics' actions first, from ``goal_view`` (every body's position, every agent's body)."""
     width = len(group.dynamics.action_names)
     parts = []
     for name, i in zip(group.agents, group.indices, strict=True):
         if name not in actions:
             raise KeyError(f"no action for agent {name!r}; actions must name every agent")
         a = np.asarray(actions[name], dtype=np.float64).reshape(n, -1)
+        if group.goal_choice is not None and goal_view is not None:
+            positions, own = goal_view
+            if not alive[:, i].all():
+                a = a.copy()
+                a[~alive[:, i]] = 0.0  # the dead hold goal 0 (their action is ignored)
+            body = own[name]
+            a = dynamics_action(
+                group.goal_choice, group.dynamics.action_names, a, body.position,
+                quat_yaw(body.attitude), positions, name,
+            )  # fmt: skip
         a = np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's numbers, without its wrapper
         if a.shape[1] != width:
             raise ValueError(f"action of {name!r} must have shape (N, {width}), but got {a.shape}")
@@ -449,8 +468,14 @@ def transition(
         winds[k] = air_velocity(state.wind, gust)
     dynamics, applied, paths, accelerations = [], [], [], []
     period = physics.dt * physics.action_repeat
+    goal_view = None
+    if any(group.goal_choice is not None for group in world.groups):
+        own = bodies(world, state)
+        positions = {name: body.position for name, body in own.items()}
+        positions[TARGET] = state.target
+        goal_view = (positions, own)
     for g, group in enumerate(world.groups):
-        action = _group_action(group, actions, state.alive, n)
+        action = _group_action(group, actions, state.alive, n, goal_view)
         old = state.dynamics[g]
         start = group.dynamics.position(old)
         wind_rows = winds if group.size == 1 else np.repeat(winds, group.size, axis=1)

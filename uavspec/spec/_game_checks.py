@@ -93,6 +93,13 @@ def relative_sensor_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
             where = (*terms, "terms", k)
             problems += between_problems(spec, agent.name, term, where, sources)
             kind = getattr(term, "kind", None)
+            body_fields = {"formation": "follower", "jammer_alignment": "by"}
+            if kind in body_fields:  # the agent whose distance, or cone, the term reads
+                field = body_fields[str(kind)]
+                body = getattr(term, field, SELF)
+                if body != SELF:
+                    what = f"{field} (of agent {agent.name!r})"
+                    problems += _name_problem(body, names, what, (*where, field), sources)
             if kind in ("closing_speed", "agent_distance"):
                 what = f"other (of agent {agent.name!r})"
                 other = str(getattr(term, "other", ""))
@@ -289,9 +296,113 @@ def points_problems(spec: Spec, sources: SourceMap, *, several_agents: bool) -> 
     return problems
 
 
+def goal_choice_problems(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
+    """A ``goal_choice`` (a tuple action) is a game's, drives dynamics with an unlocked
+    ``heading`` channel, and names bodies of the scenario other than its own agent."""
+    from uavspec.sim.dynamics import DYNAMICS
+    from uavspec.sim.goals import HEADING
+
+    agents = [a.name for a in spec.scenario.agents]
+    problems: list[Problem] = []
+    for j, agent in enumerate(spec.scenario.agents):
+        choice = agent.goal_choice
+        if choice is None:
+            continue
+        path: KeyPath = ("scenario", "agents", j, "goal_choice")
+        if not several_agents:
+            message = (
+                "goal_choice (a tuple action) is played by the multi-agent game only (a spec "
+                "loaded with several_agents=True, or with a game algorithm such as maddpg); "
+                "the one-agent env takes Box actions"
+            )
+            problems.append(sources.problem(path, message))
+        kind = getattr(agent.dynamics, "kind", "?")
+        channels = DYNAMICS.get(kind)(agent.dynamics).action_names
+        if HEADING not in channels:
+            message = (
+                f"goal_choice sets the dynamics' {HEADING!r} channel, but {kind} here has "
+                f"channels {', '.join(channels)} (use fixed_wing_planar with control: heading)"
+            )
+            problems.append(sources.problem(("scenario", "agents", j, "dynamics"), message))
+        if HEADING in spec.actions.locked:
+            message = f"goal_choice sets the {HEADING!r} channel: it cannot be locked"
+            problems.append(sources.problem(("actions", "locked"), message))
+        others = [a for a in agents if a != agent.name]
+        for k, goal in enumerate(choice.goals):
+            where: KeyPath = (*path, "goals", k)
+            problems += _name_problem(
+                goal.body, [*others, TARGET], "a body (another agent or target)",
+                (*where, "body"), sources,
+            )  # fmt: skip
+            if goal.behind > 0:
+                problems += _name_problem(
+                    goal.toward, [*agents, TARGET], "a body", (*where, "toward"), sources
+                )
+                if goal.toward == goal.body:
+                    message = f"toward must differ from body ({goal.body!r}) to set a line"
+                    problems.append(sources.problem((*where, "toward"), message))
+    problems += _independent_goal_problems(spec, sources)
+    return problems
+
+
+def _independent_goal_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """The roles of ``kind: independent`` (one-agent learners, fixed policies) take Box
+    actions: none may play an agent with a goal choice."""
+    goal_agents = {a.name for a in spec.scenario.agents if a.goal_choice is not None}
+    if not goal_agents:
+        return []
+    known_teams = teams(spec)
+    problems: list[Problem] = []
+    for i, algorithm in enumerate(spec.algorithms):
+        roles = algorithm.hyperparameters.get("roles")
+        if algorithm.kind != "independent" or not algorithm.enabled or not isinstance(roles, dict):
+            continue
+        for role, entry in roles.items():
+            if not isinstance(entry, dict):
+                continue
+            names = entry.get("agents") or known_teams.get(str(entry.get("team")), [])
+            hit = sorted(goal_agents & {str(n) for n in names})
+            if hit:
+                message = (
+                    f"agent {hit[0]!r} has a tuple action (goal_choice), but independent roles "
+                    "take Box actions: train it with kind: maddpg (centralised: false for "
+                    "independent DDPG learners)"
+                )
+                problems.append(sources.problem(("algorithms", i, "roles", role), message))
+    return problems
+
+
+def shared_preference_problems(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """The agents whose preference is ``shared`` (one theta per game) have equal
+    preferences."""
+    shared = []
+    for j, agent in enumerate(spec.scenario.agents):
+        scalarisation = spec.agent_rewards(j).scalarisation
+        preference = None if scalarisation is None else scalarisation.preference
+        if preference is not None and preference.shared:
+            base: KeyPath = ("rewards",) if agent.rewards is None else ("scenario", "agents", j)
+            if agent.rewards is not None:
+                base = (*base, "rewards")
+            shared.append((preference, (*base, "scalarisation", "preference")))
+    if not shared:
+        return []
+    first = shared[0][0]
+    return [
+        sources.problem(
+            where,
+            "a shared preference must equal every other agent's shared preference (one theta "
+            f"per game), but got {other.model_dump()} and {first.model_dump()}",
+        )
+        for other, where in shared[1:]
+        if other != first
+    ]
+
+
 def game_checks(spec: Spec, sources: SourceMap, *, several_agents: bool) -> list[Problem]:
     """The checks of this module; without ``several_agents``, ``outcomes`` are refused."""
     problems = outcome_problems(spec, sources) + relative_sensor_problems(spec, sources)
+    problems += goal_choice_problems(spec, sources, several_agents=several_agents)
+    problems += shared_preference_problems(spec, sources)
     problems += points_problems(spec, sources, several_agents=several_agents)
     problems += role_problems(spec, sources) + game_stage_problems(spec, sources)
     problems += game_term_problems(spec, sources, several_agents=several_agents)

@@ -275,6 +275,51 @@ class Wind(StrictModel):
     gust_tau: PositiveFloat = Field(2.0, description="Gust correlation time [s].")
 
 
+class Goal(StrictModel):
+    """One named point an agent with ``goal_choice`` may fly to: a body, or the point
+    ``behind`` metres behind it on the line from ``toward`` through it (a formation point)."""
+
+    name: str = Field(description="The goal's name (a label of the discrete action).")
+    body: str = Field(
+        description="`target` or another agent's `name`: the goal is at this body (or behind it)."
+    )
+    behind: NonNegativeFloat = Field(
+        0.0,
+        description="Distance [m] behind `body`, away from `toward` (0: the body itself). With "
+        "body: strike, toward: target, behind: 5000 it is Källström & Heintz's (2020) escort "
+        "reference point.",
+    )
+    toward: str = Field(
+        "target",
+        description="The body (`target` or an agent's `name`) whose line through `body` sets "
+        "which way is behind; read only with behind > 0.",
+    )
+
+
+class GoalChoice(StrictModel):
+    """A tuple action ``Discrete(K) x Box(C)``: one of K named goal points, and the dynamics'
+    channels other than ``heading`` (each in [-1, 1]). The chosen goal sets the heading channel
+    at each decision, ``heading = atan2(goal - p) / pi`` from the positions at the decision's
+    start, flown by the dynamics' heading autopilot (fixed_wing_planar, control: heading)."""
+
+    goals: list[Goal] = Field(
+        min_length=2, description="The K goals, in the order of the discrete action's values."
+    )
+
+    @model_validator(mode="after")
+    def _unique(self) -> GoalChoice:
+        names = [g.name for g in self.goals]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise ValueError(f"goal names must be unique, but got {twice} more than once")
+        return self
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The goals' names, in action order."""
+        return tuple(g.name for g in self.goals)
+
+
 class Agent(StrictModel):
     """One controlled aircraft. The env simulates one: several agents, or a ``team``, are a
     validation error until the simulator supports them (the fields are kept for that)."""
@@ -299,6 +344,12 @@ class Agent(StrictModel):
         None, description="This agent's sensors; default: spec's."
     )
     rewards: Rewards | None = Field(None, description="This agent's rewards; default: spec's.")
+    goal_choice: GoalChoice | None = Field(
+        None,
+        description="A tuple action (a goal among named points x the other channels) instead "
+        "of the dynamics' Box; games only; null: the Box of the dynamics' channels.",
+        exclude_if=lambda value: value is None,  # specs without it dump (and hash) as before
+    )
 
 
 class Physics(StrictModel):

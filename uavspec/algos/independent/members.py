@@ -200,8 +200,16 @@ def build_learner(
     total_timesteps: int,
     device: str,
 ) -> Learner:
-    """The algorithm's trainer for ``agents``' rows (their spaces must be equal)."""
+    """The algorithm's trainer for ``agents``' rows (their spaces must be equal; Box
+    actions: a goal choice's tuple action is MADDPG's, CompatibilityError here)."""
     first = agents[0]
+    tuples = [a for a in agents if not isinstance(env.action_spaces[a], gymnasium.spaces.Box)]
+    if tuples:
+        raise CompatibilityError(
+            f"role {name!r}: agent {tuples[0]!r} has a tuple action (goal_choice), but "
+            "independent learners take Box actions: train it with kind: maddpg (centralised: "
+            "false for independent DDPG learners)"
+        )
     for a in agents[1:]:
         if (
             env.observation_spaces[a].shape != env.observation_spaces[first].shape

@@ -142,17 +142,28 @@ class RewardFunction:
         preference = None if self.scalarisation is None else self.scalarisation.preference
         if preference is not None:
             m = int(mask.sum())
-            theta = self._rng.uniform(preference.range[0], preference.range[1], m)
-            if self._weights is None:
-                self._weights = np.zeros((self.num_envs, len(self.objective_names)))
-            self._theta[mask] = theta
-            for k, name in enumerate(self.objective_names):
-                if name == preference.first:
-                    self._weights[mask, k] = theta
-                elif name == preference.second:
-                    self._weights[mask, k] = 1.0 - theta
-                else:
-                    self._weights[mask, k] = preference.fixed[name]
+            self._set_theta(mask, self._rng.uniform(preference.range[0], preference.range[1], m))
+
+    def _set_theta(self, mask: np.ndarray, theta: np.ndarray) -> None:
+        """A preference's ``theta`` (m,) and the weights it gives, in the envs of ``mask``."""
+        preference = self.scalarisation.preference if self.scalarisation is not None else None
+        assert preference is not None
+        if self._weights is None:
+            self._weights = np.zeros((self.num_envs, len(self.objective_names)))
+        self._theta[mask] = theta
+        for k, name in enumerate(self.objective_names):
+            if name == preference.first:
+                self._weights[mask, k] = theta
+            elif name == preference.second:
+                self._weights[mask, k] = 1.0 - theta
+            else:
+                self._weights[mask, k] = preference.fixed[name]
+
+    def share_preference(self, source: RewardFunction, mask: np.ndarray) -> None:
+        """Take ``source``'s theta in the envs of ``mask`` (a ``shared`` preference: one theta
+        per game); both must have a preference."""
+        mask = np.asarray(mask, dtype=bool)
+        self._set_theta(mask, source._theta[mask])
 
     def weights(self) -> np.ndarray | None:
         """(N, K) current objective weights (a copy), or None without scalarisation."""

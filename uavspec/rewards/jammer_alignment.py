@@ -9,7 +9,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from uavspec.rewards._common import SELF, body_at
+from uavspec.rewards._common import SELF, body_at, other_agent
 from uavspec.rewards.base import RewardTerm, RewardTermConfig
 from uavspec.rewards.registry import REWARD_TERMS
 from uavspec.sim.rotation import quat_to_matrix
@@ -23,11 +23,17 @@ class JammerAlignmentConfig(RewardTermConfig):
         "[strike, target]."
     )
     fov_deg: float = Field(60.0, gt=0, le=360, description="Full opening angle of the cone [deg].")
+    by: str = Field(
+        SELF,
+        description="Who carries the cone: `self` (this agent) or another agent's `name` (a "
+        "reward shared by every agent).",
+        exclude_if=lambda value: value == SELF,  # specs without it dump (and hash) as before
+    )
 
 
 @REWARD_TERMS.register("jammer_alignment")
 class JammerAlignment(RewardTerm):
-    """With the cone along this agent's body x axis (its nose), ``delta_b`` the angle [rad]
+    """With the cone along the body x axis (the nose) of ``by`` (this agent by default), ``delta_b`` the angle [rad]
     between that axis and the direction to each body ``b`` of ``between`` and ``fov`` =
     ``fov_deg`` in radians (the full opening angle):
     ``r = (fov - delta_1 - delta_2) / fov`` when both bodies are inside the cone
@@ -40,8 +46,13 @@ class JammerAlignment(RewardTerm):
 
     def __call__(self, transition: Transition) -> np.ndarray:
         frame = transition.after
-        own, _ = body_at(frame, SELF, "jammer_alignment")
-        axis = quat_to_matrix(frame.body.attitude)[:, :, 0]  # body x in the world, (N, 3)
+        own, _ = body_at(frame, self.config.by, "jammer_alignment")
+        carrier = (
+            frame.body
+            if self.config.by == SELF
+            else other_agent(frame, self.config.by, "jammer_alignment")
+        )
+        axis = quat_to_matrix(carrier.attitude)[:, :, 0]  # body x in the world, (N, 3)
         fov = math.radians(self.config.fov_deg)
         total = np.zeros(own.shape[0])
         inside = np.ones(own.shape[0], dtype=bool)

@@ -32,6 +32,13 @@ class Preference(StrictModel):
         default_factory=dict,
         description="Weights of the other objectives (e.g. a shaping term at 1.0).",
     )
+    shared: bool = Field(
+        False,
+        description="In a game, one theta per game for every agent whose preference is "
+        "shared (the first such agent's draw; their preferences must be equal); false: each "
+        "agent draws its own.",
+        exclude_if=lambda value: not value,  # specs without it dump (and hash) as before
+    )
 
     @model_validator(mode="after")
     def _valid(self) -> Preference:

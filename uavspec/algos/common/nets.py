@@ -1,7 +1,8 @@
 """Networks: MLPs with seeded orthogonal init, the three actor types and the critics.
 
 Every actor maps observations (B, D) to actions in [-1, 1]^A (the policy's own space) with
-``act(obs, deterministic, generator)``; the env's bounds are applied outside (``Policy``).
+``act(obs, deterministic, generator)``; the env's bounds are applied outside (``Policy``). A
+tuple action's :class:`MixedActor` gives a goal index, then its channels in [-1, 1].
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from collections.abc import Iterator
 from typing import Any
 
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from uavspec.algos.common.distributions import squashed_gaussian_sample
@@ -170,10 +172,72 @@ class DeterministicActor(Actor):
         return self(obs)
 
 
+class MixedActor(Actor):
+    """The actor of a tuple action ``Discrete(K) x Box(C)`` (MADDPG's discrete heads, as the
+    original code's): one MLP gives K logits and C pre-tanh values.
+
+    ``forward`` gives what critics read, (B, K + C): the one-hot of ``argmax(logits)``, then
+    ``tanh``; :meth:`relaxed` the same with a straight-through Gumbel-softmax sample of the
+    logits (a one-hot forward value, the relaxed softmax's gradient), for the actor loss and
+    the target actions; :meth:`act` the env's flat action (B, 1 + C): the goal index (argmax,
+    or a sample of ``softmax(logits)``), then ``tanh``.
+    """
+
+    def __init__(
+        self,
+        obs_size: int,
+        act_size: int,
+        hidden: tuple[int, ...],
+        activation: str,
+        *,
+        generator: torch.Generator,
+        discrete: int,
+    ) -> None:
+        super().__init__()
+        if not 1 <= discrete <= act_size:
+            raise ValueError(f"discrete must lie in [1, act_size={act_size}], but got {discrete}")
+        self.discrete = discrete
+        self.mu = mlp(obs_size, hidden, act_size, activation, generator=generator, out_gain=0.01)
+
+    def heads(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(logits (B, K), pre-tanh (B, C))``."""
+        out = self.mu(obs)
+        return out[:, : self.discrete], out[:, self.discrete :]
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        logits, pre = self.heads(obs)
+        one_hot = F.one_hot(logits.argmax(dim=-1), self.discrete).to(logits.dtype)
+        return torch.cat([one_hot, torch.tanh(pre)], dim=-1)
+
+    def relaxed(
+        self, obs: torch.Tensor, temperature: float, generator: torch.Generator | None
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(action (B, K + C), raw (B, K + C))``: the straight-through Gumbel-softmax one-hot
+        and ``tanh``, differentiable; ``raw`` the logits and pre-tanh values (regularised)."""
+        from uavspec.algos.maddpg.gumbel import gumbel_softmax_st
+
+        raw = self.mu(obs)
+        logits, pre = raw[:, : self.discrete], raw[:, self.discrete :]
+        sample = gumbel_softmax_st(logits, temperature, generator)
+        return torch.cat([sample, torch.tanh(pre)], dim=-1), raw
+
+    def act(
+        self, obs: torch.Tensor, deterministic: bool, generator: torch.Generator | None = None
+    ) -> torch.Tensor:
+        """(B, 1 + C): the goal index as a float, then the tanh channels."""
+        logits, pre = self.heads(obs)
+        if deterministic:
+            index = logits.argmax(dim=-1)
+        else:
+            index = torch.multinomial(F.softmax(logits, dim=-1), 1, generator=generator)[:, 0]
+        return torch.cat([index[:, None].to(pre.dtype), torch.tanh(pre)], dim=-1)
+
+
 ACTOR_TYPES: dict[str, type[Actor]] = {
     "gaussian": GaussianActor,
     "squashed_gaussian": SquashedGaussianActor,
     "deterministic": DeterministicActor,
+    "mixed": MixedActor,
 }
 
 

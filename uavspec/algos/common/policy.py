@@ -1,4 +1,5 @@
-"""A trained policy, detached from its trainer: obs (N, D) -> actions (N, A) in env bounds."""
+"""A trained policy, detached from its trainer: obs (N, D) -> actions (N, A) in env bounds (a
+tuple action's flat form: the goal index, then its Box channels)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import numpy as np
 import torch
 
 from uavspec.algos.common.checkpoint import check_keys, error_line, load_checkpoint
-from uavspec.algos.common.nets import Actor, build_actor
+from uavspec.algos.common.nets import Actor, MixedActor, build_actor
 from uavspec.algos.common.normalize import ObsNormalizer
 from uavspec.errors import UavspecError
 
@@ -22,7 +23,8 @@ def to_env_action(action: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.n
 class Policy:
     """The actor of a checkpoint with its observation normaliser and action bounds.
 
-    Attributes: ``observation_size``, ``action_size``, ``metadata`` (algorithm, config,
+    Attributes: ``observation_size``, ``action_size`` (1 + C for a tuple action, whose
+    ``action_low`` / ``action_high`` bound its C Box channels), ``metadata`` (algorithm, config,
     observation_layout, global_step).
     """
 
@@ -46,7 +48,8 @@ class Policy:
         self.action_low = action_low
         self.action_high = action_high
         self.observation_size = observation_size
-        self.action_size = int(action_low.shape[0])
+        self.discrete = isinstance(actor, MixedActor)  # a tuple action: a goal index first
+        self.action_size = int(action_low.shape[0]) + (1 if self.discrete else 0)
         self.metadata = metadata
         self.device = device
         self.generator = torch.Generator(device=device).manual_seed(seed)
@@ -120,5 +123,9 @@ class Policy:
             )
         x = self.normalizer(obs, update=False) if self.normalizer else obs.astype(np.float32)
         action = self.actor.act(torch.from_numpy(x).to(self.device), deterministic, self.generator)
-        out: np.ndarray = to_env_action(action.cpu().numpy(), self.action_low, self.action_high)
+        raw = action.cpu().numpy()
+        if self.discrete:  # the goal index, then the Box channels in the env's bounds
+            box = to_env_action(raw[:, 1:], self.action_low, self.action_high)
+            return np.concatenate([raw[:, :1], box], axis=1).astype(np.float32)
+        out: np.ndarray = to_env_action(raw, self.action_low, self.action_high)
         return out.astype(np.float32)

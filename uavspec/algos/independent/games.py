@@ -47,11 +47,15 @@ def play_evaluation(
 ) -> dict[str, Any]:
     """The first game of each of the env's N games (reset with ``seed``), every member acting
     deterministically (or sampling its actions: ``deterministic=False``). Returns ``winners``, ``outcomes`` (N,) lists and ``returns``:
-    agent -> (N,) episode returns, ``lengths`` (N,) game lengths."""
+    agent -> (N,) episode returns, ``lengths`` (N,) game lengths and ``objectives``: agent ->
+    objective -> (N,) the sum over the game of its reward vector's column (before the
+    scalarisation's weights)."""
     obs, _ = env.reset(seed=seed)
     n = env.num_envs
     running = np.ones(n, dtype=bool)
     returns = {a: np.zeros(n) for a in env.agents}
+    names = {a: env.game.rewards[a].objective_names for a in env.agents}
+    vectors = {a: np.zeros((n, len(names[a]))) for a in env.agents}
     lengths = np.zeros(n, dtype=np.int64)
     winners = np.full(n, "", dtype=object)
     outcomes = np.full(n, "", dtype=object)
@@ -64,6 +68,7 @@ def play_evaluation(
         obs, rewards, _, _, infos = env.step(actions)
         for a in env.agents:
             returns[a] += np.where(running, rewards[a], 0.0)
+            vectors[a] += np.where(running[:, None], infos[a]["reward_vector"], 0.0)
         lengths += running
         done = running & infos[GAME]["done"]
         winners[done] = infos[GAME]["winner"][done]
@@ -76,6 +81,9 @@ def play_evaluation(
         "outcomes": [str(o) for o in outcomes],
         "returns": returns,
         "lengths": lengths,
+        "objectives": {
+            a: {name: vectors[a][:, k] for k, name in enumerate(names[a])} for a in env.agents
+        },
     }
 
 

@@ -87,10 +87,17 @@ class MADDPGConfig(GameAlgorithmConfig):
         description="Std of the Gaussian noise on the tanh action [normalised action units] "
         "(continuous actions; the original samples Gumbel-softmax for discrete ones).",
     )
+    gumbel_temperature: float = Field(
+        1.0,
+        gt=0,
+        description="Temperature of the straight-through Gumbel-softmax of a tuple action's "
+        "goal head (1.0, the original code's).",
+    )
     action_reg: float = Field(
         1e-3,
         ge=0,
-        description="Weight of mean(pre-tanh action²) in the actor loss (1e-3, the original).",
+        description="Weight of mean(pre-tanh action²) in the actor loss, the goal logits "
+        "included for a tuple action (1e-3, the original).",
     )
     max_grad_norm: float | None = Field(
         0.5, gt=0, description="Gradient norm clip of actors and critics (0.5); null: none."

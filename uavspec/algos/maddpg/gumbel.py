@@ -1,6 +1,7 @@
 """The straight-through Gumbel-softmax sample of a discrete action (Jang et al. 2017), as the
-original MADDPG code samples its discrete actions. Not wired into the trainer yet: MADDPG's
-actors here have continuous (tanh) heads only."""
+original MADDPG code samples its discrete actions: the goal head of a tuple action
+(:class:`~uavspec.algos.common.nets.MixedActor`) in MADDPG's exploration, target actions and
+actor loss."""
 
 from __future__ import annotations
 

@@ -15,6 +15,15 @@ of every agent's reward with ``shared_reward``). Actor loss of agent ``i``:
 the buffer (as the paper); a shared actor sums the losses of its agents. A dead agent's rows
 until its game ends are terminal with reward 0 (as the independent coordinator feeds them).
 
+Tuple actions (an agent with ``goal_choice``: ``Discrete(K) x Box(C)``): the actor is a
+:class:`~uavspec.algos.common.nets.MixedActor` (K logits and C tanh channels); replay and
+critics hold the one-hot of the goal and the C channels (K + C values); the target actions and
+the actor loss take a straight-through Gumbel-softmax sample of the logits
+(``gumbel_temperature``, as the original code's discrete actions), ``action_reg`` weighs the
+mean square of the logits and pre-tanh values together; exploration samples the goal from the
+Gumbel-softmax (before ``learning_starts``: uniformly) and adds the Gaussian noise to the C
+channels; evaluation takes the argmax.
+
 Behaviour: uniform random actions before ``learning_starts`` game steps, then
 ``clip(μ(o) + N(0, σ²), -1, 1)``; after ``learning_starts``, every ``train_every`` game steps
 (summed over the games) runs ``gradient_steps`` updates, each on one minibatch sampled for all
@@ -34,6 +43,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, cast
 
+import gymnasium
 import numpy as np
 import torch
 import torch.nn.functional as F
@@ -46,7 +56,14 @@ from uavspec.algos.common.checkpoint import (
     load_module_state,
 )
 from uavspec.algos.common.episodes import final_observations
-from uavspec.algos.common.nets import DeterministicActor, QCritic, adam, frozen, polyak_update
+from uavspec.algos.common.nets import (
+    DeterministicActor,
+    MixedActor,
+    QCritic,
+    adam,
+    frozen,
+    polyak_update,
+)
 from uavspec.algos.common.policy import to_env_action
 from uavspec.algos.common.seeding import make_generators, resolve_device
 from uavspec.algos.independent.checkpoint import role_payloads
@@ -55,6 +72,7 @@ from uavspec.algos.independent.trainer import Trainer as GameTrainer
 from uavspec.algos.maddpg.config import MADDPGConfig
 from uavspec.envs.multi_vector import GAME
 from uavspec.errors import CompatibilityError, DivergenceError
+from uavspec.sim.goals import flat_action
 
 Batch = dict[str, Any]
 """``obs``, ``actions``, ``next_obs``: lists (one (B, D_i) tensor per agent); ``rewards``,
@@ -117,8 +135,8 @@ class ActorGroup:
 
     name: str
     agents: tuple[str, ...]
-    actor: DeterministicActor
-    actor_target: DeterministicActor
+    actor: DeterministicActor | MixedActor
+    actor_target: DeterministicActor | MixedActor
     optimizer: torch.optim.Adam
 
 
@@ -130,14 +148,38 @@ class LiveActor:
 
     def __init__(self, trainer: Trainer, group: ActorGroup, agent: str) -> None:
         self.trainer, self.group = trainer, group
-        space = trainer.env.action_spaces[agent]
-        self.low = space.low.astype(np.float64)
-        self.high = space.high.astype(np.float64)
+        self.discrete, box = action_parts(trainer.env.action_spaces[agent])
+        self.low = box.low.astype(np.float64)
+        self.high = box.high.astype(np.float64)
+        self.generator = torch.Generator(device=trainer.torch_device).manual_seed(trainer.seed)
 
     @torch.no_grad()
     def act(self, obs: np.ndarray, *, deterministic: bool = True, view: Any = None) -> np.ndarray:
-        action = self.group.actor(self.trainer.tensor(obs)).cpu().numpy()
-        return to_env_action(action, self.low, self.high).astype(np.float32)
+        """Env actions (N, A): a tuple action's goal index is the argmax (``deterministic``)
+        or a sample of the goal head's softmax."""
+        x = self.trainer.tensor(obs)
+        if not self.discrete:
+            action = self.group.actor(x).cpu().numpy()
+            return to_env_action(action, self.low, self.high).astype(np.float32)
+        flat = self.group.actor.act(x, deterministic, self.generator).cpu().numpy()
+        flat[:, 1:] = to_env_action(flat[:, 1:], self.low, self.high)
+        return flat.astype(np.float32)
+
+
+def flat_size(space: gymnasium.spaces.Space[Any]) -> int:
+    """The width of an agent's flat env action: the Box's, or 1 + C of a tuple action."""
+    k, box = action_parts(space)
+    return int(box.shape[0]) + (1 if k else 0)
+
+
+def action_parts(space: gymnasium.spaces.Space[Any]) -> tuple[int, gymnasium.spaces.Box]:
+    """``(K, box)`` of an agent's action space: K goals of a ``Tuple((Discrete(K), Box))``,
+    or 0 for a Box (the space itself)."""
+    if isinstance(space, gymnasium.spaces.Tuple):
+        return int(cast(gymnasium.spaces.Discrete, space[0]).n), cast(
+            gymnasium.spaces.Box, space[1]
+        )
+    return 0, cast(gymnasium.spaces.Box, space)
 
 
 class Trainer(GameTrainer):
@@ -168,7 +210,12 @@ class Trainer(GameTrainer):
         g, dev = self.gens.init, self.torch_device
         self.agent_names: tuple[str, ...] = tuple(env.agents)
         self.obs_sizes = [int(env.observation_spaces[a].shape[0]) for a in self.agent_names]
-        self.act_sizes = [int(env.action_spaces[a].shape[0]) for a in self.agent_names]
+        parts = [action_parts(env.action_spaces[a]) for a in self.agent_names]
+        self.discrete = [k for k, _ in parts]  # K goals of a tuple action, else 0
+        self.box_bounds = [
+            (box.low.astype(np.float64), box.high.astype(np.float64)) for _, box in parts
+        ]
+        self.act_sizes = [k + int(box.shape[0]) for k, box in parts]  # one-hot + channels
         self.groups: list[ActorGroup] = []
         self.group_of: list[ActorGroup] = []
         by_agent: dict[str, ActorGroup] = {}
@@ -176,21 +223,33 @@ class Trainer(GameTrainer):
             first = self.agent_names.index(agents[0])
             for a in agents[1:]:
                 k = self.agent_names.index(a)
-                if (self.obs_sizes[k], self.act_sizes[k]) != (
+                if (self.obs_sizes[k], self.act_sizes[k], self.discrete[k]) != (
                     self.obs_sizes[first],
                     self.act_sizes[first],
+                    self.discrete[first],
                 ):
                     raise ValueError(
                         f"role {name!r} shares parameters between {agents[0]!r} and {a!r}, "
                         "whose observation or action sizes differ: set share_parameters: false"
                     )
-            actor = DeterministicActor(
-                self.obs_sizes[first],
-                self.act_sizes[first],
-                c.actor.hidden,
-                c.actor.activation,
-                generator=g,
-            ).to(dev)
+            actor: DeterministicActor | MixedActor
+            if self.discrete[first]:
+                actor = MixedActor(
+                    self.obs_sizes[first],
+                    self.act_sizes[first],
+                    c.actor.hidden,
+                    c.actor.activation,
+                    generator=g,
+                    discrete=self.discrete[first],
+                ).to(dev)
+            else:
+                actor = DeterministicActor(
+                    self.obs_sizes[first],
+                    self.act_sizes[first],
+                    c.actor.hidden,
+                    c.actor.activation,
+                    generator=g,
+                ).to(dev)
             group = ActorGroup(
                 name,
                 agents,
@@ -242,7 +301,13 @@ class Trainer(GameTrainer):
         """Exploration actions in [-1, 1] of every agent (uniform before learning_starts)."""
         c, gen, n = self.maddpg, self.gens.actions, self.env.num_envs
         out = []
-        for a, size, group in zip(self.agent_names, self.act_sizes, self.group_of, strict=True):
+        for i, (a, size, group) in enumerate(
+            zip(self.agent_names, self.act_sizes, self.group_of, strict=True)
+        ):
+            k = self.discrete[i]
+            if k:
+                out.append(self._mixed_behaviour(group, obs[a], k, size).cpu().numpy())
+                continue
             if self.global_step < c.learning_starts:
                 action = torch.rand((n, size), generator=gen, device=self.torch_device) * 2 - 1
             else:
@@ -252,16 +317,38 @@ class Trainer(GameTrainer):
             out.append(action.cpu().numpy())
         return out
 
+    def _mixed_behaviour(
+        self, group: ActorGroup, obs: np.ndarray, k: int, size: int
+    ) -> torch.Tensor:
+        """(N, K + C) exploration of a tuple action: a uniform goal and channels before
+        ``learning_starts``, then the Gumbel-softmax sample of the goal head and the tanh
+        channels with Gaussian noise; the goal as a one-hot."""
+        c, gen, n, dev = self.maddpg, self.gens.actions, obs.shape[0], self.torch_device
+        if self.global_step < c.learning_starts:
+            index = torch.randint(0, k, (n,), generator=gen, device=dev)
+            box = torch.rand((n, size - k), generator=gen, device=dev) * 2 - 1
+            return torch.cat([F.one_hot(index, k).to(box.dtype), box], dim=1)
+        actor = cast(MixedActor, group.actor)
+        action, _ = actor.relaxed(self.tensor(obs), c.gumbel_temperature, gen)
+        noise = torch.randn((n, size - k), generator=gen, device=dev)
+        box = (action[:, k:] + c.exploration_noise * noise).clamp(-1.0, 1.0)
+        return torch.cat([action[:, :k], box], dim=1)
+
+    def env_action(self, i: int, action: np.ndarray) -> np.ndarray:
+        """Agent ``i``'s env action of its replay action (N, K + C): the Box rescaled, or a
+        tuple action's flat (N, 1 + C), the goal index (argmax of the one-hot) first."""
+        low, high = self.box_bounds[i]
+        k = self.discrete[i]
+        if not k:
+            return to_env_action(action, low, high).astype(np.float32)
+        box = to_env_action(action[:, k:], low, high)
+        return flat_action(action[:, :k].argmax(axis=1), box).astype(np.float32)
+
     def _step(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         env, names = self.env, self.agent_names
         actions = self.behaviour(obs)
         env_actions = {
-            a: to_env_action(
-                x,
-                env.action_spaces[a].low.astype(np.float64),
-                env.action_spaces[a].high.astype(np.float64),
-            ).astype(np.float32)
-            for a, x in zip(names, actions, strict=True)
+            a: self.env_action(i, x) for i, (a, x) in enumerate(zip(names, actions, strict=True))
         }
         next_obs, rewards, terminated, _, infos = env.step(env_actions)
         real_next = [
@@ -304,7 +391,8 @@ class Trainer(GameTrainer):
         c = self.maddpg
         next_obs = batch["next_obs"]
         next_actions = [
-            group.actor_target(o) for group, o in zip(self.group_of, next_obs, strict=True)
+            self._policy_action(i, group.actor_target, o)[0]
+            for i, (group, o) in enumerate(zip(self.group_of, next_obs, strict=True))
         ]
         rewards = batch["rewards"]
         if c.shared_reward:
@@ -314,6 +402,19 @@ class Trainer(GameTrainer):
             q_next = target(*self.critic_input(i, next_obs, next_actions))
             columns.append(rewards[:, i] + c.gamma * (1.0 - batch["terminated"][:, i]) * q_next)
         return torch.stack(columns, dim=1)
+
+    def _policy_action(
+        self, i: int, actor: nn.Module, obs: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """``(action, raw)`` of agent ``i``'s ``actor`` in the losses: ``tanh(μ(o))`` and its
+        pre-tanh values, or a tuple action's straight-through Gumbel-softmax one-hot and tanh
+        channels with the logits and pre-tanh values (the minibatch generator's noise)."""
+        if self.discrete[i]:
+            return cast(MixedActor, actor).relaxed(
+                obs, self.maddpg.gumbel_temperature, self.gens.minibatch
+            )
+        pre = cast(DeterministicActor, actor).mu(obs)
+        return torch.tanh(pre), pre
 
     def _step_optimizer(self, optimizer: torch.optim.Adam, module: nn.Module, loss: Any) -> None:
         optimizer.zero_grad()
@@ -338,9 +439,8 @@ class Trainer(GameTrainer):
             total = torch.zeros((), device=self.torch_device)
             for agent in group.agents:
                 i = self.agent_names.index(agent)
-                pre = group.actor.mu(obs[i])
                 mine = list(actions)
-                mine[i] = torch.tanh(pre)
+                mine[i], pre = self._policy_action(i, group.actor, obs[i])
                 with frozen(self.critics[i]):
                     q = self.critics[i](*self.critic_input(i, obs, mine))
                 total = total - q.mean() + c.action_reg * pre.pow(2).mean()
@@ -396,23 +496,26 @@ class Trainer(GameTrainer):
     def role_payload(self, group: ActorGroup) -> dict[str, Any]:
         """The one-agent checkpoint dict of a member's actor (``Policy.from_payload`` reads it)."""
         first = group.agents[0]
-        space = self.env.action_spaces[first]
+        k, box = action_parts(self.env.action_spaces[first])
         c = self.maddpg
+        actor_spec: dict[str, Any] = {
+            "type": "mixed" if k else "deterministic",
+            "obs_size": int(self.env.observation_spaces[first].shape[0]),
+            "act_size": k + int(box.shape[0]),
+            "hidden": list(c.actor.hidden),
+            "activation": c.actor.activation,
+        }
+        if k:
+            actor_spec["discrete"] = k
         return {
             "algorithm": c.kind,
             "config": c.model_dump(mode="json"),
             "observation_size": int(self.env.observation_spaces[first].shape[0]),
-            "action_size": int(space.shape[0]),
-            "action_low": space.low.astype(np.float64).tolist(),
-            "action_high": space.high.astype(np.float64).tolist(),
+            "action_size": flat_size(self.env.action_spaces[first]),
+            "action_low": box.low.astype(np.float64).tolist(),
+            "action_high": box.high.astype(np.float64).tolist(),
             "observation_layout": list(self.env.observation_layouts[first]),
-            "actor_spec": {
-                "type": "deterministic",
-                "obs_size": int(self.env.observation_spaces[first].shape[0]),
-                "act_size": int(space.shape[0]),
-                "hidden": list(c.actor.hidden),
-                "activation": c.actor.activation,
-            },
+            "actor_spec": actor_spec,
             "modules": {
                 "actor": group.actor.state_dict(),
                 "actor_target": group.actor_target.state_dict(),
@@ -447,12 +550,19 @@ class Trainer(GameTrainer):
             if part is None:
                 continue
             try:
+                space = self.env.action_spaces[group.agents[0]]
                 check_compatible(
                     part,
                     algorithm=self.maddpg.kind,
                     observation_size=int(self.env.observation_spaces[group.agents[0]].shape[0]),
-                    action_size=int(self.env.action_spaces[group.agents[0]].shape[0]),
+                    action_size=flat_size(space),
                 )
+                goals = int(part.get("actor_spec", {}).get("discrete", 0))
+                if goals != action_parts(space)[0]:
+                    raise CompatibilityError(
+                        f"its actor chooses among {goals} goals, this env's among "
+                        f"{action_parts(space)[0]} (0: a Box action)"
+                    )
                 modules = part["modules"]
                 load_module_state(group.actor, modules["actor"], "actor")
                 load_module_state(
@@ -469,4 +579,4 @@ class Trainer(GameTrainer):
                 load_module_state(target, critics[agent]["qf_target"], f"critic of {agent}")
 
 
-__all__ = ["JointReplay", "LiveActor", "Trainer"]
+__all__ = ["JointReplay", "LiveActor", "Trainer", "action_parts", "flat_size"]

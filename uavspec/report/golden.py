@@ -48,9 +48,11 @@ EVALUATION_KEYS = (
     "wins",
     "ties",
     "returns_by_role",
+    "objectives_by_agent",
 )
 """Evaluation fields kept (``mean_time_to_target_s`` is simulated time, not a timing field;
-``wins``, ``ties`` and ``returns_by_role``: games only)."""
+``wins``, ``ties`` and ``returns_by_role``: games only; ``objectives_by_agent``: games whose
+rewards are scalarised)."""
 
 
 def _stage_numbers(stage: Mapping[str, Any]) -> dict[str, Any]:

@@ -5,7 +5,9 @@ The record keeps the one-agent schema's headline fields, read for the *primary* 
 team of the first learning role): ``successes`` / ``success_rate`` / ``success_interval``
 are its wins. ``wins`` holds every team's (count, rate, Wilson interval), ``ties`` the
 ties', ``outcomes`` the count of each game outcome, ``returns_by_role`` each role's mean
-episode return.
+episode return and, where some agent's reward is scalarised (objectives), ``objectives_by_agent``:
+agent -> objective -> ``mean`` and ``std`` over the games of the objective's sum per game
+(before the scalarisation's weights: Källström & Heintz 2020's Table III).
 """
 
 from __future__ import annotations
@@ -72,6 +74,7 @@ def evaluate_games(
     winners: list[str] = []
     outcomes: list[str] = []
     returns: dict[str, list[float]] = {}
+    objectives: dict[str, dict[str, list[float]]] = {}
     lengths: list[float] = []
     left, batch = episodes, 0
     teams: list[str] = []
@@ -89,11 +92,23 @@ def evaluate_games(
         for member in members:
             values = np.concatenate([played["returns"][a] for a in member.agents])
             returns.setdefault(member.name, []).extend(values.tolist())
+        for agent, sums in played["objectives"].items():
+            for name, value in sums.items():
+                objectives.setdefault(agent, {}).setdefault(name, []).extend(value.tolist())
         left -= n
         batch += 1
     assert primary is not None
     counts = count_record(winners, outcomes, teams)
     wins = counts["wins"][primary]
+    scalarised = any(
+        spec.agent_rewards(i).scalarisation is not None for i in range(len(spec.scenario.agents))
+    )
+    by_objective = {
+        agent: {
+            name: {"mean": fmean(v), "std": float(np.std(v))} for name, v in sorted(sums.items())
+        }
+        for agent, sums in objectives.items()
+    }
     return {
         "seed": seed,
         "deterministic": deterministic,
@@ -105,6 +120,7 @@ def evaluate_games(
         "interval_method": "wilson",
         **{k: v for k, v in counts.items() if k != "games"},
         "returns_by_role": {name: fmean(v) for name, v in returns.items()},
+        **({"objectives_by_agent": by_objective} if scalarised else {}),
         "mean_return": fmean(next(iter(returns.values()))),
         "mean_length": fmean(lengths),
     }

@@ -300,6 +300,9 @@ def print_game_evaluation(record: dict[str, Any], title: str) -> None:
         table.add_row(f"outcome: {outcome}", str(count))
     for role, value in record["returns_by_role"].items():
         table.add_row(f"mean return: {role}", f"{value:.2f}")
+    for agent, objectives in (record.get("objectives_by_agent") or {}).items():
+        for name, entry in objectives.items():
+            table.add_row(f"{name} per game: {agent}", f"{entry['mean']:.2f} ± {entry['std']:.2f}")
     table.add_row("mean length [steps]", f"{record['mean_length']:.1f}")
     console().print(table)
 

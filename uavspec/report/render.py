@@ -32,6 +32,7 @@ from uavspec.report.tables import (
     effectiveness_table,
     game_table,
     is_game_evaluation,
+    objectives_table,
     resolved_hyperparameter_tables,
     seed_repeats_table,
     stage_tables,
@@ -144,6 +145,9 @@ def _evaluation_sections(run_dir: Path, results: Results, out: Path) -> list[str
     games = game_table(results)
     if games is not None:
         lines += ["## Games", "", _write_table(games, out), ""]
+    objectives = objectives_table(results)
+    if objectives is not None:
+        lines += ["## Objectives", "", _write_table(objectives, out), ""]
     table = effectiveness_table(results)
     if table is not None:
         heading = "## Evaluation" if scenarios is None else "## Headline scenario in detail"

@@ -367,6 +367,41 @@ def game_table(results: Results) -> Table | None:
     )
 
 
+def objectives_table(results: Results) -> Table | None:
+    """Each objective's sum per game, mean ± std over the games, of every game algorithm in
+    every evaluation scenario (one row each), for each agent whose reward is scalarised
+    (``objectives_by_agent``; Källström & Heintz 2020's Table III); None without any."""
+    rows: list[tuple[Cell, ...]] = []
+    columns: list[tuple[str, str]] = []
+    cells: list[tuple[str, str, dict[str, Any]]] = []
+    for label, algo in results["algorithms"].items():
+        for name, cell in (algo.get("scenarios") or {}).items():
+            record = (cell or {}).get("evaluation") or {}
+            by_agent = record.get("objectives_by_agent")
+            if by_agent:
+                cells.append((label, name, by_agent))
+                for agent, objectives in by_agent.items():
+                    columns += [(agent, o) for o in objectives if (agent, o) not in columns]
+    if not cells:
+        return None
+    for label, name, by_agent in cells:
+        values: list[Cell] = []
+        for agent, objective in columns:
+            entry = by_agent.get(agent, {}).get(objective)
+            values.append(None if entry is None else f"{entry['mean']:.1f} ± {entry['std']:.1f}")
+        rows.append((label, name, *values))
+    return Table(
+        key="objectives",
+        title="Each objective's sum per game in every evaluation scenario",
+        header=("Algorithm", "Scenario", *(f"{a}: {o}" for a, o in columns)),
+        rows=tuple(rows),
+        notes=(
+            "Mean ± standard deviation over the scenario's games of each objective's sum per "
+            "game, before the scalarisation's weights.",
+        ),
+    )
+
+
 def effectiveness_table(results: Results) -> Table | None:
     """The final test of each algorithm's selected policy (None if nothing was evaluated)."""
     labels = [

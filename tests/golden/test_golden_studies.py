@@ -125,3 +125,20 @@ def test_reduced_reconnaissance_study_matches_its_golden_file(tmp_path: Path) ->
     args = ["run", str(RECON_SPEC), "--out", str(out), "--no-progress", "--no-report"]
     assert main([*args, "--jobs", "2"]) == 0
     assert main(["verify", str(out), "--golden", str(RECON_GOLDEN)]) == 0
+
+
+AIRSTRIKE_SPEC = HERE / "specs" / "kallstrom2020_airstrike_reduced.yaml"
+AIRSTRIKE_GOLDEN = HERE / "golden_kallstrom2020_airstrike_reduced.yaml"
+
+
+def test_reduced_airstrike_study_matches_its_golden_file(tmp_path: Path) -> None:
+    """Tuple actions (a goal x a speed) with Gumbel-softmax goal heads, a preference theta
+    shared per game, MADDPG and independent DDPG, tested at three thetas with each objective's
+    sum per game: at a reduced budget, two local jobs, against a golden file written by one
+    process."""
+    if not AIRSTRIKE_GOLDEN.is_file():
+        pytest.fail(f"{AIRSTRIKE_GOLDEN.name} is missing: generate it as README.md here says")
+    out = tmp_path / "run"
+    args = ["run", str(AIRSTRIKE_SPEC), "--out", str(out), "--no-progress", "--no-report"]
+    assert main([*args, "--jobs", "2"]) == 0
+    assert main(["verify", str(out), "--golden", str(AIRSTRIKE_GOLDEN)]) == 0

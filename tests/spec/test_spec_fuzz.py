@@ -16,6 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import gymnasium
 import numpy as np
 import pytest
 import yaml
@@ -161,10 +162,17 @@ def _play_game(spec: Any) -> None:
     game = UavParallelEnv(spec, seed=0)
     game.reset(seed=0)
     rng = np.random.default_rng(0)
+    for a in game.possible_agents:
+        game.action_space(a).seed(0)  # a tuple action (goal_choice) samples from its space
     for _ in range(STEPS):
         if not game.agents:
             game.reset()
-        actions = {a: rng.uniform(-1, 1, game.action_space(a).shape) for a in game.agents}
+        actions = {
+            a: rng.uniform(-1, 1, space.shape)
+            if isinstance(space := game.action_space(a), gymnasium.spaces.Box)
+            else space.sample()
+            for a in game.agents
+        }
         game.step(actions)
     game.close()
 

@@ -142,3 +142,29 @@ def test_both_aircraft_earn_the_escorts_formation_and_alignment(spec) -> None:  
         np.testing.assert_allclose(strike["reward_terms"]["form"], -0.2 * d_ref / 1000.0)
         if game.done.any():
             game.reset(game.done)
+
+
+class _Target:
+    """A fixed policy of the strike aircraft: the target (goal 0) at Mach 0.8."""
+
+    needs_view = False
+
+    def act(self, obs: np.ndarray, deterministic: bool = True, view: object = None) -> np.ndarray:
+        return np.zeros((obs.shape[0], 2), dtype=np.float32)
+
+
+def test_one_agents_view_of_the_airstrike_takes_its_tuple(spec) -> None:  # type: ignore[no-untyped-def]
+    from uavspec.envs.single_view import GameAgentEnv, GameAgentVectorEnv
+
+    env = GameAgentEnv(spec, "escort", {"strike": _Target()}, seed=0)
+    assert env.action_space == UavParallelEnv(spec).action_space("escort")
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    for _ in range(5):
+        obs, *_ = env.step(env.action_space.sample())
+        assert env.observation_space.contains(obs)
+    venv = GameAgentVectorEnv(spec, "escort", {"strike": _Target()}, 4, seed=0)
+    venv.reset(seed=0)
+    venv.action_space.seed(0)
+    obs, reward, *_ = venv.step(venv.action_space.sample())  # (MultiDiscrete, Box) batched
+    assert obs.shape == (4, 22) and reward.shape == (4,)

@@ -42,9 +42,10 @@ import gymnasium
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 
-from uavspec.envs.game import BatchedGame
+from uavspec.envs.game import Action, BatchedGame, action_space
 from uavspec.errors import UavspecError
 from uavspec.policies.base import Policy
+from uavspec.sim.goals import flat_action
 from uavspec.spec.models import Spec
 
 
@@ -82,7 +83,8 @@ class _AgentGame:
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Step every game with ``action`` (N, A) for the agent and the opponents' actions:
         the agent's observation, reward, terminated, truncated and info (N rows each)."""
-        actions = {self.agent: np.asarray(action, dtype=np.float64)}
+        mine = action if isinstance(action, tuple) else np.asarray(action, dtype=np.float64)
+        actions: dict[str, Action] = {self.agent: mine}
         for name, policy in self.opponents.items():
             actions[name] = policy.act(self._obs[name], view=self.game.view(name))
         out = self.game.step(actions)
@@ -139,7 +141,7 @@ class GameAgentVectorEnv(VectorEnv):
         self.single_observation_space = gymnasium.spaces.Box(
             s.observation_low, s.observation_high, (s.observation_size,), np.float32
         )
-        self.single_action_space = gymnasium.spaces.Box(-1.0, 1.0, (s.action_size,), np.float32)
+        self.single_action_space = action_space(s)  # a Tuple for a goal choice
         self.observation_space = gymnasium.vector.utils.batch_space(
             self.single_observation_space, num_envs
         )
@@ -213,7 +215,7 @@ class GameAgentEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self.observation_space = gymnasium.spaces.Box(
             s.observation_low, s.observation_high, (s.observation_size,), np.float32
         )
-        self.action_space = gymnasium.spaces.Box(-1.0, 1.0, (s.action_size,), np.float32)
+        self.action_space = action_space(s)  # a Tuple for a goal choice: (goal, box)
         self.observation_layout = s.observation_layout
         self.action_names = s.action_names
         self._return, self._length = 0.0, 0
@@ -230,9 +232,11 @@ class GameAgentEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         return obs[0], {"outcome": "running"}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        obs, reward, terminated, truncated, info = self.core.step(
-            np.asarray(action, dtype=np.float64).reshape(1, -1)
-        )
+        if isinstance(action, tuple):  # a goal choice's (goal, box)
+            batched = flat_action(np.asarray(action[0]).reshape(1), np.asarray(action[1]))
+        else:
+            batched = np.asarray(action, dtype=np.float64).reshape(1, -1)
+        obs, reward, terminated, truncated, info = self.core.step(batched)
         done = bool(terminated[0] or truncated[0])
         self._return += float(reward[0])
         self._length += 1

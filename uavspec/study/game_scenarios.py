@@ -7,7 +7,10 @@ are its wins. ``wins`` holds every team's (count, rate, Wilson interval), ``ties
 ties', ``outcomes`` the count of each game outcome, ``returns_by_role`` each role's mean
 episode return (over its agents and games), ``returns_by_team`` each team's return per game
 (summed over its agents, as papers of cooperative teams report it): its mean, standard
-deviation and every game's value, in the order the games were played.
+deviation and every game's value, in the order the games were played; and, where some
+agent's reward is scalarised (objectives), ``objectives_by_agent``: agent -> objective ->
+``mean`` and ``std`` over the games of the objective's sum per game (before the
+scalarisation's weights: Källström & Heintz 2020's Table III).
 """
 
 from __future__ import annotations
@@ -75,6 +78,7 @@ def evaluate_games(
     outcomes: list[str] = []
     returns: dict[str, list[float]] = {}
     team_returns: dict[str, list[float]] = {}
+    objectives: dict[str, dict[str, list[float]]] = {}
     lengths: list[float] = []
     left, batch = episodes, 0
     teams: list[str] = []
@@ -98,11 +102,23 @@ def evaluate_games(
                 start=np.zeros(n),
             )
             team_returns.setdefault(team, []).extend(summed.tolist())
+        for agent, sums in played["objectives"].items():
+            for name, value in sums.items():
+                objectives.setdefault(agent, {}).setdefault(name, []).extend(value.tolist())
         left -= n
         batch += 1
     assert primary is not None
     counts = count_record(winners, outcomes, teams)
     wins = counts["wins"][primary]
+    scalarised = any(
+        spec.agent_rewards(i).scalarisation is not None for i in range(len(spec.scenario.agents))
+    )
+    by_objective = {
+        agent: {
+            name: {"mean": fmean(v), "std": float(np.std(v))} for name, v in sorted(sums.items())
+        }
+        for agent, sums in objectives.items()
+    }
     return {
         "seed": seed,
         "deterministic": deterministic,
@@ -115,6 +131,7 @@ def evaluate_games(
         **{k: v for k, v in counts.items() if k != "games"},
         "returns_by_role": {name: fmean(v) for name, v in returns.items()},
         "returns_by_team": {team: return_summary(v) for team, v in team_returns.items()},
+        **({"objectives_by_agent": by_objective} if scalarised else {}),
         "mean_return": fmean(next(iter(returns.values()))),
         "mean_length": fmean(lengths),
     }

@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report kallstrom2020 kallstrom2020-report clean
 
 setup: $(STAMP)
 
@@ -80,6 +80,14 @@ chen2024: setup
 
 chen2024-report: setup
 	$(BIN)/python runners/chen2024_report.py
+
+# The reconnaissance study of Källström & Heintz (2020): 6 variants (Fix5/10/20, Cur1-3) x 5
+# seeds of MADDPG (400k env steps each), 2 runs at a time, then reports/kallstrom2020/README.md.
+kallstrom2020: setup
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/kallstrom2020.py --seeds 0 1 2 3 4 --jobs 2
+
+kallstrom2020-report: setup
+	$(BIN)/python runners/kallstrom2020_report.py
 
 # The multi-agent quickstart: both sides of a 1-vs-1 pursuit learn at the same time (~1 min).
 pursuit-report: setup

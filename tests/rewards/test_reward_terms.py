@@ -23,6 +23,7 @@ from uavspec.sim.types import (
     SceneInfo,
     Transition,
 )
+from uavspec.sim.zones import ZoneGeometry, ZoneShape
 from uavspec.spec.loader import load_spec
 
 ACTIONS = ("throttle", "roll", "pitch", "yaw")
@@ -380,6 +381,10 @@ REQUIRED: dict[str, dict[str, object]] = {
     "jammer_alignment": {"between": ("b", "target")},
 }
 """The fields without a default of the kinds that have some."""
+SCENES: dict[str, dict[str, object]] = {
+    "zone_penalty": {"zones": ZoneGeometry((ZoneShape("disc", center=(0.0, 0.0), radius=3.0),))}
+}
+"""Scene facts a kind needs (zone_penalty: a planar world's zones)."""
 
 
 @pytest.mark.parametrize("kind", REWARD_TERMS.names())
@@ -387,7 +392,7 @@ def test_every_kind_builds_from_defaults_and_returns_finite_n_values(kind: str) 
     cls = REWARD_TERMS.get(kind)
     config = cls.Config(**REQUIRED.get(kind, {}))
     assert config.model_dump()["kind"] == kind
-    term = cls(config, make_scene())
+    term = cls(config, make_scene(**SCENES.get(kind, {})))
     assert term.name == kind
     term.reset(6, np.ones(6, dtype=bool))
     rng = np.random.default_rng(0)

@@ -17,6 +17,7 @@ from uavspec.sensors.target_relative import TargetRelative, TargetRelativeConfig
 from uavspec.sensors.velocity_world import VelocityWorld, VelocityWorldConfig
 from uavspec.sim._jit import use_backend
 from uavspec.sim.types import Frame
+from uavspec.sim.zones import ZoneGeometry, ZoneShape
 
 
 def test_target_relative_heading_frame_and_default_scale() -> None:
@@ -95,8 +96,15 @@ REQUIRED: dict[str, dict[str, object]] = {
     "relative": {"other": "target"},
     "pair_relative": {"between": ("self", "target")},
 }
-SCENES: dict[str, dict[str, object]] = {"points": {"points": 3}}
-"""Scene facts a kind needs (the points sensor: the scenario's point count)."""
+ZONES = ZoneGeometry(
+    (
+        ZoneShape("square", vertices=((2.0, 2.0), (6.0, 2.0), (6.0, 6.0), (2.0, 6.0))),
+        ZoneShape("disc", center=(-3.0, 0.0), radius=2.0),
+    )
+)
+SCENES: dict[str, dict[str, object]] = {"points": {"points": 3}, "zones": {"zones": ZONES}}
+"""Scene facts a kind needs (the points sensor: the scenario's point count; the zones sensor:
+a planar world's zones)."""
 VARIANTS: dict[str, dict[str, object]] = {
     "pair_relative": {
         "between": ("target", "self"),
@@ -133,6 +141,7 @@ VARIANTS: dict[str, dict[str, object]] = {
     "target_relative": {"frame": "body", "scale": 4.0},
     "time_fraction": {"stack": 3},
     "velocity_world": {"velocity_scale": 0.5},
+    "zones": {"nearest": 2, "frame": "world", "distance_scale": 3.0, "zones": ["disc", "square"]},
 }
 
 

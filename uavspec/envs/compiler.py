@@ -46,7 +46,8 @@ def scene_info(spec: Spec, agent: Agent, dynamics: Dynamics[Any]) -> SceneInfo:
         world_center=world.center,
         world_radius=world.radius,
         ground=world.ground,
-        ceiling=world.ceiling,
+        # a planar world's bodies fly half way up: height readings (position, altitude) are 0
+        ceiling=2.0 * world.altitude if world.altitude is not None else world.ceiling,
         target_radius=scenario.target.radius,
         trigger_margin=scenario.obstacles.trigger_margin,
         collision_radius=dynamics.collision_radius,
@@ -54,6 +55,7 @@ def scene_info(spec: Spec, agent: Agent, dynamics: Dynamics[Any]) -> SceneInfo:
         control_period=scenario.physics.control_period,
         max_steps=spec.termination.max_steps,
         points=0 if scenario.points is None else scenario.points.count,
+        zones=scenario.zone_geometry,
     )
 
 

@@ -29,6 +29,7 @@ MARGIN = 0.05  # empty border around the world as a fraction of its size
 _OBSTACLE = {"facecolor": "#6b8e23", "edgecolor": "#3b5e13", "alpha": 0.8}
 _SPHERE = {"facecolor": "#8e6bbf", "edgecolor": "#5e3b8f", "alpha": 0.7}
 _ZONE = {"facecolor": "none", "edgecolor": "#c9a227", "linestyle": "--", "linewidth": 0.6}
+_NO_FLY = {"facecolor": "#d62728", "edgecolor": "#8b0000", "alpha": 0.25}
 _TARGET = "#d62728"
 _AGENT = "#1f77b4"
 _OTHERS = "#d62728"  # the other agents of a game
@@ -153,7 +154,7 @@ def save_animation(frames: Sequence[np.ndarray], path: str | Path, *, fps: float
 
 
 def _horizontal_limits(scene: SceneInfo) -> tuple[tuple[float, float], tuple[float, float]]:
-    if scene.world_shape == "box":
+    if scene.world_shape != "cylinder":  # box or planar
         (x0, x1), (y0, y1) = scene.world_x, scene.world_y
     else:
         (cx, cy), r = scene.world_center, scene.world_radius
@@ -212,7 +213,7 @@ def _draw_top(
     x_lim: tuple[float, float],
     y_lim: tuple[float, float],
 ) -> None:
-    if scene.world_shape == "box":
+    if scene.world_shape != "cylinder":  # box or planar
         (x0, x1), (y0, y1) = scene.world_x, scene.world_y
         ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, edgecolor="black"))
     else:
@@ -230,6 +231,11 @@ def _draw_top(
         zones: list[Patch] = [Circle((x, y), r + margin) for x, y, r, _ in cylinders]
         zones += [Circle((x, y), r + margin) for x, y, _, r in spheres]
         _add(ax, zones, _ZONE)
+    no_fly: list[Patch] = [
+        Circle(s.center, s.radius) if s.is_disc else Polygon(np.asarray(s.vertices), closed=True)
+        for s in scene.zones.shapes
+    ]
+    _add(ax, no_fly, _NO_FLY)  # a planar world's zones (scenario.zones)
     target = frame.target[i]
     ax.add_patch(Circle((target[0], target[1]), scene.target_radius, color=_TARGET, alpha=0.25))
     ax.plot(target[0], target[1], marker="*", color=_TARGET, markersize=8)

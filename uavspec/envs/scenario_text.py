@@ -40,9 +40,13 @@ def describe_spawn(spawn: Any) -> str:
     if spawn.kind == "annulus":
         return (
             f"uniform in a ring about {_vec(spawn.center)}, radius {_span(spawn.radius)} m, "
-            f"height {_span(spawn.height)} m"
+            f"height {_height(spawn.height)}"
         )
-    return f"on the boundary {_num(spawn.margin)} m inside, height {_span(spawn.height)} m"
+    return f"on the boundary {_num(spawn.margin)} m inside, height {_height(spawn.height)}"
+
+
+def _height(height: Any) -> str:
+    return "the world's altitude" if height is None else f"{_span(height)} m"
 
 
 def _fixed_obstacle(obstacle: Any) -> str:
@@ -110,15 +114,29 @@ def _noise(spec: Spec) -> str:
     return "sensor noise: " + ("; ".join(parts) if parts else "none")
 
 
+def _zone_line(zone: Any) -> str:
+    if zone.kind == "disc":
+        return f"zone {zone.name!r}: disc about {_vec(zone.center)} r {zone.radius:g} m"
+    return (
+        f"zone {zone.name!r}: polygon of {len(zone.vertices)} vertices {_vec(zone.vertices[0])} ..."
+    )
+
+
 def describe_world(spec: Spec) -> list[str]:
     """The world of ``spec`` in words, one fact a line."""
     world = spec.scenario.world
-    if world.shape == "box":
-        (x0, x1), (y0, y1) = world.x, world.y
-        area = f"box x {_span(world.x)} m, y {_span(world.y)} m ({x1 - x0:g} x {y1 - y0:g} m)"
+    (x0, x1), (y0, y1) = world.x, world.y
+    if world.shape == "planar":
+        area = f"planar x {_span(world.x)} m, y {_span(world.y)} m ({x1 - x0:g} x {y1 - y0:g} m)"
+        lines = [f"world: {area}, every body at {world.flight_height:g} m (no ground, no ceiling)"]
+        lines += [_zone_line(z) for z in spec.scenario.zones]
     else:
-        area = f"cylinder of radius {world.radius:g} m about {_vec(world.center)}"
-    lines = [f"world: {area}, ground at {world.ground:g} m, ceiling {world.ceiling:g} m above it"]
+        if world.shape == "box":
+            area = f"box x {_span(world.x)} m, y {_span(world.y)} m ({x1 - x0:g} x {y1 - y0:g} m)"
+        else:
+            area = f"cylinder of radius {world.radius:g} m about {_vec(world.center)}"
+        ceiling = f"ceiling {world.ceiling:g} m above it"
+        lines = [f"world: {area}, ground at {world.ground:g} m, {ceiling}"]
     lines += _obstacle_lines(spec)
     for agent in spec.scenario.agents:
         yaw = f"heading {_span(agent.yaw_deg)} deg" + (

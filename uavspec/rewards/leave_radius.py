@@ -34,7 +34,7 @@ class LeaveRadius(RewardTerm):
 
     def __init__(self, config: LeaveRadiusConfig, scene: SceneInfo) -> None:
         super().__init__(config, scene)
-        if scene.world_shape == "box":
+        if scene.world_shape != "cylinder":  # box or planar
             world_center = (0.5 * sum(scene.world_x), 0.5 * sum(scene.world_y))
             world_radius = 0.5 * min(
                 scene.world_x[1] - scene.world_x[0], scene.world_y[1] - scene.world_y[0]

@@ -16,15 +16,15 @@ from uavspec.spec.task import Termination
 def outside_world(position: np.ndarray, scene: SceneInfo) -> np.ndarray:
     """(...) whether positions (..., 3) [m] left the world: outside the box's x/y extent (or the
     cylinder's radius around its centre) or above ``ground + ceiling``. Below the ground is a
-    ground crash, not out of bounds."""
+    ground crash, not out of bounds. A planar world has its x/y extent only."""
     x, y, z = position[..., 0], position[..., 1], position[..., 2]
-    if scene.world_shape == "box":
+    if scene.world_shape != "cylinder":
         (x0, x1), (y0, y1) = scene.world_x, scene.world_y
         out = (x < x0) | (x > x1) | (y < y0) | (y > y1)
     else:
         cx, cy = scene.world_center
         out = np.hypot(x - cx, y - cy) > scene.world_radius
-    return out | (z > scene.ground + scene.ceiling)
+    return out if scene.planar else out | (z > scene.ground + scene.ceiling)
 
 
 def detect_events(
@@ -39,7 +39,8 @@ def detect_events(
     position alone is tested (a path of one point).
 
     - success: the segment passes within ``target_radius`` of the target
-    - crash_ground: ``z - collision_radius <= ground`` at a segment's end
+    - crash_ground: ``z - collision_radius <= ground`` at a segment's end (never in a planar
+      world, which has no ground)
     - crash_obstacle: the segment passes within ``collision_radius`` of an obstacle's surface
       (signed distance, :mod:`uavspec.sim.sweep`)
     - out_of_bounds: :func:`outside_world` at a segment's end (the world is convex)
@@ -67,8 +68,8 @@ def detect_events(
         first = _events_kernel.first_events(
             np.ascontiguousarray(path, dtype=np.float64), obstacle,
             np.ascontiguousarray(frame.target, dtype=np.float64), target_radius, cr,
-            scene.ground, termination.crash_ground, termination.out_of_bounds,
-            scene.world_shape == "box", _world_bounds(scene),
+            scene.ground, termination.crash_ground and not scene.planar,
+            termination.out_of_bounds, scene.world_shape != "cylinder", _world_bounds(scene),
         )  # fmt: skip
         success, ground, obstacle_hit, out = first
     else:
@@ -99,7 +100,8 @@ def _first_events(
     a, b = path[:-1], path[1:]  # (R, N, 3): the segments
     success = segment_point_distance(a, b, frame.target[None]) <= target_radius
     # z is linear along a segment: its ends are its extremes (the start was the last end)
-    ground = (b[..., 2] - scene.collision_radius <= scene.ground) & termination.crash_ground
+    crash_ground = termination.crash_ground and not scene.planar
+    ground = (b[..., 2] - scene.collision_radius <= scene.ground) & crash_ground
     out = outside_world(b, scene) & termination.out_of_bounds
     happened = success | ground | obstacle | out
     first = np.argmax(happened, axis=0)  # the first segment with an event (0 if none)
@@ -110,8 +112,8 @@ def _first_events(
 @functools.lru_cache(maxsize=64)
 def _world_bounds(scene: SceneInfo) -> np.ndarray:
     """The world's extent as the kernel takes it (see :func:`_events_kernel.first_events`)."""
-    top = scene.ground + scene.ceiling
-    if scene.world_shape == "box":
+    top = np.inf if scene.planar else scene.ground + scene.ceiling
+    if scene.world_shape != "cylinder":
         return np.array([*scene.world_x, *scene.world_y, top], dtype=np.float64)
     return np.array([*scene.world_center, scene.world_radius, top], dtype=np.float64)
 

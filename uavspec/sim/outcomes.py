@@ -22,6 +22,7 @@ import numpy as np
 from pydantic import Field
 
 from uavspec.registry import Registry
+from uavspec.sim.zones import ZoneGeometry, segment_entry
 from uavspec.spec.base import PositiveFloat, Scalar, StrictModel
 
 TIE = "tie"
@@ -45,6 +46,7 @@ class Bodies:
     max_steps: int
     teams: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     visited: np.ndarray | None = None  # (N, K) points of interest visited (scenario.points)
+    zones: ZoneGeometry | None = None  # a planar world's zones (scenario.zones)
 
 
 class OutcomeConfig(StrictModel):
@@ -168,6 +170,40 @@ class BelowHeight(Outcome):
     def holds(self, bodies: Bodies) -> np.ndarray:
         z = bodies.paths[self.config.body][1:, :, 2]
         return np.any(z - bodies.ground < self.config.height, axis=0)
+
+
+class InZoneConfig(OutcomeConfig):
+    kind: Literal["in_zone"] = "in_zone"
+    body: str = Field(description="An agent's name: the game ends when it enters a zone.")
+    zones: list[str] | None = Field(
+        None, min_length=1, description="Names of `scenario.zones` it tests; default: every zone."
+    )
+
+
+@OUTCOME_KINDS.register("in_zone")
+class InZone(Outcome):
+    """The agent ``body`` is inside one of ``zones`` (``scenario.zones``, planar worlds) at some
+    point of its path: a physics step's segment enters the zone, or starts in it
+    (:func:`uavspec.sim.zones.segment_entry`, a swept test: no corner is flown through). The
+    agent counts as crashed (shot down, its end code ``crashed``); ``winner`` names the team
+    that wins (the other side, for a SAM zone)."""
+
+    Config = InZoneConfig
+    config: InZoneConfig
+
+    def bodies(self) -> tuple[str, ...]:
+        return (self.config.body,)
+
+    def holds(self, bodies: Bodies) -> np.ndarray:
+        if bodies.zones is None or len(bodies.zones) == 0:
+            raise ValueError("outcome 'in_zone' needs scenario.zones (a planar world's zones)")
+        path = bodies.paths[self.config.body][..., :2]  # (R + 1, N, 2)
+        if path.shape[0] == 1:
+            path = np.concatenate([path, path])
+        r, n = path.shape[0] - 1, path.shape[1]
+        entry = segment_entry(bodies.zones, path[:-1].reshape(-1, 2), path[1:].reshape(-1, 2))
+        chosen = entry[:, bodies.zones.indices(self.config.zones)]
+        return np.isfinite(chosen).any(axis=1).reshape(r, n).any(axis=0)
 
 
 class CollisionConfig(OutcomeConfig):

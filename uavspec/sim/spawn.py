@@ -55,15 +55,24 @@ def _annulus(
     r0, r1 = (_end(r, n, parameters) for r in dist.radius)
     rho = np.sqrt(rng.uniform(r0 * r0, r1 * r1, n))
     phi = rng.uniform(0.0, 2.0 * np.pi, n)
-    z = world.ground + rng.uniform(dist.height[0], dist.height[1], n)
+    z = _heights(dist.height, world, n, rng)
     return np.stack([dist.center[0] + rho * np.cos(phi), dist.center[1] + rho * np.sin(phi), z], 1)
+
+
+def _heights(
+    height: tuple[float, float] | None, world: World, n: int, rng: np.random.Generator
+) -> np.ndarray:
+    """(n,) z [m] from a height range above the ground (a planar world's altitude if none)."""
+    if height is None:
+        return np.full(n, world.flight_height)
+    return world.ground + rng.uniform(height[0], height[1], n)
 
 
 def _perimeter(dist: PerimeterSpawn, world: World, n: int, rng: np.random.Generator) -> np.ndarray:
     """Uniform by arc length along the wall moved ``margin`` inwards (a rectangle or circle)."""
     m = dist.margin
     u = rng.random(n)
-    z = world.ground + rng.uniform(dist.height[0], dist.height[1], n)
+    z = _heights(dist.height, world, n, rng)
     if world.shape == "cylinder":
         rad = world.radius - m
         if rad < 0:
@@ -92,19 +101,39 @@ def sample_spawn(
     """(n, 3) positions [m] drawn from ``dist``.
 
     ``fixed`` and ``uniform_box`` are absolute world coordinates; the heights of ``annulus`` and
-    ``perimeter`` are above ``world.ground``. ``perimeter`` lies on the world's boundary moved
+    ``perimeter`` are above ``world.ground``. In a planar world every z is the world's
+    altitude (``ground + altitude``), positions may be 2D and heights left out. ``perimeter`` lies on the world's boundary moved
     ``margin`` inwards, uniform along its length (box: the rectangle, cylinder: the circle).
     ``parameters`` gives the rows' values of the scenario parameters an annulus' radius names.
     """
     if isinstance(dist, FixedSpawn):
-        return np.tile(np.asarray(dist.position, dtype=np.float64), (n, 1))
-    if isinstance(dist, UniformBoxSpawn):
-        return rng.uniform(np.asarray(dist.low), np.asarray(dist.high), (n, 3))
-    if isinstance(dist, AnnulusSpawn):
-        return _annulus(dist, world, n, rng, parameters)
-    if isinstance(dist, PerimeterSpawn):
-        return _perimeter(dist, world, n, rng)
-    raise TypeError(f"unknown spawn distribution {type(dist).__name__}")
+        out = np.tile(_planar_point(dist.position, world), (n, 1))
+    elif isinstance(dist, UniformBoxSpawn):
+        low, high = np.asarray(dist.low), np.asarray(dist.high)
+        out = _on_the_plane(rng.uniform(low, high, (n, low.shape[0])), world)
+    elif isinstance(dist, AnnulusSpawn):
+        out = _annulus(dist, world, n, rng, parameters)
+    elif isinstance(dist, PerimeterSpawn):
+        out = _perimeter(dist, world, n, rng)
+    else:
+        raise TypeError(f"unknown spawn distribution {type(dist).__name__}")
+    if world.is_planar:
+        out[:, 2] = world.flight_height  # every body of a planar world flies at its altitude
+    return out
+
+
+def _planar_point(position: tuple[float, ...], world: World) -> np.ndarray:
+    """(3,) a fixed position; (x, y) at a planar world's altitude."""
+    return _on_the_plane(np.asarray(position, dtype=np.float64)[None], world)[0]
+
+
+def _on_the_plane(points: np.ndarray, world: World) -> np.ndarray:
+    """(n, 3) points, those given as (n, 2) at a planar world's altitude."""
+    if points.shape[1] == 3:
+        return points
+    if not world.is_planar:
+        raise ValueError(f"a {world.shape} world needs 3D positions, but got {points.shape[1]}")
+    return np.concatenate([points, np.full((points.shape[0], 1), world.flight_height)], axis=1)
 
 
 __all__ = ["PARAMETERS", "Parameters", "sample_spawn", "spawn_parameters"]

@@ -7,12 +7,13 @@ Quaternions are (w, x, y, z) and rotate body vectors into the world frame.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 
 from uavspec.sim.rotation import quat_to_euler, quat_yaw
+from uavspec.sim.zones import ZoneGeometry
 
 FloatArray = np.ndarray
 """A float64 array (physics) or float32 array (observations); shapes are in the docstrings."""
@@ -268,9 +269,9 @@ class Transition:
 class SceneInfo:
     """Static facts a sensor, reward term or event detector is compiled against."""
 
-    world_shape: str  # "box" or "cylinder"
-    world_x: tuple[float, float]  # m (box)
-    world_y: tuple[float, float]  # m (box)
+    world_shape: str  # "box", "cylinder" or "planar" (the box's x/y, every body at one height)
+    world_x: tuple[float, float]  # m (box, planar)
+    world_y: tuple[float, float]  # m (box, planar)
     world_center: tuple[float, float]  # m (cylinder)
     world_radius: float  # m (cylinder)
     ground: float  # m, ground plane height
@@ -282,11 +283,17 @@ class SceneInfo:
     control_period: float  # s between decisions
     max_steps: int
     points: int = 0  # points of interest per episode (scenario.points), 0 without
+    zones: ZoneGeometry = field(default_factory=ZoneGeometry)  # a planar world's (scenario.zones)
+
+    @property
+    def planar(self) -> bool:
+        """A planar world: no ground or ceiling, x/y walls as a box's."""
+        return self.world_shape == "planar"
 
     @property
     def horizontal_extent(self) -> float:
-        """A length scale of the area [m]: its diagonal (box) or diameter (cylinder)."""
-        if self.world_shape == "box":
+        """A length scale of the area [m]: its diagonal (box, planar) or diameter (cylinder)."""
+        if self.world_shape != "cylinder":
             dx = self.world_x[1] - self.world_x[0]
             dy = self.world_y[1] - self.world_y[0]
             return float((dx * dx + dy * dy) ** 0.5)

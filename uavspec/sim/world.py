@@ -663,7 +663,8 @@ def terminal(
 def end_codes(world: World, end: Terminal) -> np.ndarray:
     """(N, M) how the step ``end`` ended the game for each agent, as an index into
     :data:`~uavspec.sim.types.END_CODES` (0 where the agent's episode goes on): crashed (its
-    own crash or exit, a collision, or a ``below_height`` outcome naming it), won, lost, or
+    own crash or exit, a collision, or a ``below_height`` or ``in_zone`` outcome naming it),
+    won, lost, or
     tie (a tie, the time limit, or no winner)."""
     ended = end.terminated | end.truncated
     crashed = _agent_columns(
@@ -672,7 +673,8 @@ def end_codes(world: World, end: Terminal) -> np.ndarray:
     ) | end.collided  # fmt: skip
     for j, outcome in enumerate(world.outcomes):
         body = getattr(outcome.config, "body", None)
-        if getattr(outcome.config, "kind", None) == "below_height" and body in world.agents:
+        kind = getattr(outcome.config, "kind", None)
+        if kind in ("below_height", "in_zone") and body in world.agents:
             crashed[:, world.agents.index(body)] |= end.outcome == j + 1
     teams = np.array(world.teams, dtype=object)
     winner = end.winner[:, None]
@@ -708,6 +710,7 @@ def _outcome_bodies(world: World, state: WorldState, paths: Sequence[np.ndarray]
         max_steps=world.spec.termination.max_steps,
         teams=_team_members(world),
         visited=state.visited,
+        zones=world.groups[0].scene.zones,
     )
 
 

@@ -6,6 +6,7 @@ a problem's key path is the data path of the offending entry.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -134,27 +135,65 @@ def locked_actions(spec: Spec, sources: SourceMap) -> list[Problem]:
 
 def _describe(world: World) -> str:
     z = f"z in [{world.ground:g}, {world.ground + world.ceiling:g}]"
+    if world.shape == "planar":
+        return f"x in [{world.x[0]:g}, {world.x[1]:g}], y in [{world.y[0]:g}, {world.y[1]:g}]"
     if world.shape == "box":
         return f"x in [{world.x[0]:g}, {world.x[1]:g}], y in [{world.y[0]:g}, {world.y[1]:g}], {z}"
     cx, cy = world.center
     return f"within {world.radius:g} m of ({cx:g}, {cy:g}), {z}"
 
 
-def _spawn_points(spawn: Any) -> list[tuple[str | None, tuple[float, float, float]]]:
+def _spawn_points(spawn: Any) -> list[tuple[str | None, tuple[float, ...]]]:
     """(key, point) pairs to check; key ``None`` is a box corner that is neither low nor high."""
     if isinstance(spawn, FixedSpawn):
         return [("position", spawn.position)]
     if not isinstance(spawn, UniformBoxSpawn):
         return []
     lo, hi = spawn.low, spawn.high
-    corners = {(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])}
+    corners = set(itertools.product(*zip(lo, hi, strict=True)))
     return [("low", lo), ("high", hi), *((None, c) for c in sorted(corners - {lo, hi}))]
 
 
-def _spawn_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
+def _dimension_problems(
+    spawn: Any, world: World, path: KeyPath, sources: SourceMap
+) -> list[Problem]:
+    """Planar worlds: 2D points (or z at the altitude) and no height ranges other than the
+    altitude; 3D worlds: 3D points and a height range."""
     problems: list[Problem] = []
+    for key in ("position", "low", "high"):
+        point = getattr(spawn, key, None)
+        if point is None:
+            continue
+        if not world.is_planar and len(point) == 2:
+            message = (
+                f"{key} {show(list(point))} needs a height in a {world.shape} world: (x, y, z)"
+            )
+            problems.append(sources.problem((*path, key), message, at_value=True))
+        if world.is_planar and len(point) == 3 and point[2] != world.flight_height:
+            message = (
+                f"{key} {show(list(point))} is off the planar world's flight height"
+                f" {world.flight_height:g} m: give (x, y)"
+            )
+            problems.append(sources.problem((*path, key), message, at_value=True))
+    if isinstance(spawn, AnnulusSpawn | PerimeterSpawn):
+        if spawn.height is None and not world.is_planar:
+            message = f"height (above the ground) is required in a {world.shape} world"
+            problems.append(sources.problem(path, message))
+        if spawn.height is not None and world.is_planar and spawn.height != (world.altitude,) * 2:
+            message = (
+                f"height {show(list(spawn.height))} differs from the planar world's altitude"
+                f" {world.altitude:g} m: leave height out"
+            )
+            problems.append(sources.problem((*path, "height"), message, at_value=True))
+    return problems
+
+
+def _spawn_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
+    problems: list[Problem] = _dimension_problems(spawn, world, path, sources)
+    if problems:
+        return problems
     for key, point in _spawn_points(spawn):
-        if world.contains(point):
+        if world.contains(point):  # type: ignore[arg-type]  # a corner has 2 or 3 coordinates
             continue
         what = {"position": "position", "low": "low corner", "high": "high corner"}.get(
             str(key), "spawn box corner"
@@ -170,6 +209,8 @@ def _spawn_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap)
 
 def _heights_problems(spawn: Any, world: World, path: KeyPath, sources: SourceMap) -> list[Problem]:
     """An annulus or perimeter height range (above the ground) lies within the ceiling."""
+    if spawn.height is None or world.is_planar:
+        return _dimension_problems(spawn, world, path, sources)
     lo, hi = spawn.height
     if lo >= 0.0 and hi <= world.ceiling:
         return []
@@ -197,7 +238,7 @@ def _annulus_problems(
         outer = largest(value)
     else:
         outer = float(end)
-    if world.shape == "box":
+    if world.shape != "cylinder":  # box or planar
         inside = (
             world.x[0] <= cx - outer and cx + outer <= world.x[1]
             and world.y[0] <= cy - outer and cy + outer <= world.y[1]
@@ -221,7 +262,7 @@ def _perimeter_problems(
 ) -> list[Problem]:
     """The perimeter moved ``margin`` inwards still exists (margin within half the width)."""
     problems = _heights_problems(spawn, world, path, sources)
-    if world.shape == "box":
+    if world.shape != "cylinder":  # box or planar
         limit = min(world.x[1] - world.x[0], world.y[1] - world.y[0]) / 2.0
     else:
         limit = world.radius
@@ -404,12 +445,14 @@ def cross_checks(
     runner simulate one agent.
     """
     from uavspec.spec._game_checks import game_checks, plays_games
+    from uavspec.spec._planar_checks import planar_checks
 
     several_agents = several_agents or plays_games(spec)
     return [
         *unique_names(spec, data, sources),
         *locked_actions(spec, sources),
         *positions_in_world(spec, sources),
+        *planar_checks(spec, sources),
         *([] if several_agents else single_agent(spec, sources)),
         *game_checks(spec, sources, several_agents=several_agents),
         *airframe_factors(spec, sources),

@@ -10,6 +10,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
+from uavspec.sim.zones import ZoneGeometry, ZoneShape, polygon_problem
 from uavspec.spec.base import (
     MAX_MAGNITUDE,
     Count,
@@ -34,22 +35,70 @@ from uavspec.spec.task import Rewards
 
 
 class World(StrictModel):
-    """The operational area: a box or a vertical cylinder, from the ground up to a ceiling."""
+    """The operational area: a box or a vertical cylinder, from the ground up to a ceiling; or
+    a ``planar`` world, the box's horizontal extent where every body flies at ``altitude``."""
 
-    shape: Literal["box", "cylinder"] = Field("box", description="Shape of the operational area.")
-    x: Range = Field((-50.0, 50.0), description="Box extent along x [m] (shape: box).")
-    y: Range = Field((-50.0, 50.0), description="Box extent along y [m] (shape: box).")
+    shape: Literal["box", "cylinder", "planar"] = Field(
+        "box",
+        description="Shape of the operational area: `box` and `cylinder` are 3D (ground and "
+        "ceiling crashes); `planar` is the x/y rectangle of a box in the horizontal plane, "
+        "every body at `altitude` (no ground or ceiling; leaving x/y is out of bounds).",
+    )
+    x: Range = Field((-50.0, 50.0), description="Extent along x [m] (shape: box, planar).")
+    y: Range = Field((-50.0, 50.0), description="Extent along y [m] (shape: box, planar).")
     center: Vec2 = Field((0.0, 0.0), description="Cylinder axis (x, y) [m].")
     radius: PositiveFloat = Field(50.0, description="Operational radius [m] (shape: cylinder).")
     ground: Scalar = Field(0.0, description="Height of the ground plane [m].")
-    ceiling: PositiveFloat = Field(40.0, description="Ceiling height above the ground [m].")
+    ceiling: PositiveFloat = Field(
+        40.0, description="Ceiling height above the ground [m] (shape: box, cylinder)."
+    )
+    altitude: PositiveFloat | None = Field(
+        None,
+        description="Height above the ground [m] at which every body of a planar world flies "
+        "(spawns, the target and points given in 2D are placed there); shape: planar only, "
+        "where it is required.",
+        exclude_if=lambda value: value is None,  # 3D specs dump (and hash) as before
+    )
 
-    def contains(self, point: Vec3, margin: float = 0.0) -> bool:
-        """Whether ``point`` lies inside the area, at least ``margin`` from each wall."""
-        x, y, z = point
-        if not (self.ground + margin <= z <= self.ground + self.ceiling - margin):
-            return False
-        if self.shape == "box":
+    @model_validator(mode="after")
+    def _planar_fields(self) -> World:
+        if self.shape != "planar":
+            if self.altitude is not None:
+                raise ValueError(
+                    f"altitude is a planar world's flight height, but got shape={self.shape!r}"
+                    " (3D worlds place bodies by their spawns' heights)"
+                )
+            return self
+        if self.altitude is None:
+            raise ValueError("a planar world needs altitude: the height [m] every body flies at")
+        given = sorted({"ceiling", "center", "radius"} & self.model_fields_set)
+        if given:
+            raise ValueError(
+                f"a planar world has no {', '.join(given)} (no ceiling crash; x and y give its "
+                "extent): remove them"
+            )
+        return self
+
+    @property
+    def is_planar(self) -> bool:
+        return self.shape == "planar"
+
+    @property
+    def flight_height(self) -> float:
+        """The z [m] of every body of a planar world (``ground + altitude``)."""
+        if self.altitude is None:
+            raise ValueError(f"a {self.shape} world has no flight height (not planar)")
+        return self.ground + self.altitude
+
+    def contains(self, point: Vec2 | Vec3, margin: float = 0.0) -> bool:
+        """Whether ``point`` lies inside the area, at least ``margin`` from each wall (a planar
+        world: its x and y; a 2D point: its x and y in any world)."""
+        x, y = point[0], point[1]
+        if len(point) == 3 and not self.is_planar:
+            z = point[2]
+            if not (self.ground + margin <= z <= self.ground + self.ceiling - margin):
+                return False
+        if self.shape != "cylinder":
             return (
                 self.x[0] + margin <= x <= self.x[1] - margin
                 and self.y[0] + margin <= y <= self.y[1] - margin
@@ -61,22 +110,29 @@ class World(StrictModel):
 # --- spawn distributions (agents and target) -------------------------------------------
 
 
+_PLANAR_2D = "; in a planar world (x, y) suffices: the height is the world's altitude"
+
+
 class FixedSpawn(StrictModel):
     """Always the same point."""
 
     kind: Literal["fixed"] = "fixed"
-    position: Vec3 = Field(description="Position [m].")
+    position: Vec3 | Vec2 = Field(description="Position (x, y, z) [m]" + _PLANAR_2D + ".")
 
 
 class UniformBoxSpawn(StrictModel):
     """Uniform in an axis-aligned box."""
 
     kind: Literal["uniform_box"] = "uniform_box"
-    low: Vec3 = Field(description="Lower corner [m].")
-    high: Vec3 = Field(description="Upper corner [m].")
+    low: Vec3 | Vec2 = Field(description="Lower corner (x, y, z) [m]" + _PLANAR_2D + ".")
+    high: Vec3 | Vec2 = Field(description="Upper corner, as `low` [m].")
 
     @model_validator(mode="after")
     def _ordered(self) -> UniformBoxSpawn:
+        if len(self.low) != len(self.high):
+            raise ValueError(
+                f"low and high must have the same length, but got low={self.low}, high={self.high}"
+            )
         if any(lo > hi for lo, hi in zip(self.low, self.high, strict=True)):
             raise ValueError(
                 f"low must be <= high on every axis, but got low={self.low}, high={self.high}"
@@ -107,7 +163,11 @@ class AnnulusSpawn(StrictModel):
         "shared by every spawn naming it: `radius: [R, R]` is the circle of radius R, "
         "`radius: [0, R]` the disc inside it."
     )
-    height: Range = Field(description="Height above the ground [m].")
+    height: Range | None = Field(
+        None,
+        description="Height above the ground [m]; required in 3D worlds, left out in a planar "
+        "world (the world's altitude).",
+    )
 
     @model_validator(mode="after")
     def _ordered(self) -> AnnulusSpawn:
@@ -126,7 +186,11 @@ class PerimeterSpawn(StrictModel):
 
     kind: Literal["perimeter"] = "perimeter"
     margin: NonNegativeFloat = Field(2.0, description="Distance inside the boundary [m].")
-    height: Range = Field(description="Height above the ground [m].")
+    height: Range | None = Field(
+        None,
+        description="Height above the ground [m]; required in 3D worlds, left out in a planar "
+        "world (the world's altitude).",
+    )
 
 
 SpawnDistribution = Annotated[
@@ -301,6 +365,50 @@ class Agent(StrictModel):
     rewards: Rewards | None = Field(None, description="This agent's rewards; default: spec's.")
 
 
+# --- zones (planar worlds) ----------------------------------------------------------------
+
+ZoneName = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_-]*$")]
+"""A zone's name: a letter or ``_`` first, then letters, digits, ``_`` or ``-``."""
+
+
+class PolygonZone(StrictModel):
+    """A no-fly zone bounded by a simple polygon (convex or not, never self-intersecting)."""
+
+    kind: Literal["polygon"] = "polygon"
+    name: ZoneName = Field(description="Unique zone name (what outcomes, terms and sensors name).")
+    vertices: list[Vec2] = Field(
+        min_length=3,
+        max_length=64,
+        description="Corners (x, y) [m] in order around the boundary, either orientation; the "
+        "last joins the first (do not repeat it).",
+    )
+
+    @model_validator(mode="after")
+    def _simple(self) -> PolygonZone:
+        problem = polygon_problem(self.vertices)
+        if problem is not None:
+            raise ValueError(problem)
+        return self
+
+    def shape(self) -> ZoneShape:
+        return ZoneShape(self.name, vertices=tuple(self.vertices))
+
+
+class DiscZone(StrictModel):
+    """A circular zone (a SAM site's engagement range)."""
+
+    kind: Literal["disc"] = "disc"
+    name: ZoneName = Field(description="Unique zone name (what outcomes, terms and sensors name).")
+    center: Vec2 = Field(description="Centre (x, y) [m].")
+    radius: PositiveFloat = Field(description="Radius [m].")
+
+    def shape(self) -> ZoneShape:
+        return ZoneShape(self.name, center=self.center, radius=self.radius)
+
+
+Zone = Annotated[PolygonZone | DiscZone, Field(discriminator="kind")]
+
+
 class Physics(StrictModel):
     """Fixed-step integration: each env step applies the action for ``action_repeat`` steps."""
 
@@ -328,6 +436,13 @@ class Scenario(StrictModel):
         description="Points of interest the agents of a game visit (a search task); none: no "
         "points.",
         exclude_if=lambda value: value is None,  # specs without it dump (and hash) as before
+    )
+    zones: list[Zone] = Field(
+        default_factory=list,
+        description="Named zones of a planar world (no-fly or SAM zones), each a `polygon` or "
+        "a `disc`, the same in every env: what the `in_zone` outcome, the `zone_penalty` term "
+        "and the `zones` sensor read. Planar worlds only.",
+        exclude_if=lambda value: not value,  # specs without zones dump (and hash) as before
     )
     agents: list[Agent] = Field(
         min_length=1, description="The aircraft; exactly one until several are supported."
@@ -367,8 +482,16 @@ class Scenario(StrictModel):
 
     @model_validator(mode="after")
     def _unique_names(self) -> Scenario:
-        names = [a.name for a in self.agents]
-        dup = sorted({n for n in names if names.count(n) > 1})
-        if dup:
-            raise ValueError(f"agent names must be unique, but got duplicates {dup}")
+        for what, names in (
+            ("agent", [a.name for a in self.agents]),
+            ("zone", [z.name for z in self.zones]),
+        ):
+            dup = sorted({n for n in names if names.count(n) > 1})
+            if dup:
+                raise ValueError(f"{what} names must be unique, but got duplicates {dup}")
         return self
+
+    @property
+    def zone_geometry(self) -> ZoneGeometry:
+        """The zones as the batched queries take them (:mod:`uavspec.sim.zones`)."""
+        return ZoneGeometry(tuple(z.shape() for z in self.zones))

@@ -92,7 +92,7 @@ class Evade(Script):
             out[:, k] = sign
             return out
 
-        if scene.world_shape == "box":
+        if scene.world_shape != "cylinder":  # box or planar
             for k, (low, high) in enumerate((scene.world_x, scene.world_y)):
                 yield axis(k, 1.0), p[:, k] - low - r
                 yield axis(k, -1.0), high - p[:, k] - r

@@ -31,6 +31,8 @@ class Dynamics(ABC, Generic[ConfigT]):
     starts_at_rest: ClassVar[bool] = True
     """Whether :meth:`initial_state` is at rest (zero velocity); aircraft that cannot hover
     (``fixed_wing_planar``) start in level flight along their heading instead."""
+    planar: ClassVar[bool] = False
+    """Whether the model never leaves its start height (what a ``planar`` world needs)."""
 
     def __init__(self, config: ConfigT, *, backend: Backend | None = None) -> None:
         self.config = config

@@ -163,6 +163,7 @@ class FixedWingPlanar(Dynamics[FixedWingPlanarConfig]):
     """See the module docstring: the equations, the action modes and what is left out."""
 
     Config = FixedWingPlanarConfig
+    planar = True  # altitude hold: it flies in a planar world
     starts_at_rest = False
 
     @property

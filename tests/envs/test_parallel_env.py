@@ -24,7 +24,7 @@ GAMES = sorted(p for p in SPECS.rglob("*.yaml") if _is_game(p))
 
 
 def test_the_shipped_game_specs_are_found() -> None:
-    assert "pursuit_1v1.yaml" in [p.name for p in GAMES]
+    assert {"pursuit_1v1.yaml", "planar_zones.yaml"} <= {p.name for p in GAMES}
 
 
 @pytest.mark.parametrize("path", GAMES, ids=lambda p: p.name)

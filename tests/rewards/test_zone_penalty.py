@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from test_reward_terms import build, make_events, make_frame, make_scene
 
 from uavspec.sim.types import Transition
@@ -43,6 +42,7 @@ def test_only_the_zones_named() -> None:
     np.testing.assert_allclose(term(_transition(POSITIONS)), [0.0, 0.0, -0.5, 0.0, -1.0])
 
 
-def test_a_scene_without_zones_is_refused() -> None:
-    with pytest.raises(ValueError, match=r"reads scenario\.zones"):
-        build("zone_penalty", make_scene())
+def test_a_scene_without_zones_pays_nothing() -> None:
+    # (a spec without zones is refused at load time: tests/spec/broken/zone_penalty_no_zones.yaml)
+    term = build("zone_penalty", make_scene())
+    np.testing.assert_array_equal(term(_transition(POSITIONS)), np.zeros(5))

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from sensor_scene import make_frame, make_scene
 
 from uavspec.sensors.zones import Zones, ZonesConfig
@@ -47,9 +46,10 @@ def test_layout_names_say_the_offsets_are_horizontal() -> None:
     ]  # fmt: skip
 
 
-@pytest.mark.parametrize(("fields", "words"), [({"nearest": 3}, "nearest must be <= the 2")])
-def test_bad_configs_are_refused(fields: dict, words: str) -> None:
-    with pytest.raises(ValueError, match=words):
-        Zones(ZonesConfig(**fields), SCENE)
-    with pytest.raises(ValueError, match=r"reads scenario\.zones"):
-        Zones(ZonesConfig(), make_scene())
+def test_zones_beyond_those_it_sees_read_zero() -> None:
+    # (a spec asking for more is refused at load time: tests/spec/broken/zones_nearest.yaml)
+    sensor = Zones(ZonesConfig(nearest=3, frame="world", distance_scale=10.0), SCENE)
+    x = sensor.read(make_frame([[12.0, 0.0, 3.0]]))[0]
+    np.testing.assert_allclose(x, [-0.2, 0, 0, 1.3, 0, 0, 0, 0, 0], atol=1e-6)
+    empty = Zones(ZonesConfig(), make_scene())
+    np.testing.assert_array_equal(empty.read(make_frame([[1.0, 2.0, 3.0]])), [[0, 0, 0]])

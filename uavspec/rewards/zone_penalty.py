@@ -31,21 +31,19 @@ class ZonePenalty(RewardTerm):
     """``r = -max_z clip(1 - s_z / margin, 0, 1)`` with ``s_z`` the signed distance [m] of the
     position after the step to zone ``z``'s boundary (negative inside); with ``margin = 0``,
     ``r = -1`` inside any of ``zones`` and ``0`` outside. Planar worlds with
-    ``scenario.zones``."""
+    ``scenario.zones`` (a spec without any is refused at load time; ``r = 0`` without)."""
 
     Config = ZonePenaltyConfig
     config: ZonePenaltyConfig
 
     def __init__(self, config: ZonePenaltyConfig, scene: SceneInfo) -> None:
         super().__init__(config, scene)
-        if len(scene.zones) == 0:
-            raise ValueError(
-                f"reward term {self.name!r} reads scenario.zones, which this spec lacks"
-            )
         self.chosen = scene.zones.indices(config.zones)
 
     def __call__(self, transition: Transition) -> np.ndarray:
         p = transition.after.body.position[:, :2]
+        if len(self.chosen) == 0:
+            return np.zeros(p.shape[0])
         if self.config.margin == 0.0:
             return -contains(self.scene.zones, p)[:, self.chosen].any(axis=1).astype(np.float64)
         s = signed_distance(self.scene.zones, p)[:, self.chosen]

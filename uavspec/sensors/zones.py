@@ -37,21 +37,16 @@ class Zones(Sensor):
     0), with ``b_k`` the nearest boundary point of zone ``k``, ``p_xy`` the aircraft, ``R`` the
     world or heading rotation of ``frame`` and ``L`` = :data:`~uavspec.sensors.base.
     PHYSICAL_LIMIT`. Inside a zone the offset points to the nearest way out. Planar worlds
-    with ``scenario.zones`` only; every element is horizontal (the layout says ``xy``)."""
+    with ``scenario.zones`` only (a spec with fewer zones than ``nearest`` is refused at load
+    time; built anyway, the missing ones read 0); every element is horizontal (the layout
+    says ``xy``)."""
 
     Config = ZonesConfig
     config: ZonesConfig
 
     def __init__(self, config: ZonesConfig, scene: SceneInfo) -> None:
         super().__init__(config, scene)
-        if len(scene.zones) == 0:
-            raise ValueError(f"sensor {self.name!r} reads scenario.zones, which this spec lacks")
         self.chosen = scene.zones.indices(config.zones)
-        if config.nearest > len(self.chosen):
-            raise ValueError(
-                f"sensor {self.name!r}: nearest must be <= the {len(self.chosen)} zones it "
-                f"sees, but got nearest={config.nearest}"
-            )
 
     def components(self) -> list[tuple[str, int]]:
         return [
@@ -62,11 +57,19 @@ class Zones(Sensor):
 
     def read(self, frame: Frame) -> np.ndarray:
         p = frame.body.position[:, :2]
+        seen = min(self.config.nearest, len(self.chosen))
+        out = np.zeros((p.shape[0], self.config.nearest, 3), dtype=np.float32)
+        if seen > 0:
+            out[:, :seen] = self._nearest(frame, p, seen)
+        return out.reshape(p.shape[0], -1)
+
+    def _nearest(self, frame: Frame, p: np.ndarray, seen: int) -> np.ndarray:
+        """(N, seen, 3) offset (x, y) and inside flag of the ``seen`` nearest zones."""
         distance, nearest = nearest_boundary(self.scene.zones, p)
         inside = contains(self.scene.zones, p)
         distance, nearest, inside = (x[:, self.chosen] for x in (distance, nearest, inside))
         signed = np.where(inside, -distance, distance)
-        order = np.argsort(signed, axis=1, kind="stable")[:, : self.config.nearest]  # (N, k)
+        order = np.argsort(signed, axis=1, kind="stable")[:, :seen]  # (N, seen)
         offset = np.take_along_axis(nearest, order[..., None], axis=1) - p[:, None, :]
         if self.config.frame == "heading":
             c, s = np.cos(frame.yaw)[:, None], np.sin(frame.yaw)[:, None]
@@ -74,8 +77,7 @@ class Zones(Sensor):
             offset = np.stack([c * x + s * y, c * y - s * x], axis=-1)  # R(-yaw) offset
         scaled = np.clip(offset / self.config.distance_scale, -PHYSICAL_LIMIT, PHYSICAL_LIMIT)
         flag = np.take_along_axis(inside, order, axis=1).astype(np.float64)[..., None]
-        n = p.shape[0]
-        return np.concatenate([scaled, flag], axis=2).reshape(n, -1).astype(np.float32)
+        return np.concatenate([scaled, flag], axis=2)
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         low = [-PHYSICAL_LIMIT, -PHYSICAL_LIMIT, 0.0] * self.config.nearest

@@ -175,8 +175,8 @@ class Frame:
 
 END_CODES: tuple[str, ...] = ("running", "crashed", "won", "lost", "tie")
 """How a game ended for one agent (:attr:`Frame.end_code`): its index here. ``crashed``: the
-agent itself crashed, left the world or fell below a ``below_height`` outcome that names it;
-``won`` / ``lost``: its team won / another team won; ``tie``: a tie, the time limit, or every
+agent itself crashed, left the world, fell below a ``below_height`` outcome or entered a zone
+of an ``in_zone`` outcome that names it; ``won`` / ``lost``: its team won / another team won; ``tie``: a tie, the time limit, or every
 agent out of play without a winner. The order is Chen et al. (2024)'s state 13 (1 crashed,
 2 success, 3 fail, 4 overtime)."""
 

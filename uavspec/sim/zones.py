@@ -60,10 +60,11 @@ class ZoneGeometry:
         return len(self.shapes)
 
     def indices(self, names: tuple[str, ...] | list[str] | None) -> np.ndarray:
-        """The zone indices of ``names`` (``None``: every zone)."""
+        """The zone indices of ``names`` (``None``: every zone); a name that is no zone's is
+        skipped (a spec that names one is refused at load time)."""
         if names is None:
             return np.arange(len(self.shapes))
-        return np.array([self.names.index(n) for n in names], dtype=np.int64)
+        return np.array([self.names.index(n) for n in names if n in self.names], dtype=np.int64)
 
     @cached_property
     def polygon_zones(self) -> np.ndarray:

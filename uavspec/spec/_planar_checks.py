@@ -84,11 +84,28 @@ def _refused(spec: Spec, sources: SourceMap) -> list[Problem]:
     return problems
 
 
+ZONE_READERS = ("zones", "zone_penalty", "in_zone")
+"""The sensor, term and outcome kinds that read ``scenario.zones``."""
+
+
 def _zone_names(spec: Spec, sources: SourceMap) -> list[Problem]:
-    """Every zone a sensor, term or outcome names (its ``zones``) is a zone of the scenario."""
+    """A sensor, term or outcome that reads zones has some; every zone it names (its
+    ``zones``) is a zone of the scenario; a ``zones`` sensor's ``nearest`` is within them."""
     known = [z.name for z in spec.scenario.zones]
     problems = []
     for path, plugin, _ in _plugins(spec):
+        kind = str(getattr(plugin, "kind", ""))
+        if kind in ZONE_READERS and not known:
+            message = f"{kind} reads scenario.zones, which this spec lacks (add zones)"
+            problems.append(sources.problem((*path, "kind"), message, at_value=True))
+            continue
+        seen = getattr(plugin, "zones", None) or known
+        if kind == "zones" and plugin.nearest > len(seen):
+            message = (
+                f"nearest must be <= the {len(seen)} zones the sensor sees, but got "
+                f"nearest={plugin.nearest}"
+            )
+            problems.append(sources.problem((*path, "nearest"), message, at_value=True))
         for k, name in enumerate(getattr(plugin, "zones", None) or []):
             if name not in known:
                 message = (
@@ -104,7 +121,7 @@ def planar_checks(spec: Spec, sources: SourceMap) -> list[Problem]:
     world = spec.scenario.world
     if not world.is_planar:
         if not spec.scenario.zones:
-            return []
+            return _zone_names(spec, sources)  # readers of zones in a world without any
         message = (
             f"zones are for planar worlds, but got world.shape={world.shape!r} "
             "(set world: {shape: planar, altitude: ...})"
@@ -113,4 +130,4 @@ def planar_checks(spec: Spec, sources: SourceMap) -> list[Problem]:
     return [*_refused(spec, sources), *_zone_names(spec, sources)]
 
 
-__all__ = ["THREE_D_OUTCOMES", "THREE_D_SENSORS", "THREE_D_TERMS", "planar_checks"]
+__all__ = ["THREE_D_OUTCOMES", "THREE_D_SENSORS", "THREE_D_TERMS", "ZONE_READERS", "planar_checks"]

@@ -1,6 +1,6 @@
 # A world shape that does not exist.
 # expect: scenario.world.shape:7
-# expect-message: expected one of 'box', 'cylinder', got 'boxx'; did you mean 'box'?
+# expect-message: expected one of 'box', 'cylinder', 'planar', got 'boxx'; did you mean 'box'?
 name: tiny
 seed: 1
 scenario:

@@ -1,6 +1,6 @@
 # A position needs three coordinates.
 # expect: scenario.agents.0.spawn.position:12
-# expect-message: expected exactly 3 items, got 2
+# expect-message: needs a height in a box world
 name: tiny
 seed: 1
 scenario:

@@ -1,0 +1,22 @@
+# a zones sensor asking for more zones than the spec has.
+# expect: sensors.0.nearest:17
+# expect-message: nearest must be <= the 1 zones
+name: tiny_planar
+seed: 1
+scenario:
+  world: {shape: planar, x: [-10000, 10000], y: [-10000, 10000], altitude: 3000}
+  target: {spawn: {kind: fixed, position: [5000, 0]}, radius: 500.0}
+  zones:
+    - {kind: disc, name: sam, center: [0, 3000], radius: 1000}
+  agents:
+    - name: uav
+      dynamics: {kind: fixed_wing_planar}
+      spawn: {kind: fixed, position: [-5000, 0]}
+sensors:
+  - kind: zones
+    nearest: 2
+rewards:
+  terms:
+    - kind: zone_penalty
+      weight: 1.0
+termination: {max_steps: 100}

@@ -1,6 +1,6 @@
 """Cross-field checks of planar worlds and their zones: what a planar world refuses (3D-only
-dynamics, obstacles, sensors, terms and outcomes), zones outside planar worlds, and zone names
-that no zone has."""
+dynamics, obstacles, sensors, terms and outcomes), zones outside planar worlds, zone names
+that no zone has, and fixed starts inside a zone."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from uavspec.errors import Problem, did_you_mean
 from uavspec.sim.dynamics import DYNAMICS
 from uavspec.spec._yaml import KeyPath, SourceMap
 from uavspec.spec.models import Spec
+from uavspec.spec.scenario import FixedSpawn
 
 THREE_D_SENSORS = {"rays": "rays see 3D obstacles, walls and the ground; use the `zones` sensor"}
 """Sensor kinds a planar world refuses, with the reason and what to use instead."""
@@ -116,6 +117,25 @@ def _zone_names(spec: Spec, sources: SourceMap) -> list[Problem]:
     return problems
 
 
+def _fixed_starts(spec: Spec, sources: SourceMap) -> list[Problem]:
+    """No agent starts at a fixed position inside a zone (it would be in it at once)."""
+    import numpy as np
+
+    from uavspec.sim.zones import contains
+
+    geometry, problems = spec.scenario.zone_geometry, []
+    if len(geometry) == 0:
+        return []
+    for j, agent in enumerate(spec.scenario.agents):
+        if isinstance(agent.spawn, FixedSpawn):
+            inside = contains(geometry, np.array([agent.spawn.position[:2]]))[0]
+            for z in np.flatnonzero(inside):
+                message = f"the agent starts inside zone {geometry.names[z]!r}"
+                path: KeyPath = ("scenario", "agents", j, "spawn", "position")
+                problems.append(sources.problem(path, message, at_value=True))
+    return problems
+
+
 def planar_checks(spec: Spec, sources: SourceMap) -> list[Problem]:
     """A planar world's refusals and zone names; zones outside a planar world."""
     world = spec.scenario.world
@@ -127,7 +147,7 @@ def planar_checks(spec: Spec, sources: SourceMap) -> list[Problem]:
             "(set world: {shape: planar, altitude: ...})"
         )
         return [sources.problem(("scenario", "zones"), message)]
-    return [*_refused(spec, sources), *_zone_names(spec, sources)]
+    return [*_refused(spec, sources), *_zone_names(spec, sources), *_fixed_starts(spec, sources)]
 
 
 __all__ = ["THREE_D_OUTCOMES", "THREE_D_SENSORS", "THREE_D_TERMS", "ZONE_READERS", "planar_checks"]

@@ -1,0 +1,21 @@
+# an agent whose fixed start is inside a zone.
+# expect: scenario.agents.0.spawn.position:14
+# expect-message: the agent starts inside zone 'sam'
+name: tiny_planar
+seed: 1
+scenario:
+  world: {shape: planar, x: [-10000, 10000], y: [-10000, 10000], altitude: 3000}
+  target: {spawn: {kind: fixed, position: [5000, 0]}, radius: 500.0}
+  zones:
+    - {kind: disc, name: sam, center: [0, 3000], radius: 1000}
+  agents:
+    - name: uav
+      dynamics: {kind: fixed_wing_planar}
+      spawn: {kind: fixed, position: [0, 2500]}
+sensors:
+  - kind: zones
+rewards:
+  terms:
+    - kind: zone_penalty
+      weight: 1.0
+termination: {max_steps: 100}

@@ -6,8 +6,8 @@
 # the strike, -50 when shot down (`capture` of the in_zone outcomes) or for leaving the world,
 # `zone_penalty` ramping up over the last 1.5 km before a zone, -0.05 per step. Each aircraft
 # reads its two nearest zones (`zones`), the point and its wingman.
-#   uavspec run specs/planar_zones.yaml   (independent PPO, about a minute on 2 cores; the
-#   evaluation win rate rises from about 15 % to 75 %)
+#   uavspec run specs/planar_zones.yaml   (independent PPO, under a minute on 2 cores; the
+#   evaluation win rate rises from 16 % to 75 %, the final test wins 43 of 64 games)
 name: planar_zones
 seed: 0
 description: Two fixed-wing aircraft strike a point past a SAM disc and a no-fly polygon.

@@ -71,7 +71,8 @@ class World(StrictModel):
             return self
         if self.altitude is None:
             raise ValueError("a planar world needs altitude: the height [m] every body flies at")
-        given = sorted({"ceiling", "center", "radius"} & self.model_fields_set)
+        defaults = {k: World.model_fields[k].default for k in ("ceiling", "center", "radius")}
+        given = sorted(k for k, v in defaults.items() if getattr(self, k) != v)  # dumps reload
         if given:
             raise ValueError(
                 f"a planar world has no {', '.join(given)} (no ceiling crash; x and y give its "

@@ -22,8 +22,8 @@ from uavspec.spec.models import AlgorithmSpec
 KINDS = ONE_AGENT_KINDS
 LOSSES = {
     "ddpg": {"policy_loss", "qf_values", "value_loss"},
-    "ppo": {"approx_kl", "clipfrac", "entropy", "explained_variance", "policy_loss", "std",
-            "value_loss"},
+    "ppo": {"approx_kl", "clipfrac", "dual_clip_fraction", "entropy", "explained_variance",
+            "policy_loss", "policy_loss_var", "std", "unordinary_fraction", "value_loss"},
     "reinforce": {"grad_norm", "grad_snr", "grad_variance", "mean_return", "policy_loss", "std",
                   "value_loss"},
     "sac": {"alpha", "alpha_loss", "entropy", "policy_loss", "qf_values", "value_loss"},

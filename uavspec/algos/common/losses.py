@@ -33,3 +33,24 @@ def ppo_value_loss(
         return 0.5 * unclipped.mean()
     v_clipped = old_values + torch.clamp(values - old_values, -clip_coef, clip_coef)
     return 0.5 * torch.maximum(unclipped, (v_clipped - returns) ** 2).mean()
+
+
+def dual_clip_active(
+    ratio: torch.Tensor, advantages: torch.Tensor, dual_clip: float | None
+) -> torch.Tensor:
+    """(B,) bool: where the dual-clip bound ``-τ A`` sets :func:`ppo_policy_loss`, i.e.
+    ``A < 0`` and ``r > τ`` (``max(r, clip(r)) > τ`` reduces to ``r > τ`` for ``τ > 1``);
+    all False when ``dual_clip`` is None."""
+    if dual_clip is None:
+        return torch.zeros_like(ratio, dtype=torch.bool)
+    return (advantages < 0) & (ratio > dual_clip)
+
+
+def unordinary_samples(
+    ratio: torch.Tensor, advantages: torch.Tensor, clip_coef: float
+) -> torch.Tensor:
+    """(B,) bool: Song et al. (2023)'s *unordinary* samples (their Definition 2): ``A < 0``
+    and ``r ∉ (1-ε, 1+ε)``. Their share in a round is the round's sampling diversity k
+    (Definition 3)."""
+    outside = (ratio <= 1.0 - clip_coef) | (ratio >= 1.0 + clip_coef)
+    return (advantages < 0) & outside

@@ -39,8 +39,10 @@ class PPOConfig(AlgorithmConfig):
     dual_clip: float | None = Field(
         None,
         gt=1,
-        description="Dual-clip bound τ > 1 (Ye et al. 2020): for negative advantages the loss "
-        "is at most -τ·A; null: off.",
+        description="Dual-clip bound τ > 1 (Ye et al. 2020, who use 3; Song et al. 2023's "
+        "clip2-PPO, Eq. 5, with τ > 1 + ε): for A < 0 the per-sample loss is at most -τ·A, so a "
+        "bad action whose ratio grew past τ adds a bounded loss and no gradient. Default null: "
+        "off, standard clipped PPO (CleanRL).",
     )
     clip_vloss: bool = Field(True, description="Clip value updates to ±clip_coef (CleanRL).")
     ent_coef: float = Field(0.0, ge=0, description="Entropy bonus weight in the loss [per nat].")

@@ -3,6 +3,18 @@
 Follows CleanRL's ``ppo_continuous_action.py``, plus bootstrapping at truncation from
 ``V(final_obs)``, optional dual-clip, and normalisation done in the trainer (so the
 observation statistics travel with the checkpoint).
+
+Besides CleanRL's losses, every update logs ``losses/dual_clip_fraction`` (the share of
+samples whose loss the dual-clip bound sets; 0 without one), ``losses/policy_loss_var`` (the
+population variance of the policy loss over the update's minibatches, every epoch: the
+smoothness Song et al. 2023's Fig. 4 compares) and ``losses/unordinary_fraction``, the
+update's sampling diversity k (Song et al. 2023, Definitions 2-3): the share of unordinary
+samples (``A < 0`` and ``r ∉ (1-ε, 1+ε)``) over every minibatch of the update's *last* epoch
+run (the ratio the loss used, before that minibatch's step; ``A`` the advantage the loss
+used, normalised per minibatch with ``norm_adv``). The last epoch is the one whose ratios
+have moved furthest from the rollout policy; the first epoch's first minibatch has ``r = 1``.
+The last update's k is also :attr:`Trainer.last_diversity` (None before the first update),
+for a self-play archive to read.
 """
 
 from __future__ import annotations
@@ -18,7 +30,12 @@ from torch import nn
 from uavspec.algos.common.buffers import RolloutBuffer
 from uavspec.algos.common.distributions import gaussian_entropy, gaussian_log_prob
 from uavspec.algos.common.episodes import final_observations
-from uavspec.algos.common.losses import ppo_policy_loss, ppo_value_loss
+from uavspec.algos.common.losses import (
+    dual_clip_active,
+    ppo_policy_loss,
+    ppo_value_loss,
+    unordinary_samples,
+)
 from uavspec.algos.common.nets import GaussianActor, ValueCritic, adam
 from uavspec.algos.common.normalize import RewardNormalizer
 from uavspec.algos.common.returns import explained_variance, gae, next_values
@@ -52,6 +69,7 @@ class Trainer(BaseTrainer):
         self.num_iterations = math.ceil(self.total_timesteps / c.batch_size)
         self.step_in_rollout = 0
         self.updates = 0
+        self.last_diversity: float | None = None
 
     def modules(self) -> dict[str, nn.Module]:
         return {"actor": self.actor, "critic": self.critic}
@@ -157,6 +175,18 @@ class Trainer(BaseTrainer):
             order, size = rows[shuffle], max(1, rows.shape[0] // c.num_minibatches)
         return [order[s : s + size] for s in range(0, order.shape[0] - size + 1, size)]
 
+    def _ratio_stats(
+        self, ratio: torch.Tensor, logratio: torch.Tensor, adv: torch.Tensor
+    ) -> dict[str, torch.Tensor]:
+        """A minibatch's approximate KL (CleanRL's ``(r - 1) - log r``), clip fraction and
+        dual-clip fraction, from the ratios and advantages its loss used."""
+        c = self.config
+        return {
+            "losses/approx_kl": ((ratio - 1) - logratio).mean(),
+            "losses/clipfrac": ((ratio - 1.0).abs() > c.clip_coef).float().mean(),
+            "losses/dual_clip_fraction": dual_clip_active(ratio, adv, c.dual_clip).float().mean(),
+        }
+
     def update(self, advantages: np.ndarray, returns: np.ndarray) -> dict[str, float]:
         """``update_epochs`` passes of shuffled minibatches over the flattened batch (its valid
         samples: a game's dead agents' rows are left out)."""
@@ -170,7 +200,9 @@ class Trainer(BaseTrainer):
         sums: dict[str, torch.Tensor] = {}
         count = 0
         approx_kl = torch.zeros(())
+        policy_losses: list[torch.Tensor] = []
         for _ in range(c.update_epochs):
+            unordinary, seen = torch.zeros((), device=self.device), 0
             for mb in self._minibatches():
                 mean, log_std = self.actor(obs[mb])
                 logratio = gaussian_log_prob(actions[mb], mean, log_std) - old_logprobs[mb]
@@ -190,15 +222,16 @@ class Trainer(BaseTrainer):
                     [*self.actor.parameters(), *self.critic.parameters()], c.max_grad_norm
                 )
                 self.optimizer.step()
-                with torch.no_grad():
-                    approx_kl = ((ratio - 1) - logratio).mean()
-                    clipfrac = ((ratio - 1.0).abs() > c.clip_coef).float().mean()
+                stats = self._ratio_stats(ratio.detach(), logratio.detach(), adv)
+                approx_kl = stats["losses/approx_kl"]
+                unordinary += unordinary_samples(ratio.detach(), adv, c.clip_coef).sum()
+                seen += int(mb.shape[0])
+                policy_losses.append(pg_loss.detach())
                 step_metrics = {
                     "losses/policy_loss": pg_loss.detach(),
                     "losses/value_loss": v_loss.detach(),
                     "losses/entropy": entropy.detach(),
-                    "losses/approx_kl": approx_kl,
-                    "losses/clipfrac": clipfrac,
+                    **stats,
                 }
                 for name, value in step_metrics.items():
                     sums[name] = sums.get(name, torch.zeros((), device=self.device)) + value
@@ -206,5 +239,8 @@ class Trainer(BaseTrainer):
             if c.target_kl is not None and float(approx_kl) > c.target_kl:
                 break
         metrics = {name: float(total) / count for name, total in sums.items()}
+        self.last_diversity = float(unordinary) / max(seen, 1)
+        metrics["losses/unordinary_fraction"] = self.last_diversity
+        metrics["losses/policy_loss_var"] = float(torch.stack(policy_losses).var(correction=0))
         metrics["losses/std"] = float(self.actor.log_std.detach().exp().mean())
         return metrics

@@ -196,25 +196,17 @@ def _spec_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[st
 
 def parse_play(entries: Sequence[str]) -> dict[str, dict[str, Any]]:
     """``--play`` entries as agent -> policy source mapping (see the module docstring)."""
-    import yaml
+    from uavspec.policies.sources import source_from_text
 
     out: dict[str, dict[str, Any]] = {}
     for entry in entries:
         agent, sep, source = entry.partition("=")
         if not sep or not agent or not source:
             raise UavspecError(f"--play needs AGENT=SOURCE, but got {entry!r}")
-        if source.startswith("script:"):
-            name, *pairs = source[len("script:") :].split(",")
-            mapping: dict[str, Any] = {"kind": "scripted", "script": name}
-            for pair in pairs:
-                key, eq, value = pair.partition("=")
-                if not eq:
-                    raise UavspecError(f"--play {entry!r}: {pair!r} is not key=value")
-                mapping[key] = yaml.safe_load(value)
-        else:
-            path, _, role = source.partition("#")
-            mapping = {"kind": "checkpoint", "path": path, "role": role or None}
-        out[agent] = mapping
+        try:
+            out[agent] = source_from_text(source)
+        except UavspecError as error:
+            raise UavspecError(f"--play {entry!r}: {error}") from None
     return out
 
 

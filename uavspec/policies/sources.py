@@ -108,6 +108,25 @@ def policy_source(
 _KINDS = ("scripted", "checkpoint")
 
 
+def source_from_text(text: str) -> dict[str, Any]:
+    """A policy source written on a command line, as a mapping for :func:`policy_source`:
+    ``script:NAME[,key=value...]`` (values parsed as YAML) or a checkpoint ``path`` (``path#role``
+    for one role of a game checkpoint). UavspecError for a ``key=value`` pair without ``=``."""
+    import yaml
+
+    if text.startswith("script:"):
+        name, *pairs = text[len("script:") :].split(",")
+        mapping: dict[str, Any] = {"kind": "scripted", "script": name}
+        for pair in pairs:
+            key, eq, value = pair.partition("=")
+            if not eq:
+                raise UavspecError(f"{pair!r} is not key=value")
+            mapping[key] = yaml.safe_load(value)
+        return mapping
+    path, _, role = text.partition("#")
+    return {"kind": "checkpoint", "path": path, "role": role or None}
+
+
 def _names() -> list[str]:
     import uavspec.policies.scripts  # noqa: F401 - registers every script file
 
@@ -182,4 +201,5 @@ __all__ = [
     "ScriptedSource",
     "make_policy",
     "policy_source",
+    "source_from_text",
 ]

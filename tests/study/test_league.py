@@ -138,3 +138,19 @@ def test_bad_league_options_exit_2(
 ) -> None:
     assert main(["league", str(PURSUIT), *args]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_a_disconnected_league_keeps_its_games_and_says_why(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`evade` never scores against `pursue`: caught as the evader, and as the pursuer it
+    flies away from a `pursue`r that cannot catch it (4.5 m/s against 6)."""
+    out = tmp_path / "league"
+    args = ["league", str(PURSUIT), "script:pursue", "script:evade", "--games", "2"]
+    assert main([*args, "--set", "termination.max_steps=100", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "script:evade never scored (won or drew) against script:pursue" in err
+    assert "--prior-draws" in err and err.count("\n") == 1
+    record = json.loads((out / "league.json").read_text())
+    assert record["elo"] is None and record["matrix"]["wins"] == [[0, 4], [0, 0]]
+    assert (out / "league.png").is_file()

@@ -63,16 +63,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def print_league(record: dict[str, Any]) -> None:
-    """The ratings, best first, and the wins-draws-losses matrix, with rich."""
+def print_ratings(record: dict[str, Any]) -> None:
+    """The ratings, best first, with their intervals and each entrant's totals, with rich."""
     from rich.table import Table
 
     from uavspec._console import console
-    from uavspec.report.league_plot import short_labels
 
-    entrants = record["entrants"]
-    labels = dict(zip(entrants, short_labels(entrants), strict=True))
-    elo, matrix = record["elo"], record["matrix"]
+    entrants, elo, matrix = record["entrants"], record["elo"], record["matrix"]
     ranking = Table(title=f"uavspec league on {record['spec']}", show_header=True)
     for name in ("entrant", "Elo", f"{elo['level']:.0%} interval", "W-D-L", "score"):
         ranking.add_column(name, justify="left" if name == "entrant" else "right")
@@ -86,25 +83,37 @@ def print_league(record: dict[str, Any]) -> None:
             f"{score:.0%}",
         )  # fmt: skip
     console().print(ranking)
-    grid = Table(title="row vs column, both sides: wins-draws-losses", show_header=True)
-    grid.add_column("")
-    for e in entrants:
-        grid.add_column(labels[e], justify="right")
-    for i, e in enumerate(entrants):
-        cells = [
-            ""
-            if i == j
-            else f"{matrix['wins'][i][j]}-{matrix['draws'][i][j]}-{matrix['losses'][i][j]}"
-            for j in range(len(entrants))
-        ]
-        grid.add_row(labels[e], *cells)
-    console().print(grid)
     if elo["undefined_resamples"]:
         print(
             f"uavspec: warning: {elo['undefined_resamples']} of {elo['resamples']} bootstrap "
             "resamples had no fit (a group never scored) and are left out of the intervals; "
             "--prior-draws > 0 keeps every resample"
         )
+
+
+def print_league(record: dict[str, Any]) -> None:
+    """The ratings (:func:`print_ratings`, where the league has a fit) and the
+    wins-draws-losses matrix, with rich."""
+    from rich.table import Table
+
+    from uavspec._console import console
+    from uavspec.report.league_plot import short_labels
+
+    if record["elo"] is not None:
+        print_ratings(record)
+    entrants, matrix = record["entrants"], record["matrix"]
+    labels = dict(zip(entrants, short_labels(entrants), strict=True))
+    grid = Table(title="row vs column, both sides: wins-draws-losses", show_header=True)
+    grid.add_column("")
+    for e in entrants:
+        grid.add_column(labels[e], justify="right")
+    for i, e in enumerate(entrants):
+        cells = [
+            "" if i == j else "-".join(str(matrix[k][i][j]) for k in ("wins", "draws", "losses"))
+            for j in range(len(entrants))
+        ]
+        grid.add_row(labels[e], *cells)
+    console().print(grid)
 
 
 def _check_numbers(args: argparse.Namespace) -> None:
@@ -159,4 +168,6 @@ def run(args: argparse.Namespace) -> int:
         (folder / "league.json").write_text(text, encoding="utf-8")
         plot_league(record, folder / "league.png")
         print(f"wrote {folder / 'league.json'} and {folder / 'league.png'}")
+    if record["elo"] is None:  # the games are written; the ratings are not defined
+        raise UavspecError(record["elo_error"])
     return 0

@@ -51,6 +51,13 @@ def league_figure(record: Mapping[str, Any]) -> Figure:
     heat.set_title(f"row vs column: wins-draws-losses ({k} games on each side)", fontsize=9)
     figure.colorbar(image, ax=heat, fraction=0.046, pad=0.04, label="score rate of the row")
     elo = record["elo"]
+    figure.suptitle(f"league on {record['spec']}", fontsize=10)
+    if elo is None:
+        bars.text(0.5, 0.5, "no ratings: the league is disconnected", ha="center",
+                  va="center", transform=bars.transAxes, color="gray")  # fmt: skip
+        bars.set_axis_off()
+        figure.tight_layout()
+        return figure
     ratings = np.array([elo["ratings"][e] for e in entrants])
     intervals = np.array([elo["intervals"][e] for e in entrants])
     order = np.argsort(ratings)
@@ -67,7 +74,6 @@ def league_figure(record: Mapping[str, Any]) -> Figure:
         f"ratings, {elo['level']:.0%} bootstrap intervals ({anchor} = {elo['base']:.0f})",
         fontsize=9,
     )
-    figure.suptitle(f"league on {record['spec']}", fontsize=10)
     figure.tight_layout()
     return figure
 

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from uavspec.errors import UavspecError
-from uavspec.report.elo import EloFit, Games, fit_elo
+from uavspec.report.elo import DisconnectedLeagueError, EloFit, Games, fit_elo
 from uavspec.spec.models import Spec
 from uavspec.study.entrants import Side, game_sides, side_members
 
@@ -143,11 +143,29 @@ def result_matrices(pairings: Sequence[Pairing], entrants: int) -> dict[str, np.
     return out
 
 
+def elo_record(fit: EloFit, names: Sequence[str], bootstrap_seed: int) -> dict[str, Any]:
+    """A fit as JSON: its method, anchor, settings, and each entrant's rating and interval."""
+    return {
+        "method": "bradley_terry, draws as half wins",
+        "anchor": "mean" if fit.anchor is None else names[fit.anchor],
+        "base": fit.base,
+        "prior_draws": fit.prior_draws,
+        "level": fit.level,
+        "resamples": fit.resamples,
+        "undefined_resamples": fit.undefined,
+        "bootstrap_seed": bootstrap_seed,
+        "ratings": {n: float(r) for n, r in zip(names, fit.ratings, strict=True)},
+        "intervals": {
+            n: [float(lo), float(hi)] for n, (lo, hi) in zip(names, fit.intervals, strict=True)
+        },
+    }
+
+
 def league_record(
     spec: Spec,
     entrants: Sequence[str],
     pairings: Sequence[Pairing],
-    fit: EloFit,
+    fit: EloFit | None,
     *,
     games: int,
     seed: int,
@@ -155,7 +173,7 @@ def league_record(
     deterministic: bool,
 ) -> dict[str, Any]:
     """The league as JSON: sides, pairings, the win/draw/loss matrices (row vs column) and
-    the Elo ratings with their intervals."""
+    the Elo ratings with their intervals (:func:`elo_record`; None without a ``fit``)."""
     sides = game_sides(spec)
     matrices = result_matrices(pairings, len(entrants))
     names = list(entrants)
@@ -178,20 +196,7 @@ def league_record(
             for p in pairings
         ],
         "matrix": {k: v.tolist() for k, v in matrices.items()},
-        "elo": {
-            "method": "bradley_terry, draws as half wins",
-            "anchor": "mean" if fit.anchor is None else names[fit.anchor],
-            "base": fit.base,
-            "prior_draws": fit.prior_draws,
-            "level": fit.level,
-            "resamples": fit.resamples,
-            "undefined_resamples": fit.undefined,
-            "bootstrap_seed": bootstrap_seed,
-            "ratings": {n: float(r) for n, r in zip(names, fit.ratings, strict=True)},
-            "intervals": {
-                n: [float(lo), float(hi)] for n, (lo, hi) in zip(names, fit.intervals, strict=True)
-            },
-        },
+        "elo": None if fit is None else elo_record(fit, names, bootstrap_seed),
     }
 
 
@@ -210,31 +215,39 @@ def run_league(
     bootstrap_seed: int = 0,
     on_pairing: Callable[[Pairing], None] | None = None,
 ) -> dict[str, Any]:
-    """Play the league and rate it: :func:`league_record`'s dict."""
+    """Play the league and rate it: :func:`league_record`'s dict; where the league has no
+    fit (:class:`~uavspec.report.elo.DisconnectedLeagueError`), ``elo`` is None and
+    ``elo_error`` says why (the games are kept)."""
     if anchor is not None and anchor not in entrants:
-        raise UavspecError(f"--anchor must be one of the entrants, but got {anchor!r}")
+        raise UavspecError(f"anchor must be one of the entrants, but got anchor={anchor!r}")
     pairings = play_league(
         spec, entrants, games=games, seed=seed, num_envs=num_envs, deterministic=deterministic,
         on_pairing=on_pairing,
     )  # fmt: skip
-    fit = fit_elo(
-        league_games(pairings, len(entrants)),
-        names=list(entrants),
-        anchor=None if anchor is None else list(entrants).index(anchor),
-        prior_draws=prior_draws,
-        resamples=resamples,
-        level=level,
-        seed=bootstrap_seed,
-    )
-    return league_record(
+    try:
+        fit: EloFit | None = fit_elo(
+            league_games(pairings, len(entrants)),
+            names=list(entrants),
+            anchor=None if anchor is None else list(entrants).index(anchor),
+            prior_draws=prior_draws,
+            resamples=resamples,
+            level=level,
+            seed=bootstrap_seed,
+        )
+        problem = None
+    except DisconnectedLeagueError as error:
+        fit, problem = None, str(error)
+    record = league_record(
         spec, entrants, pairings, fit, games=games, seed=seed, bootstrap_seed=bootstrap_seed,
         deterministic=deterministic,
     )  # fmt: skip
+    return record if problem is None else {**record, "elo_error": problem}
 
 
 __all__ = [
     "Pairing",
     "check_entrants",
+    "elo_record",
     "league_games",
     "league_record",
     "play_league",

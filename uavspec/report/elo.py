@@ -22,7 +22,9 @@ Intervals: a percentile bootstrap that resamples, with replacement, the games of
 generator, pairings drawn in the order of the entrants' names, so the output is reproducible
 and does not depend on the order the entrants are listed in. A resample in which the league is
 disconnected (possible with ``prior_draws = 0``) has no fit; it is left out and counted in
-:attr:`EloFit.undefined`.
+:attr:`EloFit.undefined`. The intervals measure the variation between the games of a pairing
+(random starts, sampled actions): a pairing whose games all end alike (deterministic policies
+from one fixed start) adds none, however few games it played.
 """
 
 from __future__ import annotations

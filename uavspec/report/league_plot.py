@@ -48,7 +48,8 @@ def league_figure(record: Mapping[str, Any]) -> Figure:
     heat.set_xticks(range(n), labels, rotation=35, ha="right", fontsize=8)
     heat.set_yticks(range(n), labels, fontsize=8)
     k = record["games_per_pairing"]
-    heat.set_title(f"row vs column: wins-draws-losses ({k} games on each side)", fontsize=9)
+    played = f"{k} game{'s' if k != 1 else ''}"
+    heat.set_title(f"row vs column: wins-draws-losses ({played} on each side)", fontsize=9)
     figure.colorbar(image, ax=heat, fraction=0.046, pad=0.04, label="score rate of the row")
     elo = record["elo"]
     figure.suptitle(f"league on {record['spec']}", fontsize=10)

@@ -361,3 +361,26 @@ def test_a_bad_role_algorithm_is_one_line_per_key() -> None:
     assert "\n" not in message and "Extra inputs" not in message
     assert "gama: unknown key 'gama'; did you mean 'gamma'?" in message
     assert "tau: Input should be less than or equal to 1" in message
+
+
+def test_a_ppo_roles_diversity_k_is_logged_and_read_from_its_learner(
+    spec: Any, tmp_path: Path
+) -> None:
+    """Song et al.'s k of a role's last update: in its metrics and on its learner's trainer
+    (what a self-play archive reads)."""
+    from uavspec.algos.independent.trainer import Trainer
+
+    two_epochs = {**PPO, "update_epochs": 2, "dual_clip": 2.0}
+    config = _config(pursuer={"agents": ["pursuer"], "algorithm": two_epochs},
+                     evader={"agents": ["evader"], "algorithm": PPO})  # fmt: skip
+    trainer = Trainer(
+        config, lambda n, s: GameVectorEnv(spec, n, seed=s), seed=4, logdir=tmp_path,
+        total_timesteps=None, device="cpu", eval_every=None, on_eval=None, progress=False,
+    )  # fmt: skip
+    trainer.train()
+    lines = (tmp_path / "roles" / "pursuer" / "metrics.jsonl").read_text().splitlines()
+    logged = [json.loads(line) for line in lines if "losses/unordinary_fraction" in line]
+    assert logged and all("losses/dual_clip_fraction" in x for x in logged)
+    k = trainer.learners[0].trainer.last_diversity  # type: ignore[attr-defined]
+    assert k == logged[-1]["losses/unordinary_fraction"] and 0.0 <= k <= 1.0
+    trainer.close()

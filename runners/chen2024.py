@@ -27,8 +27,6 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs" / "chen2024"
 VARIANTS = ("original", "redesigned")
@@ -120,41 +118,9 @@ def trajectories(out: Path, seed: int) -> dict[str, Any]:
 def _play(checkpoint: Path, spec: Any, *, seed: int) -> list[dict[str, Any]]:
     """``TRAJECTORY_GAMES`` games of the checkpoint's drones (sampled actions) on ``spec``,
     with each drone's position after every decision."""
-    from uavspec.algos.independent.checkpoint import game_members
-    from uavspec.envs.game import BatchedGame
-    from uavspec.envs.multi_vector import GameVectorEnv
+    from uavspec.study.game_paths import play_game_paths
 
-    n = TRAJECTORY_GAMES
-    members = game_members(checkpoint, GameVectorEnv(spec, n, seed=seed), seed=seed)
-    game = BatchedGame(spec, n, seed)
-    obs = game.reset()
-    paths = {a: [p.copy()] for a, p in game.positions().items()}
-    lengths = np.zeros(n, dtype=np.int64)
-    ends: list[dict[str, str]] = [{} for _ in range(n)]
-    while not game.done.all():
-        running = ~game.done
-        actions: dict[str, np.ndarray] = {}
-        for member in members:
-            actions.update(member.evaluate(obs, {}, deterministic=False))
-        step = game.step(actions)
-        obs = step.observation
-        for a, p in game.positions().items():
-            paths[a].append(p.copy())
-        lengths += running
-        info = next(iter(step.infos.values()))
-        for i in np.flatnonzero(running & game.done):
-            ends[i] = {"outcome": str(info["outcome"][i]), "winner": str(info["winner"][i])}
-    return [
-        {
-            **ends[i],
-            "length": int(lengths[i]),
-            "target": list(spec.scenario.target.spawn.position),
-            "paths": {
-                a: np.stack(p)[: lengths[i] + 1, i].round(3).tolist() for a, p in paths.items()
-            },
-        }
-        for i in range(n)
-    ]
+    return play_game_paths(checkpoint, spec, TRAJECTORY_GAMES, seed=seed, deterministic=False)
 
 
 def main() -> None:

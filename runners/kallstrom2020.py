@@ -74,7 +74,9 @@ def train_all(
     chains = [(v, s) for s in seeds for v in order]
     walls: dict[str, float] = {}
     with ThreadPoolExecutor(max_workers=jobs) as pool:
-        for variant, seed, wall, code in pool.map(lambda c: train_one(runs, *c, quick=quick), chains):
+        for variant, seed, wall, code in pool.map(
+            lambda c: train_one(runs, *c, quick=quick), chains
+        ):
             name = f"{variant}-seed{seed}"
             if code != 0:
                 log = run_dir(runs, variant, seed).parent / f"seed-{seed}.log"
@@ -104,7 +106,9 @@ def curve(games_file: Path) -> dict[str, Any]:
         window = games[end - WINDOW : end]
         points["games"].append(end)
         points["steps"].append(int(steps[end - 1]) * 1.0)
-        points["return"].append(round(float(np.mean([sum(g["returns"].values()) for g in window])), 3))
+        points["return"].append(
+            round(float(np.mean([sum(g["returns"].values()) for g in window])), 3)
+        )
         points["searched"].append(float(np.mean([g["outcome"] == "searched" for g in window])))
         points["length"].append(round(float(np.mean([g["length"] for g in window])), 2))
     return {"window": WINDOW, "total_games": len(games), **points}
@@ -119,26 +123,26 @@ def collect(
         for seed in seeds:
             name, slot = f"{variant}-seed{seed}", _slot(runs, variant, seed)
             results = json.loads((run_dir(runs, variant, seed) / "results.json").read_text())
-            _write(out / "results" / f"{name}.json", results)
-            _write(out / "curves" / f"{name}.json", curve(slot / "games.jsonl"))
+            write_json(out / "results" / f"{name}.json", results)
+            write_json(out / "curves" / f"{name}.json", curve(slot / "games.jsonl"))
             shutil.copyfile(slot / "checkpoint.pt", out / "checkpoints" / f"{name}.pt")
     if walls:
         previous = out / "timing.json"
         timing = json.loads(previous.read_text()) if previous.exists() else {"runs": {}}
         timing["runs"].update(walls)
         timing["seeds"] = seeds
-        _write(previous, timing)
-    _write(out / "trajectories.json", trajectories(out, variants, seeds[0]))
+        write_json(previous, timing)
+    write_json(out / "trajectories.json", trajectories(out, variants, seeds[0]))
 
 
-def _write(path: Path, value: Any) -> None:
+def write_json(path: Path, value: Any) -> None:
     path.write_text(json.dumps(value, indent=1, sort_keys=True) + "\n", encoding="utf-8")
 
 
 def trajectories(out: Path, variants: list[str], seed: int) -> dict[str, Any]:
     """A few test games (deterministic actions, the final test's seed) of each variant's
     seed-``seed`` checkpoint with both aircraft's paths and the points of interest:
-    variant -> scenario -> list of games."""
+    variant -> scenario -> list of games (:func:`play_games`)."""
     from uavspec.study.runner import load_plan
     from uavspec.study.scenario_cells import evaluation_seed
 
@@ -148,52 +152,18 @@ def trajectories(out: Path, variants: list[str], seed: int) -> dict[str, Any]:
         plan = load_plan(SPECS / f"recon_{variant}.yaml")
         test_seed = int(evaluation_seed(plan)) + seed
         found[variant] = {
-            scenario.name: _play(checkpoint, scenario.spec, seed=test_seed)
+            scenario.name: play_games(checkpoint, scenario.spec, TRAJECTORY_GAMES, seed=test_seed)
             for scenario in plan.scenarios
         }
     return found
 
 
-def _play(checkpoint: Path, spec: Any, *, seed: int) -> list[dict[str, Any]]:
-    """``TRAJECTORY_GAMES`` games of the checkpoint's aircraft on ``spec`` with each
-    aircraft's position after every decision, the points and when each was visited."""
-    from uavspec.algos.independent.checkpoint import game_members
-    from uavspec.envs.game import BatchedGame
-    from uavspec.envs.multi_vector import GameVectorEnv
+def play_games(checkpoint: Path, spec: Any, n: int, *, seed: int) -> list[dict[str, Any]]:
+    """``n`` test games of a game checkpoint (deterministic actions) with every aircraft's
+    (x, y) path and the points of interest (:func:`uavspec.study.game_paths.play_game_paths`)."""
+    from uavspec.study.game_paths import play_game_paths
 
-    n = TRAJECTORY_GAMES
-    members = game_members(checkpoint, GameVectorEnv(spec, n, seed=seed), seed=seed)
-    game = BatchedGame(spec, n, seed)
-    obs = game.reset()
-    points = game.points_of_interest()
-    paths = {a: [p.copy()] for a, p in game.positions().items()}
-    lengths = np.zeros(n, dtype=np.int64)
-    ends: list[dict[str, str]] = [{} for _ in range(n)]
-    while not game.done.all():
-        running = ~game.done
-        actions: dict[str, np.ndarray] = {}
-        for member in members:
-            actions.update(member.evaluate(obs, {}, deterministic=True))
-        step = game.step(actions)
-        obs = step.observation
-        for a, p in game.positions().items():
-            paths[a].append(p.copy())
-        lengths += running
-        info = next(iter(step.infos.values()))
-        for i in np.flatnonzero(running & game.done):
-            ends[i] = {"outcome": str(info["outcome"][i]), "winner": str(info["winner"][i])}
-    return [
-        {
-            **ends[i],
-            "length": int(lengths[i]),
-            "points": points[i].round(1).tolist(),
-            "paths": {
-                a: np.stack(p)[: lengths[i] + 1, i, :2].round(1).tolist()
-                for a, p in paths.items()
-            },
-        }
-        for i in range(n)
-    ]
+    return play_game_paths(checkpoint, spec, n, seed=seed, dims=2, decimals=1)
 
 
 def main() -> None:
@@ -217,7 +187,7 @@ def main() -> None:
         timing = json.loads((args.out / "timing.json").read_text())
         timing["study_wall_s"] = time.perf_counter() - start
         timing["jobs"] = args.jobs
-        _write(args.out / "timing.json", timing)
+        write_json(args.out / "timing.json", timing)
     subprocess.check_call([sys.executable, str(ROOT / "runners" / "kallstrom2020_report.py"),
                            "--out", str(args.out)])  # fmt: skip
 

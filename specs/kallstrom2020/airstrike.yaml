@@ -35,7 +35,7 @@ description: >
   against safety by a preference theta.
 
 scenario:
-  world: {shape: box, x: [-100000, 100000], y: [-100000, 100000], ground: 0.0, ceiling: 10000.0}
+  world: {shape: planar, x: [-100000, 100000], y: [-100000, 100000], altitude: 5000.0}
   target: {spawn: {kind: fixed, position: [0, 0, 5000]}, radius: 1.0}  # the defended target
   physics: {dt: 0.5, action_repeat: 2}   # a decision every 1 s
   agents:

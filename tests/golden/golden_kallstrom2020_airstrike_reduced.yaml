@@ -3,7 +3,7 @@ format: 1
 generator: uavspec 0.1.0 (uavspec golden)
 spec:
   name: kallstrom2020-airstrike-reduced
-  hash: 1ac63afbd1f84631a1ec8399689a5a251d055e5478fa34f092d79249b0cdf5cf
+  hash: 4c160a162361d4efb691dc2fe9ec1b7580ead7139df3a08f7d076528e7a8832f
   seed: 0
 tolerance:
   rtol: 1.0e-09

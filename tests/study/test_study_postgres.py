@@ -21,6 +21,21 @@ ROOT = Path(__file__).resolve().parents[2]
 QUICKSTART = ROOT / "specs" / "quickstart.yaml"
 URL = os.environ.get("UAVSPEC_TEST_POSTGRES_URL")
 
+
+def _start_workers(spec: Path, args: tuple[str, ...], count: int = 2) -> list[subprocess.Popen]:
+    """``count`` ``uavspec worker`` processes on ``spec`` with ``args``."""
+    return [
+        subprocess.Popen(
+            cli("worker", str(spec), *args),
+            env=cli_env(),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for _ in range(count)
+    ]
+
+
 pytestmark = [
     pytest.mark.postgres,
     pytest.mark.skipif(not URL, reason="UAVSPEC_TEST_POSTGRES_URL is not set (see .ci/run)"),
@@ -32,16 +47,7 @@ def test_two_workers_share_the_study(tmp_path: Path) -> None:
     name = f"pg-quickstart-{uuid.uuid4().hex[:8]}"  # a fresh study in a shared database
     args = ("--quick", "--out", str(tmp_path), "--storage", URL, "--set", f"name={name}")
     args += ("--no-progress", "--poll", "0.5")
-    workers = [
-        subprocess.Popen(
-            cli("worker", str(QUICKSTART), *args),
-            env=cli_env(),
-            stdout=subprocess.PIPE,
-            stderr=subprocess.PIPE,
-            text=True,
-        )
-        for _ in range(2)
-    ]
+    workers = _start_workers(QUICKSTART, args)
     storage = open_storage(URL, heartbeat=False)
     try:
         for worker in workers:
@@ -83,12 +89,7 @@ def test_workers_share_a_game_study_and_its_seed_chains(tmp_path: Path) -> None:
     name = f"pg-recon-{uuid.uuid4().hex[:8]}"
     args = ("--out", str(tmp_path), "--storage", URL, "--set", f"name={name}",
             "--set", "evaluation.repeat_seeds=[1, 2]", "--no-progress", "--poll", "0.5")  # fmt: skip
-    workers = [
-        subprocess.Popen(
-            cli("worker", str(RECON), *args), env=cli_env(), stderr=subprocess.PIPE, text=True
-        )
-        for _ in range(2)
-    ]
+    workers = _start_workers(RECON, args)
     storage = open_storage(URL, heartbeat=False)
     try:
         for worker in workers:

@@ -8,7 +8,10 @@ cluster is the unit that is resampled:
   replacement and the success rate of the resampled episodes (successes over episodes of the
   drawn layouts) is computed per resample;
 - :func:`seed_layout_interval`: several training seeds; the seeds are resampled, then the
-  layouts within each drawn seed, and the rate of all resampled episodes is computed.
+  layouts within each drawn seed, and the rate of all resampled episodes is computed;
+- :func:`mean_interval` / :func:`difference_interval`: the same two levels for a continuous
+  value per episode (a return): the seeds resampled, then each drawn seed's episodes, and the
+  mean over seeds of each seed's mean computed per resample (:func:`two_level_means`).
 
 The interval is the 2.5 % and 97.5 % quantiles of :data:`RESAMPLES` resamples drawn from
 ``numpy.random.default_rng(BOOTSTRAP_SEED)`` (the same numbers for the same input, always).
@@ -126,6 +129,60 @@ def seed_layout_interval(
     return _quantiles(total_s / total_n, level)
 
 
+def two_level_means(
+    groups: Sequence[Sequence[float]], *, resamples: int = RESAMPLES, seed: int = BOOTSTRAP_SEED
+) -> np.ndarray:
+    """(resamples,) bootstrap replicates of the mean over groups of each group's mean: each
+    replicate resamples the groups (seeds) with replacement, then the values (episodes) of
+    every drawn group with replacement. One group: its episodes alone are resampled."""
+    arrays = [np.asarray(g, dtype=np.float64) for g in groups]
+    if not arrays or any(a.size == 0 for a in arrays):
+        raise ValueError("every group needs at least one value")
+    rng = np.random.default_rng(seed)
+    picks = rng.integers(0, len(arrays), size=(resamples, len(arrays)))
+    group_means = np.empty((resamples, len(arrays)))
+    for k, array in enumerate(arrays):
+        # the replicates that draw group k, each resampling its values
+        rows, cols = np.nonzero(picks == k)
+        resampled = array[rng.integers(0, array.size, size=(rows.size, array.size))]
+        group_means[rows, cols] = resampled.mean(axis=1)
+    return np.asarray(group_means.mean(axis=1))
+
+
+def mean_interval(
+    groups: Sequence[Sequence[float]],
+    *,
+    level: float = LEVEL,
+    resamples: int = RESAMPLES,
+    seed: int = BOOTSTRAP_SEED,
+) -> tuple[float, float, float]:
+    """(mean over groups of the group means, low, high): the percentile interval of
+    :func:`two_level_means` at ``level``."""
+    mean = float(np.mean([np.mean(g) for g in groups]))
+    replicates = two_level_means(groups, resamples=resamples, seed=seed)
+    tail = 100.0 * (1.0 - level) / 2.0
+    low, high = np.percentile(replicates, [tail, 100.0 - tail])
+    return mean, float(low), float(high)
+
+
+def difference_interval(
+    first: Sequence[Sequence[float]],
+    second: Sequence[Sequence[float]],
+    *,
+    level: float = LEVEL,
+    resamples: int = RESAMPLES,
+    seed: int = BOOTSTRAP_SEED,
+) -> tuple[float, float, float]:
+    """(mean(first) - mean(second), low, high) of two independently trained sets of groups,
+    each resampled on its own (seeds, then episodes)."""
+    a = two_level_means(first, resamples=resamples, seed=seed)
+    b = two_level_means(second, resamples=resamples, seed=seed + 1)
+    tail = 100.0 * (1.0 - level) / 2.0
+    low, high = np.percentile(a - b, [tail, 100.0 - tail])
+    diff = float(np.mean([np.mean(g) for g in first]) - np.mean([np.mean(g) for g in second]))
+    return diff, float(low), float(high)
+
+
 __all__ = [
     "BOOTSTRAP_SEED",
     "LAYOUT_METHOD",
@@ -134,6 +191,9 @@ __all__ = [
     "ONE_LAYOUT_METHOD",
     "RESAMPLES",
     "SEED_LAYOUT_METHOD",
+    "difference_interval",
     "layout_interval",
+    "mean_interval",
     "seed_layout_interval",
+    "two_level_means",
 ]

@@ -232,24 +232,12 @@ class Trainer(GameTrainer):
                         f"role {name!r} shares parameters between {agents[0]!r} and {a!r}, "
                         "whose observation or action sizes differ: set share_parameters: false"
                     )
-            actor: DeterministicActor | MixedActor
-            if self.discrete[first]:
-                actor = MixedActor(
-                    self.obs_sizes[first],
-                    self.act_sizes[first],
-                    c.actor.hidden,
-                    c.actor.activation,
-                    generator=g,
-                    discrete=self.discrete[first],
-                ).to(dev)
-            else:
-                actor = DeterministicActor(
-                    self.obs_sizes[first],
-                    self.act_sizes[first],
-                    c.actor.hidden,
-                    c.actor.activation,
-                    generator=g,
-                ).to(dev)
+            sizes = (self.obs_sizes[first], self.act_sizes[first], c.actor.hidden)
+            actor: DeterministicActor | MixedActor = (
+                MixedActor(*sizes, c.actor.activation, generator=g, discrete=self.discrete[first])
+                if self.discrete[first]
+                else DeterministicActor(*sizes, c.actor.activation, generator=g)
+            ).to(dev)
             group = ActorGroup(
                 name,
                 agents,

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uavspec.report.bootstrap import difference_interval, mean_interval, two_level_means
+from uavspec.study.bootstrap import difference_interval, mean_interval, two_level_means
 
 
 def test_constant_groups_give_a_point_interval() -> None:

@@ -328,7 +328,7 @@ def render(out: Path) -> str:
         "",
         "## Reading",
         "",
-        *reading(cells, claims),
+        *reading(out, cells, claims),
         "",
         "## Budget, and every difference from the paper",
         "",
@@ -338,7 +338,35 @@ def render(out: Path) -> str:
     return "\n".join(sections) + "\n"
 
 
-def reading(cells: dict[str, dict[str, dict[str, Any]]], claims: list[dict[str, Any]]) -> list[str]:
+def still_learning(out: Path, variant: str) -> float:
+    """The mean over seeds of the training return (both aircraft) over the last fifth of the
+    training games minus that over the fifth before it: > 0, the variant was still improving
+    when its budget ran out."""
+    gains = []
+    for c in curves_of(out, variant):
+        k = max(1, len(c["return"]) // 5)
+        gains.append(fmean(c["return"][-k:]) - fmean(c["return"][-2 * k : -k]))
+    return fmean(gains)
+
+
+def first_segment_share(variant: str) -> float:
+    """The share of a curriculum's env steps spent in its first segment (from the spec)."""
+    from uavspec.algos import algorithm_config
+    from uavspec.spec.loader import load_spec
+
+    spec = load_spec(
+        ROOT / "specs" / "kallstrom2020" / f"recon_{variant}.yaml", several_agents=True
+    )
+    assert spec.curriculum is not None
+    steps = int(algorithm_config(spec.algorithms[0]).total_timesteps)
+    until = spec.curriculum.stages[0].parameter_schedule[0].until_step
+    assert until is not None
+    return until / steps
+
+
+def reading(
+    out: Path, cells: dict[str, dict[str, dict[str, Any]]], claims: list[dict[str, Any]]
+) -> list[str]:
     """What the tables say, each sentence computed from them."""
     lines = []
     groups: dict[str, list[dict[str, Any]]] = {}
@@ -359,6 +387,25 @@ def reading(cells: dict[str, dict[str, dict[str, Any]]], claims: list[dict[str, 
             + (f", reversed in {reversed_}" if reversed_ else "")
             + f" ({parts})."
         )
+    gains = {v: still_learning(out, v) for v in ("fix5", "fix10", "fix20")}
+    lines.append(
+        "- **Plateaus.** The training return over the last fifth of each run's games minus "
+        "the fifth before it (mean over seeds): "
+        + ", ".join(f"{LABELS[v]} {_n(g)}" for v, g in gains.items())
+        + " (near 0: levelled off at this budget; positive: still improving). The "
+        "curricula's training returns fall as their radius grows: their curves show no "
+        "plateau either way."
+    )
+    first = {v: first_segment_share(v) for v in ("cur1", "cur2", "cur3")}
+    lines.append(
+        "- **The curricula and Fix5 at 5 km.** Fix5 trains every step at R = 5 km; the "
+        "curricula train "
+        + ", ".join(f"{LABELS[v]} {100 * f:.0f} %" for v, f in first.items())
+        + " of their steps at R = 5 km only, then on larger areas. At this budget that does "
+        "not buy them Fix5's skill at 5 km; whether the paper's ordering needs its larger "
+        "budget is what the paper-scale run (the repository README, 'A study at the "
+        "paper's scale') would show. We do not claim it either way."
+    )
     paired = [
         (v, s, c) for v, row in cells.items() for s, c in row.items() if c["paper"] is not None
     ]

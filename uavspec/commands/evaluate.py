@@ -211,11 +211,15 @@ def parse_play(entries: Sequence[str]) -> dict[str, dict[str, Any]]:
 
 
 def _game_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[str, Any]:
-    """K games of the spec (or its ``--stage`` / ``--scenario``) played by the checkpoint's
-    roles, ``--play`` sources replacing an agent's."""
+    """K games of the spec (or its ``--stage`` / ``--scenario``: then with the envs per batch
+    and the actions of the run's final test) played by the checkpoint's roles, ``--play``
+    sources replacing an agent's."""
+    from dataclasses import replace
+
     from uavspec.algos.independent.checkpoint import fixed_source_policy, game_members
     from uavspec.algos.independent.members import Fixed
     from uavspec.commands._scenario import evaluation_scenario, evaluation_seed, stage_spec
+    from uavspec.study.final import scenario_envs
     from uavspec.study.game_scenarios import evaluate_games, is_game_checkpoint
 
     play = parse_play(args.play)
@@ -224,11 +228,16 @@ def _game_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[st
         spec, name = scenario.spec, scenario.description
         episodes = scenario.episodes if args.episodes is None else args.episodes
         seed = evaluation_seed(plan) if args.seed is None else args.seed
+        # the run's final test: its envs per batch (the batches decide the games) and actions
+        default_envs = scenario_envs(plan.evaluation, replace(scenario, episodes=episodes))
+        deterministic = plan.evaluation.deterministic and not args.stochastic
     else:
         spec = stage_spec(args.spec, args.stage, overrides)
         name = spec.name if args.stage is None else f"{spec.name}:{args.stage}"
         episodes = 100 if args.episodes is None else args.episodes
         seed = spec.seed if args.seed is None else args.seed
+        default_envs = min(episodes, 100)
+        deterministic = not args.stochastic
     checkpoint = Path(args.checkpoint)
     from_game = is_game_checkpoint(checkpoint)
 
@@ -259,8 +268,7 @@ def _game_record(args: argparse.Namespace, overrides: dict[str, Any]) -> dict[st
             raise UavspecError(f"agents {missing} have no policy: give them --play AGENT=SOURCE")
         return members
 
-    num_envs = args.num_envs if args.num_envs is not None else min(episodes, 100)
-    deterministic = not args.stochastic
+    num_envs = args.num_envs if args.num_envs is not None else default_envs
     record = evaluate_games(
         spec, members_of, episodes=episodes, seed=seed, num_envs=num_envs,
         deterministic=deterministic,

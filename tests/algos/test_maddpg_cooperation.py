@@ -11,9 +11,12 @@ with these entries:
     seed       0     1     2     3     4     5     6     7     8     9    10    11
     MADDPG  .795  .435  .380  .715  .660  .520  .505  .335  .565  .670  .540  .625
     DDPG    .115  .485  .035  .130  .115  .125  .215  .330  .205  .115  .035  .185
+    seed      12    13    14    15                                                  mean
+    MADDPG  .565  .435  .370  .690                                                  .550
+    DDPG    .410  .005  .230  .230                                                  .185
 
-MADDPG's bound holds for every seed measured; DDPG's for 10 of the 12 (seeds 1 and 7 learn a
-protocol too). Seed 0 is MADDPG's best seed: its margin here says nothing about the spread,
+MADDPG's bound holds for every seed measured; DDPG's for 13 of the 16 (seeds 1, 7 and 12 learn
+a protocol too). Seed 0 is MADDPG's best seed: its margin here says nothing about the spread,
 the table does. The training is deterministic, so the test fails only when the learners (or
 the random streams) change.
 """
@@ -36,7 +39,7 @@ WIN = "eval/win_rate/blue"
 MADDPG_AT_LEAST = 0.30
 """Below every MADDPG seed measured (the lowest: 0.335)."""
 DDPG_AT_MOST = 0.25
-"""Above 10 of the 12 independent-DDPG seeds measured (the others: 0.33 and 0.485)."""
+"""Above 13 of the 16 independent-DDPG seeds measured (the others: 0.33, 0.41 and 0.485)."""
 
 
 def _config(spec: uavspec.Spec, label: str) -> MADDPGConfig:

@@ -8,15 +8,16 @@
 # passes within 1 m of the goal (on any physics step) before the time limit. The scout must
 # show the way by its motion and the follower must read it.
 #
-# What the centralised critics buy (our reading): the follower's critic Q(o_scout,
-# o_follower, a_scout, a_follower) reads the goal through the scout's observation, so its actor is pushed toward
-# the goal from the first updates and learns to read whatever the scout's motion tells; the
-# scout's critic reads the follower's offset and, through its target, the follower's current
-# policy, so showing the way is credited to the scout. Independent DDPG (`centralised: false`,
-# everything else identical: seed, budget, networks, learning rates) gives the scout a critic
-# Q(o_scout, a_scout) that never sees the follower it is paid for, and the follower one that
-# must find a goal it never sees in a scout that does not yet signal (the buffer keeps every
-# step of the partner's earlier, uninformative behaviour).
+# What the centralised critics buy (our reading): the follower's critic
+# Q(o_scout, o_follower, a_scout, a_follower) reads the goal through the scout's observation,
+# so its actor is pushed toward the goal from the first updates and learns to read whatever
+# the scout's motion tells; the scout's critic reads the follower's offset and, through its
+# target, the follower's current policy, so showing the way is credited to the scout.
+# Independent DDPG (`centralised: false`, everything else identical: seed, budget, networks,
+# learning rates) gives the scout a critic Q(o_scout, a_scout) that never sees the follower it
+# is paid for, and the follower one that must find a goal it never sees in a scout that does
+# not yet signal (the buffer keeps every step of the partner's earlier, uninformative
+# behaviour).
 #
 # Measured (the two entries below, 60,000 game steps each, 200 deterministic evaluation games
 # per training seed; eval/win_rate/blue, then the return, the follower's approach summed over
@@ -29,16 +30,16 @@
 #   DDPG    .410  .005  .230  .230                                                  .185
 #   return: MADDPG 4.31-5.04 on every seed; DDPG 1.18-4.62 (above 4.2 on seeds 1, 7, 12, 14).
 # MADDPG is ahead on 15 of the 16 seeds (seed 1: .435 against .485; seed 7 by .005); DDPG
-# stays at or below .25 on 13 of them, but on three (1, 7, 12) it learns a protocol too
+# stays at or below .25 on 13 of them, but on three (1, 7, 12) it does nearly as well
 # (.33-.49). So the gap is clear on average and on most seeds, not on every one. On the
 # shared, loaded 2-core machine that measured it a run took 23-54 s;
 # tests/algos/test_maddpg_cooperation.py runs seed 0 of both (45-50 s). Dropped on the way
 # (win rates, same learner settings at 40,000 steps): a fast scout (5 m/s) and goals in a
 # 14 m square, paid for its own approach (seed 0: MADDPG .79, DDPG .63) or only for the
 # follower's (seeds 0-7: MADDPG .38-.92, DDPG .17-.45); the same with the follower spawned
-# apart (seeds 0-1: .63-.74 against .31-.37); a fast scout with these ring goals (seeds 0-1: .63-.65 against .29-.59); a slow
-# scout with square goals (seeds 0-5: .50-.67 against .07-.39); this spec at 40,000 steps
-# (seeds 0-11: .28-.73 against .04-.48).
+# apart (seeds 0-1: .63-.74 against .31-.37); a fast scout with these ring goals (seeds 0-1:
+# .63-.65 against .29-.59); a slow scout with square goals (seeds 0-5: .50-.67 against
+# .07-.39); this spec at 40,000 steps (seeds 0-11: .28-.73 against .04-.48).
 # Run: uavspec run specs/cooperation_toy.yaml  (both algorithms, matched seeds).
 name: cooperation_toy
 seed: 0

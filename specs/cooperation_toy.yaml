@@ -30,8 +30,8 @@
 #   DDPG    .410  .005  .230  .230                                                  .185
 #   return: MADDPG 4.31-5.04 on every seed; DDPG 1.18-4.62 (above 4.2 on seeds 1, 7, 12, 14).
 # MADDPG is ahead on 15 of the 16 seeds (seed 1: .435 against .485; seed 7 by .005); DDPG
-# stays at or below .25 on 13 of them, but on three (1, 7, 12) it does nearly as well
-# (.33-.49). So the gap is clear on average and on most seeds, not on every one. On the
+# stays at or below .25 on 13 of them, but on three (1, 7, 12) it wins .33-.49 (MADDPG
+# .34-.57 there). So the gap is clear on average and on most seeds, not on every one. On the
 # shared, loaded 2-core machine that measured it a run took 23-54 s;
 # tests/algos/test_maddpg_cooperation.py runs seed 0 of both (45-50 s). Dropped on the way
 # (win rates, same learner settings at 40,000 steps): a fast scout (5 m/s) and goals in a

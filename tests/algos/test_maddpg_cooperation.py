@@ -16,9 +16,9 @@ with these entries:
     DDPG    .410  .005  .230  .230                                                  .185
 
 MADDPG's bound holds for every seed measured; DDPG's for 13 of the 16 (on seeds 1, 7 and 12
-independent DDPG wins .33-.49, nearly as often as MADDPG). Seed 0 is MADDPG's best seed: its margin here says nothing about the spread,
-the table does. The training is deterministic, so the test fails only when the learners (or
-the random streams) change.
+independent DDPG wins .33-.49, MADDPG .34-.57 on the same seeds). Seed 0 is MADDPG's best seed:
+its margin here says nothing about the spread, the table does. The training is deterministic,
+so the test fails only when the learners (or the random streams) change.
 """
 
 from __future__ import annotations

@@ -98,16 +98,16 @@ outcomes:
 algorithms:
   - kind: maddpg
     name: maddpg
-    num_envs: 16
-    total_timesteps: 200000   # a short run; the paper trains 50,000 episodes per run
+    num_envs: 64
+    total_timesteps: 500000   # about 3,300 games; the paper trains 50,000 episodes per run
     gamma: 1.0
     roles:
       strike: {agents: [strike]}
       escort: {agents: [escort]}
   - kind: maddpg
     name: ddpg
-    num_envs: 16
-    total_timesteps: 200000   # a short run; the paper trains 50,000 episodes per run
+    num_envs: 64
+    total_timesteps: 500000   # about 3,300 games; the paper trains 50,000 episodes per run
     gamma: 1.0
     centralised: false
     roles:
@@ -123,10 +123,11 @@ curriculum:
       eval_episodes: 20
       select: {metric: eval/strike/episodic_return, mode: max}
 
-# Table III: the trained aircraft at theta = 0.2, 0.5 and 0.8 (1000 games each in the paper);
+# Table III: the trained aircraft at theta = 0.2, 0.5 and 0.8, 1000 games each (as the paper);
 # each cell reports every objective's sum per game (objectives_by_agent).
 evaluation:
-  episodes: 200
+  episodes: 1000
+  num_envs: 500
   deterministic: true
   scenarios:
     - {name: theta02, overrides: {rewards.scalarisation.preference.range: [0.2, 0.2]}, set: final}

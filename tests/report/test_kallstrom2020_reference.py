@@ -52,9 +52,7 @@ def test_a_committed_checkpoint_plays_a_radius_not_in_the_study(tmp_path: Path) 
 
 def test_the_readme_renders_again_from_the_committed_files(tmp_path: Path) -> None:
     copy = tmp_path / "kallstrom2020"
-    shutil.copytree(
-        REPORT, copy, ignore=shutil.ignore_patterns("plots", "README.md", "airstrike")
-    )
+    shutil.copytree(REPORT, copy, ignore=shutil.ignore_patterns("plots", "README.md", "airstrike"))
     script = Path("runners/kallstrom2020_report.py")
     subprocess.run([sys.executable, str(script), "--out", str(copy)], check=True)
     assert (copy / "README.md").read_text() == (REPORT / "README.md").read_text()

@@ -168,6 +168,9 @@ def test_a_quick_run_divides_the_switch_points_like_the_budget() -> None:
     steps = [s.until_step for s in full.units[0].stage.parameter_schedule]
     assert steps[:3] == [80_000, 160_000, 240_000] and steps[3] is None
     assert [s.until_step for s in quick.units[0].stage.parameter_schedule] == [
-        8_000, 16_000, 24_000, None
+        8_000,
+        16_000,
+        24_000,
+        None,
     ]
     assert quick.units[0].total_timesteps == full.units[0].total_timesteps // 10

@@ -26,7 +26,7 @@ def play_game_paths(
     decimals: int = 3,
 ) -> list[dict[str, Any]]:
     """``n`` games: each game's ``outcome``, ``winner``, ``length`` (decisions), ``target``
-    (the target's spawn position), ``paths`` (agent -> the first ``dims`` coordinates [m]
+    (the target's position [m] in that game), ``paths`` (agent -> the first ``dims`` coordinates [m]
     after every decision, ``length + 1`` rows, rounded to ``decimals``) and, where the
     scenario has points of interest, ``points`` ((K, 3) [m], rounded likewise)."""
     from uavspec.algos.independent.checkpoint import game_members
@@ -37,6 +37,8 @@ def play_game_paths(
     game = BatchedGame(spec, n, seed)
     obs = game.reset()
     points = game.points_of_interest()
+    assert game.state is not None
+    targets = game.state.target.copy()
     paths = {a: [p.copy()] for a, p in game.positions().items()}
     lengths = np.zeros(n, dtype=np.int64)
     ends: list[dict[str, str]] = [{} for _ in range(n)]
@@ -58,7 +60,7 @@ def play_game_paths(
         record: dict[str, Any] = {
             **ends[i],
             "length": int(lengths[i]),
-            "target": list(spec.scenario.target.spawn.position),
+            "target": [float(x) for x in targets[i].round(decimals)],
             "paths": {
                 a: np.stack(p)[: lengths[i] + 1, i, :dims].round(decimals).tolist()
                 for a, p in paths.items()

@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report kallstrom2020 kallstrom2020-report clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report kallstrom2020 kallstrom2020-report kallstrom2020-airstrike clean
 
 setup: $(STAMP)
 
@@ -88,6 +88,11 @@ kallstrom2020: setup
 
 kallstrom2020-report: setup
 	$(BIN)/python runners/kallstrom2020_report.py
+
+# The airstrike of Källström & Heintz (2020): MADDPG and independent DDPG x 5 seeds (500k env
+# steps each), 2 runs at a time, then reports/kallstrom2020/airstrike/README.md (Table III).
+kallstrom2020-airstrike: setup
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/kallstrom2020_airstrike.py --seeds 0 1 2 3 4 --jobs 2
 
 # The multi-agent quickstart: both sides of a 1-vs-1 pursuit learn at the same time (~1 min).
 pursuit-report: setup

@@ -60,3 +60,26 @@ def test_the_readme_renders_again_from_the_committed_files(tmp_path: Path) -> No
     assert sorted(p.name for p in (copy / "plots").iterdir()) == sorted(
         p.name for p in (REPORT / "plots").iterdir()
     )
+
+
+def test_the_airstrike_readme_renders_again_from_the_committed_files(tmp_path: Path) -> None:
+    copy = tmp_path / "airstrike"
+    shutil.copytree(REPORT / "airstrike", copy, ignore=shutil.ignore_patterns("plots", "README.md"))
+    script = Path("runners/kallstrom2020_report.py")
+    subprocess.run([sys.executable, str(script), "--airstrike", "--out", str(copy)], check=True)
+    assert (copy / "README.md").read_text() == (REPORT / "airstrike" / "README.md").read_text()
+    assert (copy / "summary.json").read_text() == (
+        REPORT / "airstrike" / "summary.json"
+    ).read_text()
+
+
+def test_a_committed_airstrike_checkpoint_replays_its_final_test(tmp_path: Path) -> None:
+    out = tmp_path / "evaluation.json"
+    args = [str(REPORT / "airstrike" / "checkpoints" / "maddpg-seed1.pt")]
+    args += [str(SPECS / "airstrike.yaml"), "--scenario", "theta08", "--set", "seed=1"]
+    assert main(["evaluate", *args, "--json", str(out)]) == 0
+    results = json.loads((REPORT / "airstrike" / "results" / "seed1.json").read_text())
+    theirs = results["algorithms"]["maddpg"]["scenarios"]["theta08"]["evaluation"]
+    mine = json.loads(out.read_text())
+    keys = ("episodes", "outcomes", "returns_by_team", "objectives_by_agent")
+    assert {k: mine[k] for k in keys} == {k: theirs[k] for k in keys}

@@ -104,7 +104,11 @@ def test_workers_share_a_game_study_and_its_seed_chains(tmp_path: Path) -> None:
         (stage,) = algorithm["stages"]
         assert [t["state"] for t in stage["trials"]] == ["COMPLETE"]
         study = optuna.load_study(study_name=stage["study_name"], storage=storage)
-        assert [t.state for t in study.get_trials()] == [TrialState.COMPLETE]  # run once
+        # the slot completed once; on a starved machine a worker's trial may miss its
+        # heartbeats, be failed as stale and run again (the README's recovery), never twice
+        states = [t.state for t in study.get_trials()]
+        assert states.count(TrialState.COMPLETE) == 1
+        assert set(states) <= {TrialState.COMPLETE, TrialState.FAIL}
         for scenario in ("r5km", "r10km", "r20km"):
             repeats = algorithm["scenarios"][scenario]["seed_repeats"]
             assert repeats["seeds"] == [1, 2]

@@ -27,6 +27,9 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _study_runs import one_slot, run_spec
+
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs" / "chen2024"
 VARIANTS = ("original", "redesigned")
@@ -41,17 +44,8 @@ def run_dir(runs: Path, variant: str, seed: int) -> Path:
 
 def train_one(runs: Path, variant: str, seed: int) -> tuple[str, int, float, int]:
     """One ``uavspec run`` (resumed if its folder exists); (variant, seed, wall s, exit code)."""
-    out = run_dir(runs, variant, seed)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    command = [
-        sys.executable, "-m", "uavspec", "run", str(SPECS / f"{variant}.yaml"),
-        "--set", f"seed={seed}", "--out", str(out), "--no-report", "--no-progress", "--quiet",
-    ]  # fmt: skip
-    start = time.perf_counter()
-    log = (out.parent / f"seed-{seed}.log").open("w", encoding="utf-8")
-    with log:
-        code = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
-    return variant, seed, time.perf_counter() - start, code
+    wall, code = run_spec(SPECS / f"{variant}.yaml", seed, run_dir(runs, variant, seed))
+    return variant, seed, wall, code
 
 
 def train_all(runs: Path, seeds: list[int], jobs: int) -> dict[str, float]:
@@ -71,10 +65,7 @@ def train_all(runs: Path, seeds: list[int], jobs: int) -> dict[str, float]:
 
 def _slot(runs: Path, variant: str, seed: int) -> Path:
     """The run's one trial folder (one stage, one trial)."""
-    slots = sorted((run_dir(runs, variant, seed) / "tb" / STAGE / ALGORITHM).glob("slot-*"))
-    if len(slots) != 1:
-        raise SystemExit(f"{run_dir(runs, variant, seed)}: expected one trial, found {slots}")
-    return slots[0]
+    return one_slot(run_dir(runs, variant, seed), STAGE, ALGORITHM)
 
 
 def collect(runs: Path, out: Path, seeds: list[int], walls: dict[str, float]) -> None:

@@ -14,12 +14,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import re
+import sys
 from pathlib import Path
 from statistics import fmean
 from typing import Any
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _study_runs import seeds_in
 
 ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = ("original", "redesigned")
@@ -45,12 +48,7 @@ TRAINING_START = "paper_start"  # the test from the start the drones were traine
 
 
 def _seeds(out: Path, variant: str) -> list[int]:
-    found = []
-    for path in (out / "results").glob(f"{variant}-seed*.json"):
-        match = re.fullmatch(rf"{variant}-seed(\d+)\.json", path.name)
-        if match:
-            found.append(int(match.group(1)))
-    return sorted(found)
+    return seeds_in(out / "results", f"{variant}-")
 
 
 def _results(out: Path, variant: str, seed: int) -> dict[str, Any]:

@@ -33,6 +33,9 @@ from typing import Any
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _study_runs import one_slot, run_spec
+
 ROOT = Path(__file__).resolve().parents[1]
 SPECS = ROOT / "specs" / "kallstrom2020"
 VARIANTS = ("fix5", "fix10", "fix20", "cur1", "cur2", "cur3")
@@ -50,19 +53,9 @@ def train_one(
 ) -> tuple[str, int, float, int]:
     """One ``uavspec run`` (resumed if its folder exists; ``quick``: its smoke-run budget);
     (variant, seed, wall s, exit code)."""
-    out = run_dir(runs, variant, seed)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    command = [
-        sys.executable, "-m", "uavspec", "run", str(SPECS / f"recon_{variant}.yaml"),
-        "--set", f"seed={seed}", "--out", str(out), "--no-report", "--no-progress", "--quiet",
-    ]  # fmt: skip
-    if quick:
-        command.append("--quick")
-    start = time.perf_counter()
-    log = (out.parent / f"seed-{seed}.log").open("w", encoding="utf-8")
-    with log:
-        code = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
-    return variant, seed, time.perf_counter() - start, code
+    spec = SPECS / f"recon_{variant}.yaml"
+    wall, code = run_spec(spec, seed, run_dir(runs, variant, seed), quick=quick)
+    return variant, seed, wall, code
 
 
 def train_all(
@@ -88,10 +81,7 @@ def train_all(
 
 def _slot(runs: Path, variant: str, seed: int) -> Path:
     """The run's one trial folder (one stage, one trial)."""
-    slots = sorted((run_dir(runs, variant, seed) / "tb" / STAGE / ALGORITHM).glob("slot-*"))
-    if len(slots) != 1:
-        raise SystemExit(f"{run_dir(runs, variant, seed)}: expected one trial, found {slots}")
-    return slots[0]
+    return one_slot(run_dir(runs, variant, seed), STAGE, ALGORITHM)
 
 
 def curve(games_file: Path) -> dict[str, Any]:

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _study_runs import one_slot, run_spec
 from kallstrom2020 import play_games, write_json
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -44,18 +45,8 @@ SHOWN_THETAS = ("theta02", "theta08")
 
 
 def train_one(runs: Path, seed: int, quick: bool) -> tuple[int, float, int]:
-    out = runs / "airstrike" / f"seed-{seed}"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    command = [
-        sys.executable, "-m", "uavspec", "run", str(SPEC), "--set", f"seed={seed}",
-        "--out", str(out), "--no-report", "--no-progress", "--quiet",
-    ]  # fmt: skip
-    if quick:
-        command.append("--quick")
-    start = time.perf_counter()
-    with (out.parent / f"seed-{seed}.log").open("w", encoding="utf-8") as log:
-        code = subprocess.call(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
-    return seed, time.perf_counter() - start, code
+    wall, code = run_spec(SPEC, seed, runs / "airstrike" / f"seed-{seed}", quick=quick)
+    return seed, wall, code
 
 
 def train_all(runs: Path, seeds: list[int], jobs: int, quick: bool) -> dict[str, float]:
@@ -100,7 +91,7 @@ def collect(runs: Path, out: Path, seeds: list[int], walls: dict[str, float]) ->
             out / "results" / f"seed{seed}.json", json.loads((run / "results.json").read_text())
         )
         for algorithm in ALGORITHMS:
-            (slot,) = sorted((run / "tb" / STAGE / algorithm).glob("slot-*"))
+            slot = one_slot(run, STAGE, algorithm)
             write_json(out / "curves" / f"{algorithm}-seed{seed}.json", curve(slot / "games.jsonl"))
             shutil.copyfile(
                 slot / "checkpoint.pt", out / "checkpoints" / f"{algorithm}-seed{seed}.pt"

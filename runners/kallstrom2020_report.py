@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import re
+import sys
 from pathlib import Path
 from statistics import fmean
 from typing import Any
@@ -25,6 +25,9 @@ from typing import Any
 import numpy as np
 
 from uavspec.study.bootstrap import difference_interval, mean_interval
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _study_runs import seeds_in
 
 ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = ("fix5", "fix10", "fix20", "cur1", "cur2", "cur3")
@@ -61,12 +64,7 @@ CLAIMS: list[tuple[str, str, str, str]] = [
 
 
 def seeds_of(out: Path, variant: str) -> list[int]:
-    found = []
-    for path in (out / "results").glob(f"{variant}-seed*.json"):
-        match = re.fullmatch(rf"{variant}-seed(\d+)\.json", path.name)
-        if match:
-            found.append(int(match.group(1)))
-    return sorted(found)
+    return seeds_in(out / "results", f"{variant}-")
 
 
 def tests_of(out: Path, variant: str, seed: int) -> dict[str, dict[str, Any]]:
@@ -498,12 +496,7 @@ PAPER_TABLE_III: dict[str, dict[str, dict[str, float]]] = {
 
 
 def airstrike_seeds(out: Path) -> list[int]:
-    found = []
-    for path in (out / "results").glob("seed*.json"):
-        match = re.fullmatch(r"seed(\d+)\.json", path.name)
-        if match:
-            found.append(int(match.group(1)))
-    return sorted(found)
+    return seeds_in(out / "results")
 
 
 def objective_means(out: Path, algorithm: str, scenario: str, objective: str) -> list[float]:

@@ -267,4 +267,4 @@ class FleetGame(StrictModel):
     @property
     def decision_steps(self) -> int:
         """Decision steps per game (the time limit rounded up)."""
-        return -(-int(round(self.time_limit * 1e6)) // int(round(self.decision_interval * 1e6)))
+        return -(-round(self.time_limit * 1e6) // round(self.decision_interval * 1e6))

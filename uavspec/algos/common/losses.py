@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 import torch
 
 
@@ -47,10 +49,23 @@ def dual_clip_active(
 
 
 def unordinary_samples(
-    ratio: torch.Tensor, advantages: torch.Tensor, clip_coef: float
+    ratio: torch.Tensor,
+    advantages: torch.Tensor,
+    clip_coef: float,
+    side: Literal["both", "above", "below"] = "both",
 ) -> torch.Tensor:
     """(B,) bool: Song et al. (2023)'s *unordinary* samples (their Definition 2): ``A < 0``
     and ``r ∉ (1-ε, 1+ε)``. Their share in a round is the round's sampling diversity k
-    (Definition 3)."""
-    outside = (ratio <= 1.0 - clip_coef) | (ratio >= 1.0 + clip_coef)
+    (Definition 3). ``side="above"`` counts only ``r >= 1+ε``, ``"below"`` only ``r <= 1-ε``
+    (as :func:`uavspec.selfplay.diversity.unordinary_mask`)."""
+    above = ratio >= 1.0 + clip_coef
+    below = ratio <= 1.0 - clip_coef
+    if side == "both":
+        outside = above | below
+    elif side == "above":
+        outside = above
+    elif side == "below":
+        outside = below
+    else:
+        raise ValueError(f"side must be 'both', 'above' or 'below', but got side={side!r}")
     return (advantages < 0) & outside

@@ -7,6 +7,7 @@ Pure Python / numpy, no torch: a trainer calls it once per round, roughly::
     for rnd in range(1, rounds + 1):
         pool = pool_for(cfg, archive)
         opponents = draw_opponents(cfg, archive, num_games, rng)   # train against these
+        ok, why = None, ""
         if archive_due(cfg, rnd):
             ok, why = archive_decision(cfg, win_rates, k, pool_entries(cfg, archive))
             if ok:

@@ -69,7 +69,9 @@ class FleetState:
     [m/s], ``alive`` bool, ``hits`` int (damage taken; a ship sinks at its hit points),
     ``mode`` int (the macro-action executed, a :data:`MACRO_ACTIONS` code), ``target`` int
     (the attacked enemy unit as a game-wide unit index, -1 none), ``ammo`` int (missiles
-    left), ``decoys`` int, ``cooldown`` [s] until the unit may fire again. ``kind`` and
+    left), ``decoys`` int, ``cooldown`` [s] until the unit may fire again, ``order_heading``
+    [rad] (a ship's ordered heading, which it turns toward; a fighter's own heading),
+    ``decoy_time`` [s] the dropped decoy stays active. ``kind`` and
     ``role`` (U,) and ``side`` (U,) are the same in every game.
 
     Missiles (N, M): ``m_active`` bool, ``m_x``, ``m_y`` [m], ``m_target`` int (unit index),
@@ -95,6 +97,8 @@ class FleetState:
     ammo: np.ndarray
     decoys: np.ndarray
     cooldown: np.ndarray
+    order_heading: np.ndarray
+    decoy_time: np.ndarray
     m_active: np.ndarray
     m_x: np.ndarray
     m_y: np.ndarray

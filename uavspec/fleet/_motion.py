@@ -56,8 +56,9 @@ def _nearest_threat(
     u = s.x.shape[1]
     units = np.arange(u)
     incoming = s.m_active[:, None, :] & (s.m_target[:, None, :] == units[None, :, None])
-    dm = np.hypot(s.m_x[:, None, :] - s.x[:, :, None], s.m_y[:, None, :] - s.y[:, :, None])
-    dm = np.where(incoming, dm, np.inf)
+    tgt = np.clip(s.m_target, 0, u - 1)  # a missile's distance to the unit it flies at
+    own = np.hypot(s.m_x - np.take_along_axis(s.x, tgt, 1), s.m_y - np.take_along_axis(s.y, tgt, 1))
+    dm = np.where(incoming, own[:, None, :], np.inf)
     enemy_fighter = (t.side[:, None] != t.side[None, :]) & (t.kind == FIGHTER)[None, :]
     df = np.where(enemy_fighter[None] & seen[:, t.side, :], dist, np.inf)
     im, jf = np.argmin(dm, axis=2), np.argmin(df, axis=2)

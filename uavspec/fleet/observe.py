@@ -39,6 +39,7 @@ __all__ = [
     "SCALAR_FEATURES",
     "SCALAR_NAMES",
     "observe",
+    "sample_commands",
 ]
 
 ENTITY_FEATURE_NAMES: tuple[str, ...] = (
@@ -165,3 +166,20 @@ def observe(
         unit_mask=unit_mask,
         target_mask=attack_allowed(game, state, side, detected),
     )
+
+
+def _pick(mask: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """A uniformly random True index along the last axis of ``mask`` (0 where none is)."""
+    return np.argmax(np.where(mask, rng.random(mask.shape) + 1.0, 0.0), axis=-1)
+
+
+def sample_commands(obs: FleetObservation, rng: np.random.Generator) -> np.ndarray:
+    """(N, 3) int64 random commands that ``obs``'s masks allow: a type uniform among the
+    allowed ones, then a unit and (for ``attack``) a target uniform among the allowed (the
+    target head is 0 when the unit has none: it is ignored then). Draws a fixed shape per call.
+    """
+    rows = np.arange(obs.type_mask.shape[0])
+    typ = _pick(obs.type_mask, rng)
+    unit = _pick(obs.unit_mask[rows, typ], rng)
+    target = _pick(obs.target_mask[rows, unit], rng)
+    return np.stack([typ, unit, target], axis=1).astype(np.int64)

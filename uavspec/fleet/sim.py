@@ -47,6 +47,7 @@ __all__ = [
     "Rng",
     "StepEvents",
     "attack_allowed",
+    "command",
     "detected",
     "distances",
     "initial",
@@ -164,7 +165,9 @@ def select(mask: np.ndarray, new: FleetState, old: FleetState) -> FleetState:
 
 def distances(s: FleetState) -> np.ndarray:
     """(N, U, U) [m] between every two units."""
-    return np.hypot(s.x[:, :, None] - s.x[:, None, :], s.y[:, :, None] - s.y[:, None, :])
+    dx = s.x[:, :, None] - s.x[:, None, :]
+    dy = s.y[:, :, None] - s.y[:, None, :]
+    return np.sqrt(dx * dx + dy * dy)
 
 
 def detected(game: FleetGame, state: FleetState, dist: np.ndarray | None = None) -> np.ndarray:
@@ -208,6 +211,20 @@ def attack_allowed(game: FleetGame, state: FleetState, side: int, seen: np.ndarr
     fits = np.where((t.weapon[own] == AA)[:, None], e_fighter[None, :], False)
     fits |= np.where((t.weapon[own] == AS)[:, None], ~e_fighter[None, :], False)
     return shooter[:, :, None] & target[:, None, :] & fits[None]
+
+
+def command(game: FleetGame, state: FleetState, red: Commands, blue: Commands) -> FleetState:
+    """``state`` (new arrays) with both sides' valid commands (N, 3) applied to the running
+    games, nothing integrated: a unit takes the commanded mode (and target); ``low_speed`` /
+    ``accelerate`` / ``decelerate`` and ``ship_speed_*`` change its speed at once (fighters
+    within [speed_low, speed_max], ships [0, speed_max]); ``ship_turn_*`` turn its ordered
+    heading by one step (left: counter-clockwise); ``avoid`` drops a decoy if one is left.
+    Both sides see the state before either command."""
+    s = _copy(state)
+    seen = detected(game, s)
+    _commands(game, s, red, 0, seen)
+    _commands(game, s, blue, 1, seen)
+    return s
 
 
 def _commands(game: FleetGame, s: FleetState, cmd: Commands, side: int, seen: np.ndarray) -> None:
@@ -305,10 +322,7 @@ def transition(
     t = tables(game)
     n = state.done.shape[0]
     uniforms = _draw(rng, n, (game.substeps, game.max_missiles))
-    s = _copy(state)
-    seen = detected(game, s)
-    _commands(game, s, red, 0, seen)
-    _commands(game, s, blue, 1, seen)
+    s = command(game, state, red, blue)
     dt = game.decision_interval / game.substeps
     lost = np.zeros((n, 2 * t.u_side), np.bool_)
     fired = np.zeros((n, 2 * t.u_side), np.int64)

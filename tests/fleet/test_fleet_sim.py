@@ -137,7 +137,7 @@ def _incoming(s: FleetState, slot: int, target: int, time: float) -> None:
 def test_a_destroyer_sinks_at_its_hit_points() -> None:
     s = still(GAME, {BLUE + 1: (90_000.0, 10_000.0, 180.0)})
     _incoming(s, 0, BLUE + 1, 3.0)
-    s1, e1 = sim.transition(GAME, s, none(), none(), RNG(0))
+    s1, _ = sim.transition(GAME, s, none(), none(), RNG(0))
     assert s1.alive[0, BLUE + 1] and s1.hits[0, BLUE + 1] == 1  # 1 of 2 hits
     _incoming(s1, 1, BLUE + 1, 3.0)
     s2, e2 = sim.transition(GAME, s1, none(), none(), RNG(0))
@@ -240,3 +240,53 @@ def test_game_i_of_a_batch_equals_it_run_alone() -> None:
     assert_states_equal(alone, batch, rows=slice(2, 3))
     assert not np.array_equal(alone.x, batch.x[1:2])
     assert (~alone.alive).sum() >= 4  # units were killed: the rolls were used
+
+
+def test_avoid_drops_a_decoy_and_beams_the_threat() -> None:
+    s = still(GAME, {RED_AA: (-30_000.0, 0.0, 10.0), BLUE + 3: (0.0, 0.0, 180.0)})
+    s.speed[0, RED_AA] = 200.0
+    s1 = sim.command(GAME, s, cmd(A["avoid"], RED_AA), none())
+    assert s1.decoys[0, RED_AA] == GAME.fighter.decoys - 1
+    assert s1.decoy_time[0, RED_AA] == sim.DECOY_SECONDS
+    s2, _ = sim.transition(GAME, s, cmd(A["avoid"], RED_AA), none(), RNG(0))
+    # the threat is due east: steer perpendicular to the line of sight, on the side nearer
+    # the heading of 10 deg (left: toward 90 deg; the line of sight turns as it flies north)
+    assert 80.0 < np.rad2deg(s2.heading[0, RED_AA]) < 90.0
+    assert s2.mode[0, RED_AA] == A["avoid"]
+    lone = still(GAME, {RED_AA: (-30_000.0, 0.0, 10.0)})  # no threat: patrol again
+    s3, _ = sim.transition(GAME, lone, cmd(A["avoid"], RED_AA), none(), RNG(0))
+    assert s3.mode[0, RED_AA] == PATROL
+
+
+def test_a_ship_fires_its_sam_at_the_nearest_enemy_fighter_in_its_zone() -> None:
+    place = {1: (-60_000.0, 0.0, 0.0), BLUE + 3: (-30_000.0, 0.0, 0.0)}  # 30 km: outside
+    place[BLUE + 4] = (-60_000.0, 24_000.0, 0.0)  # 24 km, inside the 25 km zone
+    s = still(GAME, place)
+    s1, events = sim.transition(GAME, s, none(), none(), RNG(0))
+    fired = s1.m_active[0] & (s1.m_shooter[0] == 1)
+    assert fired.sum() == 2 and set(s1.m_target[0, fired]) == {BLUE + 4}  # 15 s interval
+    assert s1.ammo[0, 1] == GAME.ship.sam_missiles[1] - 2 and events.missiles_fired[0, 0] == 2
+
+
+def test_launches_wait_for_a_free_missile_slot() -> None:
+    game = FleetGame(max_missiles=1)
+    s = still(game, {1: (-60_000.0, 0.0, 0.0), BLUE + 4: (-60_000.0, 20_000.0, 0.0)})
+    s.m_active[0, 0], s.m_target[0, 0], s.m_time[0, 0] = True, 5, 1e6  # the only slot, busy
+    s1, events = sim.transition(game, s, none(), none(), RNG(0))
+    assert events.missiles_fired.sum() == 0 and s1.ammo[0, 1] == s.ammo[0, 1]
+    assert s1.cooldown[0, 1] == 0.0  # it fires as soon as a slot frees
+
+
+def test_return_flies_home_and_patrol_flies_to_the_octagon() -> None:
+    s = still(GAME, {RED_AA: (0.0, 50_000.0, 180.0), RED_AA + 1: (0.0, -50_000.0, 180.0)})
+    s.speed[0, [RED_AA, RED_AA + 1]] = 200.0
+    red = np.array([[A["return"], RED_AA, 0]])
+    s1, _ = sim.transition(GAME, s, red, none(), RNG(0))
+    carrier = np.array([s.x[0, 0], s.y[0, 0]])
+    for u in (RED_AA, RED_AA + 1):
+        # RED_AA returns to the carrier at (-100 km, 0); RED_AA + 1 patrols (-35 km, 0)
+        goal = carrier if u == RED_AA else sim.patrol_centres(GAME)[0]
+        before = np.hypot(*(np.array([s.x[0, u], s.y[0, u]]) - goal))
+        after = np.hypot(*(np.array([s1.x[0, u], s1.y[0, u]]) - goal))
+        assert after < before - 1000.0
+    np.testing.assert_allclose(sim.patrol_centres(GAME), [[-35_000.0, 0.0], [35_000.0, 0.0]])

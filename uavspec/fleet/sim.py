@@ -14,8 +14,9 @@ Commands (see :mod:`uavspec.fleet.types`) that cannot be carried out are ignored
 raised: a type or unit index out of range, a dead unit, a fighter type for a ship or a ship
 type for a fighter, an ``attack`` whose target index is out of range, dead, not seen by the
 side or of the wrong kind for the fighter's weapon, or by a fighter without ammunition (see
-:func:`attack_allowed`, which the observation's masks use too). Games that are done are
-returned unchanged.
+:func:`attack_allowed`, which the observation's masks use too). Only commands that are not
+an (N, 3) integer array raise (a ``ValueError``: a caller's bug, not a player's move). Games that
+are done are returned unchanged.
 """
 
 from __future__ import annotations

@@ -109,7 +109,7 @@ def fighter_wants(view: SideView, game: FleetGame, p: RuleParams) -> Wants:
     within ``strike_when_clear_radius``), else return when out of missiles, else its station."""
     u = view.units
     fighter = view.alive & (view.kind == FIGHTER)[None, :]
-    hits_air, hits_ship = weapon_kinds(game, view.role)
+    hits_air, hits_ship = weapon_kinds(game)
     armed = fighter & (view.ammo > 0)
     e_fighter = (view.e_kind == FIGHTER)[None, None, :]
     base = armed[:, :, None] & view.e_seen[:, None, :]
@@ -181,12 +181,12 @@ def _wrap(angle: np.ndarray) -> np.ndarray:
     return (angle + np.pi) % (2 * np.pi) - np.pi
 
 
-def ship_wants(view: SideView, game: FleetGame, p: RuleParams, ready: np.ndarray) -> Wants:
-    """Each ship's command: turn toward its wanted heading (one step at a time, only when the
-    last turn had time to finish: ``ready`` (N, U) [s]), else change speed toward its wanted
-    speed. ``hold`` keeps the heading at ``ship_speed_fraction`` of top speed, ``advance``
-    heads for the enemy base at that speed, ``retreat`` heads away from the nearest detected
-    enemy unit (from the enemy base if none) at top speed."""
+def ship_wants(view: SideView, game: FleetGame, p: RuleParams) -> Wants:
+    """Each ship's command: a turn toward its wanted heading while its ordered heading is more
+    than half a heading step off, else a speed change toward its wanted speed. ``hold`` keeps
+    the ordered heading at ``ship_speed_fraction`` of top speed, ``advance`` heads for the enemy
+    base at that speed, ``retreat`` heads away from the nearest detected enemy unit (from the
+    enemy base if none) at top speed."""
     ship = view.alive & (view.kind != FIGHTER)[None, :]
     shape = view.alive.shape
     speed = np.full(shape, p.ship_speed_fraction * game.ship.speed_max)
@@ -195,25 +195,22 @@ def ship_wants(view: SideView, game: FleetGame, p: RuleParams, ready: np.ndarray
         speed[:] = game.ship.speed_max
         nearest = view.dist.argmin(axis=2)
         seen = np.isfinite(view.dist.min(axis=2))
-        ex = np.take_along_axis(view.ex, nearest, axis=1)
-        ey = np.take_along_axis(view.ey, nearest, axis=1)
-        away = np.arctan2(view.y - np.where(seen, ey, 0.0), view.x - np.where(seen, ex, 0.0))
+        ex = np.take_along_axis(np.nan_to_num(view.ex), nearest, axis=1)
+        ey = np.take_along_axis(np.nan_to_num(view.ey), nearest, axis=1)
+        away = np.arctan2(view.y - ey, view.x - ex)
         heading = np.where(seen, away, toward_enemy + np.pi)
     elif p.ship_policy == "advance":
         heading = np.full(shape, toward_enemy)
     else:
-        heading = view.heading
-    err = _wrap(heading - view.heading)
-    may_turn = view.time[:, None] >= ready - 1e-6
-    turn = may_turn & (np.abs(err) > np.deg2rad(game.ship.heading_step_deg) / 2)
+        heading = view.order_heading
+    err = _wrap(heading - view.order_heading)
+    turn = np.abs(err) > np.deg2rad(game.ship.heading_step_deg) / 2
     half = game.ship.speed_step / 2
+    faster = np.where(view.speed > speed + half, SPEED_DOWN, 0)
     typ = np.where(
         turn,
         np.where(err > 0, TURN_LEFT, TURN_RIGHT),
-        np.where(
-            view.speed < speed - half, SPEED_UP, np.where(view.speed > speed + half, SPEED_DOWN, 0)
-        ),
+        np.where(view.speed < speed - half, SPEED_UP, faster),
     )
-    typ = np.where(may_turn, typ, 0)
     prio = 5.0 + np.abs(err) / np.pi
     return Wants(typ, np.full(shape, -1), prio, ship & (typ != 0))

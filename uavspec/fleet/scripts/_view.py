@@ -1,7 +1,8 @@
 """One side's view of N games: its own units, the enemy units it detects, missiles at it.
 
 A side sees an enemy unit when the unit is alive and within the radar range of at least one of
-the side's alive units (a fighter's ``fighter.detect_range``, a ship's ``ship.detect_range``).
+the side's alive units (a fighter's ``fighter.detect_range``, a ship's ``ship.detect_range``;
+the simulator's :func:`~uavspec.fleet.sim.detected`).
 It also knows every active enemy missile aimed at one of its own units (a missile warning):
 which unit and the time to impact; it never reads undetected enemy units.
 """
@@ -13,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uavspec.fleet.config import FleetGame
+from uavspec.fleet.sim import detected
 from uavspec.fleet.types import FIGHTER, SIDES, FleetState
 
 
@@ -21,30 +23,18 @@ def _check_side(side: int) -> None:
         raise ValueError(f"side must be 0 (red) or 1 (blue), but got side={side}")
 
 
-def detect_ranges(state: FleetState, game: FleetGame) -> np.ndarray:
-    """(U,) radar range [m] of each unit: fighters ``fighter.detect_range``, ships
-    ``ship.detect_range``."""
-    return np.where(state.kind == FIGHTER, game.fighter.detect_range, game.ship.detect_range)
-
-
 def detected_enemies(state: FleetState, side: int, game: FleetGame) -> np.ndarray:
     """(N, U_side) bool: enemy unit ``e`` (in the enemy's unit order) is alive and within the
-    radar range of an alive unit of ``side``."""
+    radar range of an alive unit of ``side`` (the simulator's :func:`~uavspec.fleet.sim.detected`)."""
     _check_side(side)
     u = game.side.units
-    own = slice(side * u, (side + 1) * u)
-    enemy = slice((1 - side) * u, (2 - side) * u)
-    dx = state.x[:, enemy][:, None, :] - state.x[:, own][:, :, None]
-    dy = state.y[:, enemy][:, None, :] - state.y[:, own][:, :, None]
-    in_range = np.hypot(dx, dy) <= detect_ranges(state, game)[own][None, :, None]
-    seen = (in_range & state.alive[:, own][:, :, None]).any(axis=1)
-    return np.asarray(seen & state.alive[:, enemy])
+    return np.asarray(detected(game, state)[:, side, (1 - side) * u : (2 - side) * u])
 
 
 @dataclass(frozen=True)
 class SideView:
     """Arrays of N games as ``side`` sees them; (N, U_side) unless noted, own units in the
-    side's unit order, enemy units (``e_*``) in the enemy's.
+    side's unit order (``order_heading`` [rad] a ship's ordered heading), enemy units (``e_*``) in the enemy's.
 
     ``fwd`` (scalar) is +1 for red, -1 for blue: world x times ``fwd`` is the side's own-frame
     x (its base at ``-spawn.base_distance``). ``target`` is the attacked enemy as an index of the
@@ -63,6 +53,7 @@ class SideView:
     x: np.ndarray
     y: np.ndarray
     heading: np.ndarray
+    order_heading: np.ndarray
     speed: np.ndarray
     alive: np.ndarray
     mode: np.ndarray
@@ -115,6 +106,7 @@ def side_view(state: FleetState, side: int, game: FleetGame) -> SideView:
         x=x,
         y=y,
         heading=state.heading[:, own],
+        order_heading=state.order_heading[:, own],
         speed=state.speed[:, own],
         alive=alive,
         mode=state.mode[:, own],

@@ -15,17 +15,10 @@ from typing import Protocol
 
 import numpy as np
 
+from uavspec.fleet._tables import AA, AS
 from uavspec.fleet.config import FleetGame
-from uavspec.fleet.scripts._view import detected_enemies
-from uavspec.fleet.types import (
-    ATTACK,
-    FIGHTER,
-    FIGHTER_ACTIONS,
-    MACRO_ACTIONS,
-    SHIP_ACTIONS,
-    Commands,
-    FleetState,
-)
+from uavspec.fleet.sim import attack_allowed, detected, tables, unit_allowed
+from uavspec.fleet.types import ATTACK, FIGHTER, MACRO_ACTIONS, Commands, FleetState
 
 
 class FleetScript(ABC):
@@ -50,14 +43,14 @@ class ScriptFactory(Protocol):
     def __call__(self, *, seed: int = 0) -> FleetScript: ...
 
 
-def weapon_kinds(game: FleetGame, role: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per unit of roles ``role`` (U,): (hits fighters, hits ships) bools from the role's
-    air-to-air / anti-ship missiles at spawn (ships carry neither: their SAMs fire alone)."""
-    fighter = role > 0
-    r = np.clip(role - 1, 0, 2)
-    aa = fighter & (np.asarray(game.fighter.aa_missiles)[r] > 0)
-    as_ = fighter & (np.asarray(game.fighter.as_missiles)[r] > 0)
-    return aa, as_
+def weapon_kinds(game: FleetGame) -> tuple[np.ndarray, np.ndarray]:
+    """Per unit of a side (U_side,): (hits fighters, hits ships) bools: the simulator's weapon
+    of the unit (air-to-air and air-defence fighters: air-to-air missiles, air-to-surface
+    fighters: anti-ship missiles; ships fire their SAMs alone, never on command)."""
+    t = tables(game)
+    weapon = t.weapon[: game.side.units]
+    fighter = t.kind[: game.side.units] == FIGHTER
+    return fighter & (weapon == AA), fighter & (weapon == AS)
 
 
 def command_masks(
@@ -68,28 +61,14 @@ def command_masks(
 
     ``none`` is always allowed (with any unit); fighter types need an alive fighter, ship types
     an alive ship, ``attack`` a fighter with ammunition and an alive detected enemy that its
-    weapons hit. A type is allowed when some unit may carry it out.
+    weapon hits (the simulator's :func:`~uavspec.fleet.sim.unit_allowed` and
+    :func:`~uavspec.fleet.sim.attack_allowed`). A type is allowed when some unit may carry it
+    out.
     """
-    u = game.side.units
-    own = slice(side * u, (side + 1) * u)
-    enemy = slice((1 - side) * u, (2 - side) * u)
-    alive = state.alive[:, own]
-    fighter = alive & (state.kind[own] == FIGHTER)[None, :]
-    ship = alive & (state.kind[own] != FIGHTER)[None, :]
-    hits_air, hits_ship = weapon_kinds(game, state.role[own])
-    e_fighter = state.kind[enemy] == FIGHTER
-    hittable = (hits_air[:, None] & e_fighter[None, :]) | (hits_ship[:, None] & ~e_fighter[None, :])
-    seen = detected_enemies(state, side, game)
-    armed = fighter & (state.ammo[:, own] > 0)
-    target_mask = armed[:, :, None] & seen[:, None, :] & hittable[None, :, :]
-    n, t = alive.shape[0], len(MACRO_ACTIONS)
-    unit_mask = np.zeros((n, t, u), dtype=bool)
-    unit_mask[:, 0] = True
-    unit_mask[:, list(FIGHTER_ACTIONS)] = fighter[:, None, :]
-    unit_mask[:, list(SHIP_ACTIONS)] = ship[:, None, :]
-    unit_mask[:, ATTACK] = target_mask.any(axis=2)
-    type_mask = unit_mask.any(axis=2)
-    return type_mask, unit_mask, target_mask
+    seen = detected(game, state)
+    unit_mask = unit_allowed(game, state, side, seen)
+    target_mask = attack_allowed(game, state, side, seen)
+    return unit_mask.any(axis=2), unit_mask, target_mask
 
 
 def valid_commands(commands: Commands, state: FleetState, side: int, game: FleetGame) -> np.ndarray:

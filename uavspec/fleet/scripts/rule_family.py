@@ -21,7 +21,7 @@ from uavspec.fleet.scripts._rules import fighter_wants, ship_wants
 from uavspec.fleet.scripts._view import side_view
 from uavspec.fleet.scripts.base import FleetScript, no_commands, sanitise
 from uavspec.fleet.scripts.registry import SCRIPTS
-from uavspec.fleet.types import FIGHTER, SHIP_ACTIONS, Commands, FleetState
+from uavspec.fleet.types import FIGHTER, Commands, FleetState
 from uavspec.spec.base import StrictModel
 
 Station = Literal["patrol", "carrier", "sweep"]
@@ -99,46 +99,43 @@ class RuleParams(StrictModel):
 
 
 class RuleScript(FleetScript):
-    """Plays :class:`RuleParams`; its per-game memory is the round-robin pointer and each ship's
-    earliest next manoeuvre (a turn of ``heading_step_deg`` takes ``heading_step_deg /
-    turn_rate_deg`` seconds). The rules draw nothing at random: ``seed`` is kept for the
-    interface."""
+    """Plays :class:`RuleParams`; its per-game memory is the round-robin pointer. The rules draw
+    nothing at random: ``seed`` is kept for the interface."""
 
     def __init__(self, params: RuleParams | None = None, *, seed: int = 0) -> None:
         self.params = params if params is not None else RuleParams()
         self.seed = seed
         self._pointer: np.ndarray | None = None
-        self._ready: np.ndarray | None = None
         self._time: np.ndarray | None = None
 
     def reset(self, mask: np.ndarray) -> None:
-        if self._pointer is None or self._ready is None or self._time is None:
+        if self._pointer is None or self._time is None:
             return
         m = np.asarray(mask, dtype=bool)
         self._pointer[m] = 0
-        self._ready[m] = -np.inf
         self._time[m] = -np.inf
 
-    def _memory(self, n: int, u: int, time: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if self._pointer is None or self._ready is None or self._time is None:
+    def _memory(self, n: int, time: np.ndarray) -> np.ndarray:
+        """The round-robin pointer (N,), allocated for the first N seen; a game whose clock went
+        back restarted without :meth:`reset` and is reset."""
+        if self._pointer is None or self._time is None:
             self._pointer = np.zeros(n, dtype=np.int64)
-            self._ready = np.full((n, u), -np.inf)
             self._time = np.full(n, -np.inf)
-        if self._ready.shape != (n, u):
+        if self._pointer.shape != (n,):
             raise ValueError(
-                f"state must hold the {self._ready.shape[0]} games of {self._ready.shape[1]} "
-                f"units a side this script started with, but got N={n}, U_side={u}"
+                f"state must hold the {self._pointer.shape[0]} games this script started with, "
+                f"but got N={n}"
             )
-        self.reset(time < self._time)  # a game restarted without reset()
+        self.reset(time < self._time)
         self._time[:] = time
-        return self._pointer, self._ready
+        return self._pointer
 
     def act(self, state: FleetState, side: int, game: FleetGame) -> Commands:
         view = side_view(state, side, game)
         n, u = view.alive.shape
-        pointer, ready = self._memory(n, u, view.time)
+        pointer = self._memory(n, view.time)
         p = self.params
-        fw, sw = fighter_wants(view, game, p), ship_wants(view, game, p, ready)
+        fw, sw = fighter_wants(view, game, p), ship_wants(view, game, p)
         is_ship = (view.kind != FIGHTER)[None, :]
         typ = np.where(is_ship, sw.type, fw.type)
         target = np.where(is_ship, -1, fw.target)
@@ -156,13 +153,7 @@ class RuleScript(FleetScript):
         cmd[some, 0] = typ[rows, k][some]
         cmd[some, 1] = k[some]
         cmd[some, 2] = np.maximum(target[rows, k], 0)[some]
-        cmd = sanitise(cmd, state, side, game)
-        ship_cmd = np.isin(cmd[:, 0], SHIP_ACTIONS)
-        turn_s = game.ship.heading_step_deg / game.ship.turn_rate_deg
-        turned = ship_cmd & (cmd[:, 0] <= SHIP_ACTIONS[1])
-        wait = np.where(turned, turn_s, game.decision_interval * 0.5)
-        ready[rows[ship_cmd], cmd[ship_cmd, 1]] = view.time[ship_cmd] + wait[ship_cmd]
-        return cmd
+        return sanitise(cmd, state, side, game)
 
 
 def _draw(rng: np.random.Generator) -> RuleParams:

@@ -102,15 +102,16 @@ def _station(view: SideView, game: FleetGame, p: RuleParams, station: Station) -
     return Wants(typ, np.full(shape, -1), np.full(shape, 10.0), need)
 
 
-def fighter_wants(view: SideView, game: FleetGame, p: RuleParams) -> Wants:
-    """Each fighter's command: avoid an incoming missile, else attack (air-to-air fighters in
-    groups of ``pair_size`` within ``engage_radius``; air-defence fighters enemies within
-    ``defence_radius`` of the fleet; air-to-surface fighters ships when no enemy fighter is
-    within ``strike_when_clear_radius``), else return when out of missiles, else its station."""
+def _attack_targets(
+    view: SideView, game: FleetGame, p: RuleParams, armed: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(N, U) the enemy each ``armed`` fighter should attack (-1 none) and its priority:
+    air-to-air fighters in groups of ``pair_size`` within ``engage_radius`` (and
+    ``air_to_air_fleet_radius`` of the fleet), air-defence fighters enemy fighters within
+    ``defence_radius`` of the fleet, air-to-surface fighters ships (a carrier first, or the
+    nearest) while no enemy fighter is within ``strike_when_clear_radius``."""
     u = view.units
-    fighter = view.alive & (view.kind == FIGHTER)[None, :]
     hits_air, hits_ship = weapon_kinds(game)
-    armed = fighter & (view.ammo > 0)
     e_fighter = (view.e_kind == FIGHTER)[None, None, :]
     base = armed[:, :, None] & view.e_seen[:, None, :]
     air = base & hits_air[None, :, None] & e_fighter
@@ -150,6 +151,15 @@ def fighter_wants(view: SideView, game: FleetGame, p: RuleParams) -> Wants:
         pick = np.where(held >= 0, held, np.where(clear.any(axis=2), best, -1))
         target[:, strikers] = pick[:, strikers]
         prio[:, strikers] = np.where(pick[:, strikers] >= 0, 40.0, 0.0)
+    return target, prio
+
+
+def fighter_wants(view: SideView, game: FleetGame, p: RuleParams) -> Wants:
+    """Each fighter's command: avoid a missile due within ``avoid_within``, else attack
+    (:func:`_attack_targets`), else return when out of missiles, else its role's station."""
+    fighter = view.alive & (view.kind == FIGHTER)[None, :]
+    armed = fighter & (view.ammo > 0)
+    target, prio = _attack_targets(view, game, p, armed)
     typ = np.where(target >= 0, ATTACK, 0)
     need = (target >= 0) & ((view.mode != ATTACK) | (view.target != target))
     empty = fighter & ~armed & p.return_when_empty

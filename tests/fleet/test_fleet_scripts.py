@@ -74,13 +74,9 @@ def _put(s: FleetState, unit: int, x: float, y: float) -> FleetState:
 
 
 def _apply(s: FleetState, cmd: np.ndarray, side: int) -> FleetState:
-    """The commanded mode (and attack target) set by hand, as the simulator would."""
-    mode, target = s.mode.copy(), s.target.copy()
-    for g, (typ, unit, tgt) in enumerate(cmd):
-        if typ:
-            mode[g, side * US + unit] = typ
-            target[g, side * US + unit] = (1 - side) * US + tgt if typ == ATTACK else -1
-    return replace(s, mode=mode, target=target)
+    """``side``'s commands applied by the simulator (nothing integrated); the other side's none."""
+    none = np.zeros_like(cmd)
+    return sim.command(GAME, s, *((cmd, none) if side == 0 else (none, cmd)))
 
 
 def test_registry_holds_the_named_scripts_and_suggests() -> None:
@@ -98,6 +94,27 @@ def test_commands_are_valid_on_arbitrary_states(side: int) -> None:
             assert cmd.shape == (200, 3) and cmd.dtype == np.int64, name
             assert valid_commands(cmd, s, side, GAME).all(), name
             assert (cmd[s.done] == 0).all(), name
+
+
+def test_commands_are_valid_in_another_force_layout() -> None:
+    """Two carriers, no destroyers, 3/1/2 fighters: the scripts read the layout from the game."""
+    game = FleetGame.model_validate(
+        {
+            "side": {
+                "carriers": 2,
+                "destroyers": 0,
+                "fighters": {"air_to_air": 3, "air_defence": 1, "air_to_surface": 2},
+            }
+        }
+    )
+    env = BatchedFleet(game, 16, seed=3)
+    env.reset()
+    scripts = [make_script("air_to_air_cooperative"), make_script("random", seed=2)]
+    for _ in range(40):
+        cmd = [sc.act(env.state, k, game) for k, sc in enumerate(scripts)]
+        for k in (0, 1):
+            assert valid_commands(cmd[k], env.state, k, game).all()
+        env.step({"red": cmd[0], "blue": cmd[1]})
 
 
 def test_valid_commands_rejects_what_the_simulator_ignores() -> None:
@@ -300,6 +317,7 @@ def _rates(w: dict[tuple[str, str], np.ndarray], a: str, b: str) -> tuple[float,
     return float(win), float(loss)
 
 
+@pytest.mark.slow  # 96 whole games, ~8 s on an idle core
 def test_cooperative_beats_joint_air_defence_on_both_sides(
     winners: dict[tuple[str, str], np.ndarray],
 ) -> None:
@@ -311,6 +329,7 @@ def test_cooperative_beats_joint_air_defence_on_both_sides(
         assert (w == coop).mean() > (w == 1 - coop).mean()
 
 
+@pytest.mark.slow  # 96 whole games, ~8 s on an idle core
 def test_the_rules_beat_idle(winners: dict[tuple[str, str], np.ndarray]) -> None:
     win, loss = _rates(winners, "air_to_air_cooperative", "idle")
     assert win > 0.9 and loss == 0.0

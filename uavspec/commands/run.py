@@ -103,6 +103,10 @@ def run(args: argparse.Namespace) -> int:
     from uavspec.study.trial import StudyFailed
 
     sigterm_as_interrupt()
+    from uavspec.commands._fleet import is_fleet_spec, run_fleet
+
+    if is_fleet_spec(args.spec):
+        return run_fleet(args, parse_overrides(args.overrides))
     try:
         run_study(
             args.spec,

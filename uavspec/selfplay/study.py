@@ -1,0 +1,97 @@
+"""A fleet self-play study end to end: clone, self-play, test against the panel, results.json.
+
+Folder layout (``RUN``): ``pretrain/`` (the cloned policy and its report), ``self_play/``
+(:mod:`uavspec.selfplay.loop`'s files), ``test.json`` (the final policy's per-game results
+against the panel) and ``results.json`` (the summary). Each part is skipped when its files are
+there, so running again resumes (a self-play run resumes after its last finished round).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from uavspec.selfplay.archive import write_json_atomic
+from uavspec.selfplay.evaluate import panel_names, play_test_games
+from uavspec.selfplay.loop import SelfPlayRun
+from uavspec.selfplay.policy_io import derived_seed, load_policy
+from uavspec.selfplay.pretrain import run_pretrain
+from uavspec.selfplay.spec import FleetStudy
+
+RESULTS_FILE = "results.json"
+TEST_FILE = "test.json"
+
+
+def quick(study: FleetStudy) -> FleetStudy:
+    """The ``--quick`` study: rounds, games and test games cut to a smoke run."""
+    data = study.model_dump()
+    data["ppo"]["rounds"] = max(2, study.ppo.rounds // 10)
+    data["ppo"]["games"] = max(4, study.ppo.games // 4)
+    if study.pretrain is not None:
+        data["pretrain"]["games"] = max(4, study.pretrain.games // 10)
+        data["pretrain"]["epochs"] = max(1, study.pretrain.epochs // 10)
+        data["pretrain"]["test_games"] = max(2, study.pretrain.test_games // 10)
+    data["self_play"]["evaluation_games"] = max(1, study.self_play.evaluation_games // 10)
+    data["evaluation"]["games"] = max(study.evaluation.panel, study.evaluation.games // 20)
+    return FleetStudy.model_validate(data)
+
+
+def run_fleet_study(
+    study: FleetStudy,
+    folder: Path,
+    *,
+    progress: Callable[[str, int, int], None] | None = None,
+) -> dict[str, Any]:
+    """Run (or resume) ``study`` in ``folder``; the summary written to ``results.json``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    initial = None
+    pretrain_report = None
+    if study.pretrain is not None:
+        if progress:
+            progress("pretrain", 0, 1)
+        initial, pretrain_report = run_pretrain(study, folder / "pretrain")
+    run = SelfPlayRun(
+        study,
+        folder / "self_play",
+        initial=initial,
+        progress=(lambda r, _line: progress("self-play rounds", r, study.ppo.rounds))
+        if progress
+        else None,
+    )
+    archive = run.run()
+    test_path = folder / TEST_FILE
+    if not test_path.is_file():
+        if progress:
+            progress("panel test", 0, 1)
+        net = load_policy(folder / "self_play" / "final.pt")[0]
+        games = play_test_games(
+            study,
+            net,
+            panel_names(study),
+            study.evaluation.games,
+            derived_seed(study.seed, 41),
+            deterministic=study.evaluation.deterministic,
+        )
+        write_json_atomic(
+            test_path,
+            {"opponents": games.opponents, **{k: v.tolist() for k, v in games.per_game().items()}},
+        )
+    test = json.loads(test_path.read_text(encoding="utf-8"))
+    rounds = [
+        json.loads(line)
+        for line in (folder / "self_play" / "rounds.jsonl").read_text().splitlines()
+    ]
+    summary: dict[str, Any] = {
+        "name": study.name,
+        "seed": study.seed,
+        "rounds": len(rounds),
+        "samples": rounds[-1]["step"] if rounds else 0,
+        "archive": [entry.name for entry in archive],
+        "pretrain": pretrain_report,
+        "test": {k: sum(v) / len(v) for k, v in test.items() if k != "opponents"},
+        "test_games": len(test["opponents"]),
+    }
+    write_json_atomic(folder / RESULTS_FILE, summary)
+    return summary

@@ -25,7 +25,7 @@ SCRATCH_STUDY = {
 def _files(folder: Path) -> dict[str, str]:
     return {
         name: (folder / name).read_text(encoding="utf-8")
-        for name in ("rounds.jsonl", "archive.json", "pool_history.json")
+        for name in ("rounds.jsonl", "curve.jsonl", "archive.json", "pool_history.json")
     }
 
 
@@ -69,6 +69,10 @@ def test_rounds_record_metrics_pool_and_archive(tmp_path: Path) -> None:
     assert [line["round"] for line in lines] == [1, 2, 3]
     history = PoolHistory.load(tmp_path / "pool_history.json")
     assert [r.round for r in history.rounds] == [1, 2, 3]
+    curve = [json.loads(line) for line in (tmp_path / "curve.jsonl").read_text().splitlines()]
+    assert [point["round"] for point in curve] == [0, 2]  # before the first round, then every 2
+    assert all(0.0 <= point["win"] <= 1.0 for point in curve)
+    assert list((tmp_path / "tb").glob("events.out.tfevents.*"))
     first = lines[0]
     assert first["pool"] == ["scratch"]  # the archive starts with the initial policy
     assert set(first["win_rate_by_opponent"]) == {"scratch"}

@@ -6,6 +6,8 @@ from a Bradley-Terry fit, draws as half wins, with percentile bootstrap interval
 wins-draws-losses matrix, and writes them as JSON (``--json FILE``) or as ``league.json`` and
 ``league.png`` in ``--out DIR``. Entrants are written as ``uavspec evaluate --play`` sources
 (see :mod:`uavspec.study.entrants`): ``script:NAME[,key=value]``, ``path`` or ``path#role``.
+For a fleet self-play study (:mod:`uavspec.selfplay.league`) they are ``script:NAME`` (a
+fleet script or a panel variant) or a fleet policy checkpoint.
 """
 
 from __future__ import annotations
@@ -137,22 +139,41 @@ def run(args: argparse.Namespace) -> int:
         raise UavspecError(
             f"--anchor must be one of the entrants, but got --anchor={args.anchor!r}"
         )
-    spec = stage_spec(args.spec, args.stage, parse_overrides(args.overrides))
-    from uavspec.study.league import run_league
+    from uavspec.commands._fleet import is_fleet_spec
 
-    record = run_league(
-        spec,
-        args.entrants,
-        games=args.games,
-        seed=spec.seed if args.seed is None else args.seed,
-        num_envs=args.num_envs,
-        deterministic=not args.stochastic,
-        anchor=args.anchor,
-        prior_draws=args.prior_draws,
-        resamples=args.resamples,
-        level=args.level,
-        bootstrap_seed=args.bootstrap_seed,
-    )
+    rating = {
+        "anchor": args.anchor,
+        "prior_draws": args.prior_draws,
+        "resamples": args.resamples,
+        "level": args.level,
+        "bootstrap_seed": args.bootstrap_seed,
+    }
+    if is_fleet_spec(args.spec):
+        from uavspec.selfplay.league import run_fleet_league
+        from uavspec.selfplay.spec import load_fleet_study
+
+        study = load_fleet_study(args.spec, parse_overrides(args.overrides))
+        record = run_fleet_league(
+            study,
+            args.entrants,
+            games=args.games,
+            seed=study.seed if args.seed is None else args.seed,
+            deterministic=not args.stochastic,
+            **rating,
+        )
+    else:
+        from uavspec.study.league import run_league
+
+        spec = stage_spec(args.spec, args.stage, parse_overrides(args.overrides))
+        record = run_league(
+            spec,
+            args.entrants,
+            games=args.games,
+            seed=spec.seed if args.seed is None else args.seed,
+            num_envs=args.num_envs,
+            deterministic=not args.stochastic,
+            **rating,
+        )
     print_league(record)
     text = json.dumps(record, indent=2) + "\n"
     if args.json:

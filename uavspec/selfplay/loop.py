@@ -14,7 +14,10 @@ A round is a pure function of the seed, the round index and what the previous ro
 policy, the optimiser and the archive): its generators derive from ``(seed, round)``, so a run
 stopped after any round resumes to the same numbers. Files in the run folder: ``state.pt`` (the
 learner, its optimiser, the next round), ``archive.json``, ``pool_history.json``,
-``archive/<name>.pt``, ``rounds.jsonl`` (one line of metrics per round) and TensorBoard events.
+``archive/<name>.pt``, ``rounds.jsonl`` (one line of metrics per round), ``curve.jsonl`` (the
+learning curve against the named rules, ``evaluation.curve_every``) and ``perf.jsonl`` (each
+round's wall time: with ``tb/``, TensorBoard's events of every metric, what differs between
+identical runs).
 """
 
 from __future__ import annotations
@@ -90,6 +93,23 @@ class Opponents:
         return built
 
 
+def curve_point(
+    study: FleetStudy, net: EntityActorCritic, round_: int, step: int
+) -> dict[str, Any]:
+    """The policy against the named rules (``evaluation.curve_games`` games, the same games at
+    every point): its win rate (draws half) and mean score."""
+    from uavspec.selfplay.evaluate import play_test_games
+
+    games = play_test_games(
+        study,
+        net,
+        study.evaluation.rules,
+        study.evaluation.curve_games,
+        derived_seed(study.seed, 43),
+    ).means()
+    return {"round": round_, "step": step, "win": games["win"], "score": games["score"]}
+
+
 def gauge(study: FleetStudy, net: EntityActorCritic, seed: int, games_each: int) -> float:
     """An archived policy's performance: its win rate (draws half) against each of the named
     rule algorithms (``evaluation.rules``), ``games_each`` games each, averaged."""
@@ -134,6 +154,7 @@ class SelfPlayRun:
         self.step = 0
         self._resume_or_start()
         self.opponents = Opponents(study, self.archive, self.folder, {})
+        self._writer: Any = None
 
     # -- files -------------------------------------------------------------------------------
     @property
@@ -166,15 +187,40 @@ class SelfPlayRun:
             return
         self.folder.mkdir(parents=True, exist_ok=True)
         (self.folder / "rounds.jsonl").write_text("", encoding="utf-8")
+        (self.folder / "curve.jsonl").write_text("", encoding="utf-8")
+        if self.study.evaluation.curve_every:
+            self._curve(0)
         for name in self.study.self_play.initial:
             self._add_initial(name)
         self._save_state()
 
     def _trim_rounds_file(self) -> None:
-        path = self.folder / "rounds.jsonl"
-        lines = path.read_text(encoding="utf-8").splitlines() if path.is_file() else []
-        kept = [line for line in lines if json.loads(line)["round"] < self.next_round]
-        path.write_text("".join(f"{line}\n" for line in kept), encoding="utf-8")
+        """Drop lines of rounds after the saved state (written by a run that then died)."""
+        for name in ("rounds.jsonl", "curve.jsonl", "perf.jsonl"):
+            path = self.folder / name
+            lines = path.read_text(encoding="utf-8").splitlines() if path.is_file() else []
+            kept = [line for line in lines if json.loads(line)["round"] < self.next_round]
+            path.write_text("".join(f"{line}\n" for line in kept), encoding="utf-8")
+
+    def _curve(self, round_: int) -> None:
+        point = curve_point(self.study, self.net, round_, self.step)
+        with (self.folder / "curve.jsonl").open("a", encoding="utf-8") as out:
+            out.write(json.dumps(point) + "\n")
+        if round_:
+            self._log(
+                {"curve/win_rate_vs_rules": point["win"], "curve/score_vs_rules": point["score"]}
+            )
+
+    def _log(self, metrics: dict[str, Any]) -> None:
+        """Scalars to TensorBoard (``tb/``) at the current decision step."""
+        if self._writer is None:
+            from torch.utils.tensorboard import SummaryWriter
+
+            self._writer = SummaryWriter(str(self.folder / "tb"), purge_step=self.step or None)
+        for name, value in metrics.items():
+            if isinstance(value, int | float) and not isinstance(value, bool):
+                self._writer.add_scalar(name, value, self.step)
+        self._writer.flush()
 
     def _archive_learner(self, name: str, round_: int, k: float) -> ArchiveEntry:
         path = Path("archive") / f"{name}.pt"
@@ -272,6 +318,21 @@ class SelfPlayRun:
             out.write(
                 json.dumps({"round": round_, "seconds": time.perf_counter() - started}) + "\n"
             )
+        self._log(
+            {
+                **{k: v for k, v in line.items() if k.startswith("losses/")},
+                "charts/win_rate": line["win_rate"],
+                "charts/draw_rate": line["draw_rate"],
+                "charts/return": line["return"],
+                "charts/score_difference": line["score_difference"],
+                "self_play/archive_size": len(self.archive),
+                "self_play/archived": float(bool(archived)),
+                **{f"self_play/win_rate/{k}": v for k, v in rates.items()},
+            }
+        )
+        every = study.evaluation.curve_every
+        if every and round_ % every == 0:
+            self._curve(round_)
         self.next_round = round_ + 1
         self._save_state()
         if self.progress is not None:

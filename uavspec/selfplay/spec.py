@@ -56,6 +56,16 @@ class FleetEvaluation(StrictModel):
     deterministic: bool = Field(
         False, description="Test the policy's most likely commands instead of samples."
     )
+    curve_every: int = Field(
+        0,
+        ge=0,
+        le=100_000,
+        description="Every this many rounds (and before the first) play curve_games against "
+        "the named rules for a learning curve against fixed opponents; 0: none.",
+    )
+    curve_games: int = Field(
+        32, ge=1, le=100_000, description="Games of each curve point (spread over the rules)."
+    )
 
 
 class FleetStudy(StrictModel):

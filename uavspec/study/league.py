@@ -162,7 +162,8 @@ def elo_record(fit: EloFit, names: Sequence[str], bootstrap_seed: int) -> dict[s
 
 
 def league_record(
-    spec: Spec,
+    name: str,
+    sides: Sequence[dict[str, Any]],
     entrants: Sequence[str],
     pairings: Sequence[Pairing],
     fit: EloFit | None,
@@ -172,14 +173,14 @@ def league_record(
     bootstrap_seed: int,
     deterministic: bool,
 ) -> dict[str, Any]:
-    """The league as JSON: sides, pairings, the win/draw/loss matrices (row vs column) and
-    the Elo ratings with their intervals (:func:`elo_record`; None without a ``fit``)."""
-    sides = game_sides(spec)
+    """The league of spec ``name`` as JSON: its ``sides``, pairings, the win/draw/loss
+    matrices (row vs column) and the Elo ratings with their intervals (:func:`elo_record`;
+    None without a ``fit``)."""
     matrices = result_matrices(pairings, len(entrants))
     names = list(entrants)
     return {
-        "spec": spec.name,
-        "sides": [{"team": s.team, "agents": list(s.agents)} for s in sides],
+        "spec": name,
+        "sides": list(sides),
         "entrants": names,
         "games_per_pairing": games,
         "seed": seed,
@@ -200,6 +201,44 @@ def league_record(
     }
 
 
+def rate_league(
+    name: str,
+    sides: Sequence[dict[str, Any]],
+    entrants: Sequence[str],
+    pairings: Sequence[Pairing],
+    *,
+    games: int,
+    seed: int,
+    deterministic: bool,
+    anchor: str | None = None,
+    prior_draws: float = 0.0,
+    resamples: int = 1000,
+    level: float = 0.95,
+    bootstrap_seed: int = 0,
+) -> dict[str, Any]:
+    """Rate played pairings: :func:`league_record`'s dict; where the league has no fit
+    (:class:`~uavspec.report.elo.DisconnectedLeagueError`), ``elo`` is None and ``elo_error``
+    says why (the games are kept)."""
+    try:
+        fit: EloFit | None = fit_elo(
+            league_games(pairings, len(entrants)),
+            names=list(entrants),
+            anchor=None if anchor is None else list(entrants).index(anchor),
+            prior_draws=prior_draws,
+            resamples=resamples,
+            level=level,
+            seed=bootstrap_seed,
+        )
+        problem = None
+    except DisconnectedLeagueError as error:
+        fit, problem = None, str(error)
+    record = league_record(
+        name, sides, entrants, pairings, fit, games=games, seed=seed,
+        bootstrap_seed=bootstrap_seed, deterministic=deterministic,
+    )  # fmt: skip
+    return record if problem is None else {**record, "elo_error": problem}
+
+
 def run_league(
     spec: Spec,
     entrants: Sequence[str],
@@ -215,33 +254,19 @@ def run_league(
     bootstrap_seed: int = 0,
     on_pairing: Callable[[Pairing], None] | None = None,
 ) -> dict[str, Any]:
-    """Play the league and rate it: :func:`league_record`'s dict; where the league has no
-    fit (:class:`~uavspec.report.elo.DisconnectedLeagueError`), ``elo`` is None and
-    ``elo_error`` says why (the games are kept)."""
+    """Play the league and rate it (:func:`rate_league`)."""
     if anchor is not None and anchor not in entrants:
         raise UavspecError(f"anchor must be one of the entrants, but got anchor={anchor!r}")
     pairings = play_league(
         spec, entrants, games=games, seed=seed, num_envs=num_envs, deterministic=deterministic,
         on_pairing=on_pairing,
     )  # fmt: skip
-    try:
-        fit: EloFit | None = fit_elo(
-            league_games(pairings, len(entrants)),
-            names=list(entrants),
-            anchor=None if anchor is None else list(entrants).index(anchor),
-            prior_draws=prior_draws,
-            resamples=resamples,
-            level=level,
-            seed=bootstrap_seed,
-        )
-        problem = None
-    except DisconnectedLeagueError as error:
-        fit, problem = None, str(error)
-    record = league_record(
-        spec, entrants, pairings, fit, games=games, seed=seed, bootstrap_seed=bootstrap_seed,
-        deterministic=deterministic,
+    sides = [{"team": s.team, "agents": list(s.agents)} for s in game_sides(spec)]
+    return rate_league(
+        spec.name, sides, entrants, pairings, games=games, seed=seed,
+        deterministic=deterministic, anchor=anchor, prior_draws=prior_draws,
+        resamples=resamples, level=level, bootstrap_seed=bootstrap_seed,
     )  # fmt: skip
-    return record if problem is None else {**record, "elo_error": problem}
 
 
 __all__ = [
@@ -252,6 +277,7 @@ __all__ = [
     "league_record",
     "play_league",
     "play_pairing",
+    "rate_league",
     "result_matrices",
     "run_league",
 ]

@@ -142,3 +142,17 @@ def test_reduced_airstrike_study_matches_its_golden_file(tmp_path: Path) -> None
     args = ["run", str(AIRSTRIKE_SPEC), "--out", str(out), "--no-progress", "--no-report"]
     assert main([*args, "--jobs", "2"]) == 0
     assert main(["verify", str(out), "--golden", str(AIRSTRIKE_GOLDEN)]) == 0
+
+
+SONG_SPEC = Path("specs") / "song2023" / "pbdb.yaml"
+SONG_GOLDEN = HERE / "golden_song2023_quick.yaml"
+
+
+def test_quick_self_play_study_matches_its_golden_file(tmp_path: Path) -> None:
+    """The air-sea self-play study's main variant with --quick: behaviour cloning from a rule,
+    clip2-PPO rounds against a PB-n + DB-n pool, the archive, the panel test."""
+    if not SONG_GOLDEN.is_file():
+        pytest.fail(f"{SONG_GOLDEN.name} is missing: generate it as README.md here says")
+    out = tmp_path / "run"
+    assert main(["run", str(SONG_SPEC), "--quick", "--out", str(out), "--no-progress"]) == 0
+    assert main(["verify", str(out), "--golden", str(SONG_GOLDEN)]) == 0

@@ -24,7 +24,7 @@ import yaml
 
 from uavspec import __version__
 from uavspec.errors import UavspecError
-from uavspec.report.results import Results, load_results
+from uavspec.report.results import FLEET_KIND, Results, load_results
 from uavspec.spec.study import EVALUATION_SCENARIO
 
 GOLDEN_FORMAT = 1
@@ -85,8 +85,35 @@ def _evaluation_numbers(
     return entry
 
 
+def fleet_numbers(results: Results) -> dict[str, Any]:
+    """A fleet self-play study's key numbers: the cloning stage's sample count and accuracy,
+    the rounds' win rates and diversity k, the archive and the panel test's means."""
+    pretrain = results.get("pretrain")
+    return {
+        "fleet": {
+            "rounds": results["rounds"],
+            "samples": results["samples"],
+            "archive": list(results["archive"]),
+            "pretrain": None
+            if pretrain is None
+            else {
+                "samples": pretrain["samples"],
+                "dropped": pretrain["dropped"],
+                "train": pretrain["train"],
+                "held_out": pretrain.get("held_out"),
+                "versus_teacher": pretrain["versus_teacher"],
+            },
+            "by_round": results["by_round"],
+            "test": results["test"],
+            "test_games": results["test_games"],
+        }
+    }
+
+
 def golden_numbers(results: Results) -> dict[str, Any]:
     """The key numbers of ``results`` (see the module docstring), keyed by algorithm label."""
+    if results.get("kind") == FLEET_KIND:
+        return fleet_numbers(results)
     numbers: dict[str, Any] = {}
     for label, algo in results["algorithms"].items():
         entry: dict[str, Any] = {"stages": {s["name"]: _stage_numbers(s) for s in algo["stages"]}}

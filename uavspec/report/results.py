@@ -60,6 +60,10 @@ def _require(mapping: Mapping[str, Any], key: str, where: str, path: Path) -> An
     return mapping[key]
 
 
+FLEET_KIND = "fleet_self_play"
+"""``kind`` of a fleet self-play study's results (no algorithms, stages or trials)."""
+
+
 def load_results(run_dir: Path) -> Results:
     """``run_dir/results.json`` checked for the keys reports use.
 
@@ -72,6 +76,10 @@ def load_results(run_dir: Path) -> Results:
     if schema != SCHEMA_VERSION:
         raise UavspecError(f"{path}: schema must be {SCHEMA_VERSION}, but got schema={schema!r}")
     _require(_require(data, "spec", "", path), "name", "spec.", path)
+    if data.get("kind") == FLEET_KIND:  # a fleet self-play study (uavspec.selfplay.study)
+        for key in ("rounds", "test", "by_round"):
+            _require(data, key, "", path)
+        return dict(data)
     algorithms = _require(data, "algorithms", "", path)
     if not isinstance(algorithms, Mapping):
         raise UavspecError(f"{path}: algorithms must be a mapping of label -> results")

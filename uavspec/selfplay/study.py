@@ -8,11 +8,13 @@ there, so running again resumes (a self-play run resumes after its last finished
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from uavspec.report.results import FLEET_KIND, SCHEMA_VERSION
 from uavspec.selfplay.archive import write_json_atomic
 from uavspec.selfplay.evaluate import panel_names, play_test_games
 from uavspec.selfplay.loop import SelfPlayRun
@@ -22,6 +24,12 @@ from uavspec.selfplay.spec import FleetStudy
 
 RESULTS_FILE = "results.json"
 TEST_FILE = "test.json"
+
+
+def study_hash(study: FleetStudy) -> str:
+    """The study's identity: sha256 of its validated content (name and seed left out)."""
+    content = study.model_dump(mode="json", exclude={"name", "seed", "description"})
+    return hashlib.sha256(json.dumps(content, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def quick(study: FleetStudy) -> FleetStudy:
@@ -84,11 +92,19 @@ def run_fleet_study(
         for line in (folder / "self_play" / "rounds.jsonl").read_text().splitlines()
     ]
     summary: dict[str, Any] = {
+        "schema": SCHEMA_VERSION,
+        "kind": FLEET_KIND,
+        "spec": {"name": study.name, "hash": study_hash(study), "seed": study.seed},
         "name": study.name,
         "seed": study.seed,
         "rounds": len(rounds),
         "samples": rounds[-1]["step"] if rounds else 0,
         "archive": [entry.name for entry in archive],
+        "by_round": {
+            "win_rate": [line["win_rate"] for line in rounds],
+            "diversity": [line["losses/unordinary_fraction"] for line in rounds],
+            "policy_loss_var": [line["losses/policy_loss_var"] for line in rounds],
+        },
         "pretrain": pretrain_report,
         "test": {k: sum(v) / len(v) for k, v in test.items() if k != "opponents"},
         "test_games": len(test["opponents"]),

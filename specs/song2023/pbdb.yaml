@@ -44,5 +44,6 @@ evaluation:
   panel_seed: 2023
   games: 334           # x 3 seeds: 1002 panel games per Table 2 row
   rules: [air_to_air_cooperative, joint_air_defence]
+  rule_games: 50       # the final policy against each rule alone
   curve_every: 5       # a learning-curve point against the two rules every 5 rounds
-  curve_games: 32
+  curve_games: 16

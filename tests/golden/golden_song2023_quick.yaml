@@ -3,7 +3,7 @@ format: 1
 generator: uavspec 0.1.0 (uavspec golden)
 spec:
   name: song2023_pbdb
-  hash: f015642858d4bd7c
+  hash: 92f83a035d9fabed
   seed: 0
 tolerance:
   rtol: 1.0e-09
@@ -57,11 +57,26 @@ numbers:
       - 0.0
       - 0.0
       - 0.0
+      policy_loss:
+      - -0.0025111597843837097
+      - -0.0009529170142279497
+      - -0.0018029965502135425
+      - -0.0010813951698460667
       policy_loss_var:
       - 8.07491299195162e-06
       - 1.3503298502297228e-06
       - 2.522762872526032e-06
       - 2.252246415639236e-06
+      dual_clip_fraction:
+      - 0.0
+      - 0.0
+      - 0.0
+      - 0.0
+      return:
+      - -0.25910559105360126
+      - -0.42336091996953146
+      - -0.1267379169730013
+      - -0.08427266274433383
     test:
       fighters_lost: 2.88
       ships_lost: 0.14
@@ -70,3 +85,18 @@ numbers:
       score: -218.0
       win: 0.24
     test_games: 50
+    versus_rules:
+      air_to_air_cooperative:
+        fighters_lost: 4.8
+        ships_lost: 0.0
+        units_destroyed: 1.2
+        ships_destroyed: 0.2
+        score: -300.0
+        win: 0.2
+      joint_air_defence:
+        fighters_lost: 0.8
+        ships_lost: 0.0
+        units_destroyed: 0.6
+        ships_destroyed: 0.2
+        score: 40.0
+        win: 0.5

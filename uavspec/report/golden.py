@@ -106,6 +106,7 @@ def fleet_numbers(results: Results) -> dict[str, Any]:
             "by_round": results["by_round"],
             "test": results["test"],
             "test_games": results["test_games"],
+            "versus_rules": results.get("versus_rules"),
         }
     }
 

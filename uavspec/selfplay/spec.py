@@ -56,6 +56,13 @@ class FleetEvaluation(StrictModel):
     deterministic: bool = Field(
         False, description="Test the policy's most likely commands instead of samples."
     )
+    rule_games: int = Field(
+        100,
+        ge=0,
+        le=1_000_000,
+        description="Test games of the final policy against each named rule (on top of the "
+        "panel); 0: none.",
+    )
     curve_every: int = Field(
         0,
         ge=0,

@@ -2,7 +2,7 @@
 
 Folder layout (``RUN``): ``pretrain/`` (the cloned policy and its report), ``self_play/``
 (:mod:`uavspec.selfplay.loop`'s files), ``test.json`` (the final policy's per-game results
-against the panel) and ``results.json`` (the summary). Each part is skipped when its files are
+against the panel, and against each named rule) and ``results.json`` (the summary). Each part is skipped when its files are
 there, so running again resumes (a self-play run resumes after its last finished round).
 """
 
@@ -43,6 +43,8 @@ def quick(study: FleetStudy) -> FleetStudy:
         data["pretrain"]["test_games"] = max(2, study.pretrain.test_games // 10)
     data["self_play"]["evaluation_games"] = max(1, study.self_play.evaluation_games // 10)
     data["evaluation"]["games"] = max(study.evaluation.panel, study.evaluation.games // 20)
+    data["evaluation"]["rule_games"] = study.evaluation.rule_games // 10
+    data["evaluation"]["curve_games"] = max(2, study.evaluation.curve_games // 4)
     return FleetStudy.model_validate(data)
 
 
@@ -82,11 +84,27 @@ def run_fleet_study(
             derived_seed(study.seed, 41),
             deterministic=study.evaluation.deterministic,
         )
+        versus_rules = {}
+        for rule in study.evaluation.rules if study.evaluation.rule_games else ():
+            played = play_test_games(
+                study,
+                net,
+                [rule],
+                study.evaluation.rule_games,
+                derived_seed(study.seed, 47),
+                deterministic=study.evaluation.deterministic,
+            )
+            versus_rules[rule] = {k: v.tolist() for k, v in played.per_game().items()}
         write_json_atomic(
             test_path,
-            {"opponents": games.opponents, **{k: v.tolist() for k, v in games.per_game().items()}},
+            {
+                "opponents": games.opponents,
+                **{k: v.tolist() for k, v in games.per_game().items()},
+                "versus_rules": versus_rules,
+            },
         )
     test = json.loads(test_path.read_text(encoding="utf-8"))
+    versus = test.pop("versus_rules")
     rounds = [
         json.loads(line)
         for line in (folder / "self_play" / "rounds.jsonl").read_text().splitlines()
@@ -103,10 +121,16 @@ def run_fleet_study(
         "by_round": {
             "win_rate": [line["win_rate"] for line in rounds],
             "diversity": [line["losses/unordinary_fraction"] for line in rounds],
+            "policy_loss": [line["losses/policy_loss"] for line in rounds],
             "policy_loss_var": [line["losses/policy_loss_var"] for line in rounds],
+            "dual_clip_fraction": [line["losses/dual_clip_fraction"] for line in rounds],
+            "return": [line["return"] for line in rounds],
         },
         "pretrain": pretrain_report,
         "test": {k: sum(v) / len(v) for k, v in test.items() if k != "opponents"},
+        "versus_rules": {
+            rule: {k: sum(v) / len(v) for k, v in fields.items()} for rule, fields in versus.items()
+        },
         "test_games": len(test["opponents"]),
     }
     write_json_atomic(folder / RESULTS_FILE, summary)

@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report kallstrom2020 kallstrom2020-report kallstrom2020-airstrike clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report kallstrom2020 kallstrom2020-report kallstrom2020-airstrike song2023 song2023-report clean
 
 setup: $(STAMP)
 
@@ -100,6 +100,15 @@ pursuit-report: setup
 	$(BIN)/uavspec run specs/pursuit_1v1.yaml --out runs/pursuit_1v1 --jobs 2 --no-report
 	$(BIN)/uavspec report runs/pursuit_1v1 --out reports/pursuit_1v1
 	cp runs/pursuit_1v1/results.json runs/pursuit_1v1/manifest.json reports/pursuit_1v1/
+
+# The air-sea self-play study (Song et al. 2023): 9 variants x 3 seeds of behaviour cloning and
+# self-play PPO, then the rules against the panel and a league; about 35 min on 2 cores.
+# Writes reports/song2023/ (its README from the committed files: song2023-report).
+song2023: setup
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/song2023.py --jobs 2
+
+song2023-report: setup
+	$(BIN)/python runners/song2023_report.py
 
 clean:
 	rm -rf $(VENV) runs

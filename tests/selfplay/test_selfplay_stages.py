@@ -173,3 +173,24 @@ def test_every_committed_song2023_study_loads() -> None:
     files = sorted(Path("specs/song2023").glob("*.yaml"))
     studies = [load_fleet_study(f) for f in files if not f.name.startswith("game_")]
     assert len({s.name for s in studies}) == len(studies) >= 9
+
+
+def test_a_head_no_command_uses_has_no_accuracy_rather_than_nan() -> None:
+    from uavspec.selfplay.pretrain import accuracy, clone, select
+
+    study = tiny_study()
+    demos = record_teacher(study, 2, 0)
+    no_attack = select(demos, np.flatnonzero(demos.actions[:, 0] != 5))
+    net = _net(study)
+    assert accuracy(net, no_attack)["accuracy/target"] is None
+    history = clone(
+        net,
+        no_attack,
+        epochs=1,
+        minibatch=8,
+        learning_rate=1e-3,
+        generator=torch.Generator().manual_seed(0),
+    )
+    assert history[0]["accuracy/target"] is None
+    assert history[0]["accuracy/type"] is not None
+    json.dumps(history, allow_nan=False)

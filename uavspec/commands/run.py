@@ -27,7 +27,8 @@ success (warnings and errors go to stderr).
 --quick: budgets (timesteps, episodes), eval_every and schedule switch points / 10, at most
 2 trials per stage, at most 10 episodes per training evaluation, 20 final evaluation
 episodes, 2 repeat seeds;
-default --out runs/NAME-quick.
+default --out runs/NAME-quick. A fleet self-play study (a spec with `game` and `self_play`):
+--quick divides its rounds and the cloning stage by 10 and its games per round by 4.
 
 Outputs in RUN: manifest.json, optuna.db (default storage), tb/STAGE/ALGO/slot-K/ (TensorBoard
 events, metrics.jsonl, perf.jsonl, checkpoint.pt), results.json, report/.

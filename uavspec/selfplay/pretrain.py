@@ -13,6 +13,7 @@ zero probability; they are dropped and counted (``pretrain/dropped``), never fit
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -80,15 +81,16 @@ def clone(
     minibatch: int,
     learning_rate: float,
     generator: torch.Generator,
-) -> list[dict[str, float]]:
-    """Fit ``net`` to ``train`` by minibatch Adam; one metrics dict per epoch (loss, accuracy)."""
+) -> list[dict[str, float | None]]:
+    """Fit ``net`` to ``train`` by minibatch Adam; one metrics dict per epoch (loss, accuracy):
+    each the mean over the epoch's minibatches where it is defined (a head's accuracy is not in
+    a minibatch without a command that uses the head), None where it never is."""
     optimiser = torch.optim.Adam(net.parameters(), lr=learning_rate)
     history = []
     size = len(train)
     for _ in range(epochs):
         order = torch.randperm(size, generator=generator).numpy()
-        sums: dict[str, float] = {}
-        batches = 0
+        values: dict[str, list[float]] = {}
         for start in range(0, size, minibatch):
             part = select(train, order[start : start + minibatch])
             loss, metrics = behaviour_cloning_loss(
@@ -98,19 +100,25 @@ def clone(
             loss.backward()
             optimiser.step()
             for name, value in {"loss": float(loss.detach()), **metrics}.items():
-                sums[name] = sums.get(name, 0.0) + float(value)
-            batches += 1
-        history.append({name: value / batches for name, value in sums.items()})
+                values.setdefault(name, []).append(float(value))
+        history.append({name: _mean_defined(v) for name, v in values.items()})
     return history
 
 
+def _mean_defined(values: list[float]) -> float | None:
+    defined = [v for v in values if math.isfinite(v)]
+    return sum(defined) / len(defined) if defined else None
+
+
 @torch.no_grad()
-def accuracy(net: EntityActorCritic, demos: Demonstrations) -> dict[str, float]:
-    """The heads' accuracy (and the loss) of ``net`` on ``demos``."""
+def accuracy(net: EntityActorCritic, demos: Demonstrations) -> dict[str, float | None]:
+    """The heads' accuracy (and the loss) of ``net`` on ``demos``; None for a head no command
+    of ``demos`` uses."""
     loss, metrics = behaviour_cloning_loss(
         net, fleet_batch(demos.obs, torch.device("cpu")), torch.from_numpy(demos.actions)
     )
-    return {"loss": float(loss), **{name: float(value) for name, value in metrics.items()}}
+    measured = {"loss": float(loss), **{name: float(value) for name, value in metrics.items()}}
+    return {name: value if math.isfinite(value) else None for name, value in measured.items()}
 
 
 def record_teacher(study: FleetStudy, games: int, seed: int) -> Demonstrations:

@@ -106,3 +106,16 @@ def test_an_unknown_opponent_name_in_a_pool_is_an_error_before_any_game(tmp_path
     )
     with pytest.raises(Exception, match="no_such_script"):
         SelfPlayRun(study, tmp_path).run()
+
+
+@pytest.mark.parametrize("strategy", ["uniform", "window"])
+def test_random_draws_decide_archiving_on_the_members_met(strategy: str, tmp_path: Path) -> None:
+    """Uniform and window draws leave some pool members without a game in a round; the archive
+    rule then looks at those the learner met (a pool's draws meet every member)."""
+    study = tiny_study(
+        pretrain=None, self_play={"initial": ["scratch"], "opponents": strategy, "window": 3}
+    )
+    study = study.model_copy(update={"ppo": study.ppo.model_copy(update={"rounds": 8, "games": 4})})
+    SelfPlayRun(study, tmp_path).run()
+    history = PoolHistory.load(tmp_path / "pool_history.json")
+    assert any(len(set(r.pool) - set(r.opponents)) > 0 for r in history.rounds)  # some unmet

@@ -293,7 +293,10 @@ class SelfPlayRun:
         archived: bool | None = None
         reason = ""
         if archive_due(sp, round_):
-            archived, reason = archive_decision(sp, rates, k, pool_entries(sp, self.archive))
+            # the pool members the learner met this round: all of them for the pools (the games
+            # are spread over every member); those drawn, for uniform and window draws
+            met = [e for e in pool_entries(sp, self.archive) if e.name in rates]
+            archived, reason = archive_decision(sp, rates, k, met)
             if archived:
                 self._archive_learner(f"round_{round_:04d}", round_, k)
         self.history.record(round_, pool, names, archived, reason)

@@ -119,3 +119,14 @@ def test_random_draws_decide_archiving_on_the_members_met(strategy: str, tmp_pat
     SelfPlayRun(study, tmp_path).run()
     history = PoolHistory.load(tmp_path / "pool_history.json")
     assert any(len(set(r.pool) - set(r.opponents)) > 0 for r in history.rounds)  # some unmet
+
+
+def test_a_recurrent_policy_trains_on_the_state_each_step_was_taken_in(tmp_path: Path) -> None:
+    study = tiny_study(**SCRATCH_STUDY)
+    net = study.ppo.net.model_copy(update={"lstm": 8})
+    study = study.model_copy(update={"ppo": study.ppo.model_copy(update={"net": net, "rounds": 2})})
+    SelfPlayRun(study, tmp_path).run()
+    policy, _ = load_policy(tmp_path / "final.pt")
+    assert policy.lstm is not None
+    lines = [json.loads(line) for line in (tmp_path / "rounds.jsonl").read_text().splitlines()]
+    assert all(np.isfinite(line["losses/policy_loss"]) for line in lines)

@@ -23,7 +23,7 @@ def tiny_study(**sections: Any) -> FleetStudy:
             "net": {"embed_dim": 16, "attention_heads": 2, "encoder_layers": 1, "feedforward": 16},
         },
         "self_play": {"pool": {"pb": 1, "db": 1}, "evaluation_games": 2},
-        "evaluation": {"panel": 4, "games": 8, "curve_every": 2, "curve_games": 4},
+        "evaluation": {"panel": 4, "games": 8, "rule_games": 2, "curve_every": 2, "curve_games": 4},
     }
     data.update(sections)
     return FleetStudy.model_validate(data)

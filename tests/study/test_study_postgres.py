@@ -120,3 +120,40 @@ def test_workers_share_a_game_study_and_its_seed_chains(tmp_path: Path) -> None:
         for summary in optuna.get_all_study_summaries(storage):
             if summary.study_name.startswith(f"{name}:"):
                 optuna.delete_study(study_name=summary.study_name, storage=storage)
+
+
+def test_two_workers_share_a_fleet_studys_seeds(tmp_path: Path) -> None:
+    """A fleet self-play study's seeds are its work units: two workers run the four between them."""
+    assert URL is not None
+    name = f"pg-fleet-{uuid.uuid4().hex[:8]}"
+    spec = ROOT / "specs" / "song2023" / "pbdb.yaml"
+    args = ("--quick", "--out", str(tmp_path), "--storage", URL, "--set", f"name={name}")
+    args += ("--set", "seeds=[0, 1, 2, 3]", "--poll", "0.5", "-q")
+    workers = _start_workers(spec, args)
+    storage = open_storage(URL, heartbeat=False)
+    try:
+        for worker in workers:
+            _, stderr = worker.communicate(timeout=600)
+            assert worker.returncode == 0, stderr
+        final = run_cli("run", str(spec), *args)
+        assert final.returncode == 0, final.stderr
+        results = read_results(tmp_path)
+        assert sorted(results["runs"]) == [f"seed-{s}" for s in range(4)]
+        (summary,) = [
+            s
+            for s in optuna.get_all_study_summaries(storage)
+            if s.study_name.startswith(f"fleet:{name}:")
+        ]
+        study = optuna.load_study(study_name=summary.study_name, storage=storage)
+        finished = [t for t in study.get_trials() if t.state == TrialState.COMPLETE]
+        assert sorted(t.user_attrs["slot"] for t in finished) == [0, 1, 2, 3]  # none twice
+        assert {t.user_attrs["worker"].rsplit(":", 1)[1] for t in finished} == {
+            str(w.pid) for w in workers
+        }
+    finally:
+        for worker in workers:
+            if worker.poll() is None:
+                worker.kill()
+        for summary in optuna.get_all_study_summaries(storage):
+            if summary.study_name.startswith(f"fleet:{name}:"):
+                optuna.delete_study(study_name=summary.study_name, storage=storage)

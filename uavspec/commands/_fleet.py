@@ -46,23 +46,55 @@ def _bars(enabled: bool) -> Iterator[Callable[[str, int, int], None] | None]:
         yield progress
 
 
+def _folder(args: argparse.Namespace, name: str) -> Path:
+    return Path(args.out) if args.out else Path("runs") / (name + ("-quick" if args.quick else ""))
+
+
+def work_fleet(args: argparse.Namespace, overrides: dict[str, Any]) -> int:
+    """``uavspec worker`` of a fleet study: run its free seeds until all are finished."""
+    from uavspec.selfplay.spec import load_fleet_study
+    from uavspec.selfplay.study import quick
+    from uavspec.selfplay.work import work
+
+    study = load_fleet_study(args.spec, overrides)
+    if args.quick:
+        study = quick(study)
+    if not study.seeds:
+        raise UavspecError(
+            "uavspec worker needs a fleet study with `seeds: [...]` (its work units)"
+        )
+    folder = _folder(args, study.name)
+    work(study, folder, args.storage, poll_s=args.poll, max_idle_s=args.max_idle)
+    return 0
+
+
 def run_fleet(args: argparse.Namespace, overrides: dict[str, Any]) -> int:
     from uavspec.selfplay.spec import load_fleet_study
     from uavspec.selfplay.study import quick, run_fleet_study
 
-    if args.storage is not None or args.jobs != 1:
-        raise UavspecError(
-            "a fleet self-play study runs in one process: --storage and --jobs are not "
-            "supported for it (run its seeds as separate processes instead)"
-        )
     study = load_fleet_study(args.spec, overrides)
     if args.quick:
         study = quick(study)
-    folder = (
-        Path(args.out)
-        if args.out
-        else Path("runs") / (study.name + ("-quick" if args.quick else ""))
-    )
+    folder = _folder(args, study.name)
+    if study.seeds:
+        from uavspec.selfplay.work import run_fleet_seeds
+
+        summary = run_fleet_seeds(
+            study, folder, storage=args.storage, jobs=args.jobs, poll_s=args.poll
+        )
+        if not args.quiet:
+            low, high = summary["win_interval"]
+            console().print(
+                f"{study.name}: seeds {summary['seeds']}; against the panel: win "
+                f"{summary['test']['win']:.3f} [{low:.3f}, {high:.3f}] (seeds, then games)\n"
+                f"run folder: {folder}"
+            )
+        return 0
+    if args.storage is not None or args.jobs != 1:
+        raise UavspecError(
+            "a fleet study of one seed is one sequence of rounds: --storage and --jobs need "
+            "`seeds: [...]` in the spec (each seed is a work unit)"
+        )
     with _bars(not (args.no_progress or args.quiet)) as progress:
         summary = run_fleet_study(study, folder, progress=progress)
     if not args.quiet:

@@ -39,6 +39,10 @@ def run(args: argparse.Namespace) -> int:
     from uavspec.study.runner import run_worker
 
     sigterm_as_interrupt()
+    from uavspec.commands._fleet import is_fleet_spec, work_fleet
+
+    if is_fleet_spec(args.spec):
+        return work_fleet(args, parse_overrides(args.overrides))
     failed = run_worker(
         args.spec,
         storage=args.storage,

@@ -88,6 +88,15 @@ def _evaluation_numbers(
 def fleet_numbers(results: Results) -> dict[str, Any]:
     """A fleet self-play study's key numbers: the cloning stage's sample count and accuracy,
     the rounds' win rates and diversity k, the archive and the panel test's means."""
+    if "runs" in results:  # several seeds (uavspec.selfplay.work): each run's numbers
+        runs = {name: fleet_numbers(run)["fleet"] for name, run in results["runs"].items()}
+        return {
+            "fleet": {
+                "runs": runs,
+                "test": results["test"],
+                "win_interval": results["win_interval"],
+            }
+        }
     pretrain = results.get("pretrain")
     return {
         "fleet": {

@@ -77,7 +77,7 @@ def load_results(run_dir: Path) -> Results:
         raise UavspecError(f"{path}: schema must be {SCHEMA_VERSION}, but got schema={schema!r}")
     _require(_require(data, "spec", "", path), "name", "spec.", path)
     if data.get("kind") == FLEET_KIND:  # a fleet self-play study (uavspec.selfplay.study)
-        for key in ("rounds", "test", "by_round"):
+        for key in ("runs", "test") if "runs" in data else ("rounds", "test", "by_round"):
             _require(data, key, "", path)
         return dict(data)
     algorithms = _require(data, "algorithms", "", path)

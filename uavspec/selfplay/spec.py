@@ -10,7 +10,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from pydantic import Field, ValidationError
+from pydantic import Field, ValidationError, field_validator
 
 from uavspec.errors import SpecError
 from uavspec.fleet.config import FleetGame
@@ -80,6 +80,13 @@ class FleetStudy(StrictModel):
 
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="Run name (used in paths).")
     seed: int = Field(0, ge=0, description="Master seed; every generator derives from it.")
+    seeds: list[int] | None = Field(
+        None,
+        min_length=1,
+        description="Training seeds, each a run in RUN/seed-S and a work unit that workers "
+        "share through the storage (uavspec.selfplay.work); none: one run of `seed`.",
+        exclude_if=lambda value: value is None,  # one-seed studies dump (and hash) as before
+    )
     description: str = Field("", description="Free text for reports.")
     game: FleetGame = Field(default_factory=FleetGame)
     pretrain: Pretrain | None = Field(
@@ -88,6 +95,13 @@ class FleetStudy(StrictModel):
     ppo: FleetPPO = Field(default_factory=FleetPPO)
     self_play: SelfPlay = Field(default_factory=SelfPlay)
     evaluation: FleetEvaluation = Field(default_factory=FleetEvaluation)
+
+    @field_validator("seeds")
+    @classmethod
+    def _distinct(cls, seeds: list[int] | None) -> list[int] | None:
+        if seeds is not None and (len(set(seeds)) != len(seeds) or min(seeds) < 0):
+            raise ValueError(f"seeds must be distinct and >= 0, but got seeds={seeds}")
+        return seeds
 
 
 def is_fleet_study(data: Mapping[str, Any]) -> bool:

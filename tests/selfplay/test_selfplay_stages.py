@@ -194,3 +194,13 @@ def test_a_head_no_command_uses_has_no_accuracy_rather_than_nan() -> None:
     assert history[0]["accuracy/target"] is None
     assert history[0]["accuracy/type"] is not None
     json.dumps(history, allow_nan=False)
+
+
+def test_validate_describes_a_fleet_study_and_a_bare_game(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["validate", "specs/song2023/pbdb.yaml"]) == 0
+    out = capsys.readouterr().out
+    assert "clip2 (tau = 3)" in out and "opponents pb_db (pb 2, db 2)" in out
+    assert main(["validate", "specs/song2023/game_full.yaml"]) == 0
+    assert "16 fighters (8 air-to-air" in capsys.readouterr().out

@@ -21,6 +21,15 @@ def is_fleet_spec(path: str) -> bool:
     return is_fleet_study(data)
 
 
+def is_fleet_game(path: str) -> bool:
+    """Whether ``path`` holds a bare fleet game (only :class:`FleetGame` keys, no ``name``)."""
+    from uavspec.fleet.config import FleetGame
+    from uavspec.spec.loader import load_spec_data
+
+    data, _ = load_spec_data(path)
+    return bool(data) and "name" not in data and set(data) <= set(FleetGame.model_fields)
+
+
 @contextlib.contextmanager
 def _bars(enabled: bool) -> Iterator[Callable[[str, int, int], None] | None]:
     out = console()

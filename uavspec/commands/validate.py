@@ -46,6 +46,21 @@ def run(args: argparse.Namespace) -> int:
     from uavspec.spec.loader import load_spec_with_source
 
     overrides = parse_overrides(args.overrides)
+    from uavspec.commands._fleet import is_fleet_game, is_fleet_spec
+
+    if is_fleet_spec(args.spec) or is_fleet_game(args.spec):
+        from uavspec.selfplay import summary
+
+        if is_fleet_game(args.spec):
+            from uavspec.fleet.loader import load_fleet_game
+
+            print("\n".join(summary.describe_game(load_fleet_game(args.spec))))
+        else:
+            from uavspec.selfplay.spec import load_fleet_study
+
+            print(summary.describe_study(load_fleet_study(args.spec, overrides)))
+        print(f"{args.spec}: ok")
+        return 0
     spec, source = load_spec_with_source(args.spec, overrides, overrides_origin="--set")
     from uavspec.envs.summary import describe_spec
 

@@ -409,6 +409,44 @@ def pool_lines(out: Path) -> list[str]:
     return lines
 
 
+def selection_overlap(out: Path) -> dict[str, Any] | None:
+    """In the main variant's archives, round by round: how many members the PB-2n and the
+    DB-2n pools of the *same* archive would share (of 2n), and the rank correlation of the
+    archived models' performance and k. Near-identical pools leave the strategies nothing to
+    differ by; a strong correlation makes the two criteria one."""
+    from uavspec.selfplay.archive import Archive
+    from uavspec.selfplay.pools import diversity_best, performance_best
+
+    seeds = seeds_of(out, "pbdb")
+    if not seeds:
+        return None
+    shared, correlations, sizes = [], [], []
+    for seed in seeds:
+        entries = Archive.from_json(
+            _load(out / "archives" / f"pbdb-seed{seed}-archive.json")
+        ).entries
+        history = _load(out / "archives" / f"pbdb-seed{seed}-pool_history.json")["rounds"]
+        for rnd in history:
+            archive = Archive([e for e in entries if e.round < rnd["round"]])
+            n = len(rnd["pool"])
+            if len(archive) <= n:
+                continue  # the whole archive is the pool under every criterion
+            pb, db = performance_best(archive, n), diversity_best(archive, n)
+            shared.append(len(set(pb) & set(db)) / n)
+        learned = [e for e in entries if e.round > 0]
+        sizes.append(len(learned))
+        if len(learned) >= 3:
+            perf = np.argsort(np.argsort([e.performance for e in learned]))
+            div = np.argsort(np.argsort([e.diversity for e in learned]))
+            correlations.append(float(np.corrcoef(perf, div)[0, 1]))
+    return {
+        "rounds_compared": len(shared),
+        "shared_fraction": fmean(shared) if shared else None,
+        "spearman": fmean(correlations) if correlations else None,
+        "archived": sizes,
+    }
+
+
 def budget(out: Path) -> dict[str, Any]:
     first = record(out, "pbdb", seeds_of(out, "pbdb")[0])
     timing = _load(out / "timing.json") if (out / "timing.json").is_file() else None
@@ -429,7 +467,9 @@ def render(out: Path) -> str:
     reward_plot(out, plots)
     league_plot(out, plots, league)
     seeds = {v: seeds_of(out, v) for v in variants_in(out)}
+    overlap = selection_overlap(out)
     summary = {
+        "selection_overlap": overlap,
         "table": cells,
         "orderings": orderings,
         "rules": rules,
@@ -559,7 +599,22 @@ def render(out: Path) -> str:
             f"the clone wins {100 * clone['versus_teacher']:.1f} % of its games against the teacher.",
             "",
         ]
-    lines += ["## The pools", "", *pool_lines(out), "",
+    lines += ["## The pools", "", *pool_lines(out), ""]
+    if overlap is not None and overlap["shared_fraction"] is not None:
+        lines += [
+            f"Do the two criteria pick different opponents? Over {overlap['rounds_compared']} rounds of the",
+            "PB-n+DB-n runs whose archive was larger than the pool, the PB-2n and DB-2n pools of the same",
+            f"archive would have shared {100 * overlap['shared_fraction']:.0f} % of their members, and the archived models'",
+            "performance and k had a rank correlation of "
+            + (
+                f"{overlap['spearman']:+.2f}"
+                if overlap["spearman"] is not None
+                else "(too few models)"
+            )
+            + f" (models archived per seed: {', '.join(map(str, overlap['archived']))}).",
+            "",
+        ]
+    lines += [
               "The same seed gives the same pool history: `tests/selfplay/test_selfplay_loop.py` compares two",
               "runs' archives and histories file for file, and a run resumed after a round with one run",
               "straight through.", ""]  # fmt: skip

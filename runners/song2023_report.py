@@ -576,7 +576,7 @@ def render(out: Path) -> str:
         lines += ["## clip and clip2 (Fig. 4)", "",
                   "Per round, the policy loss averaged over the update's minibatches, and its variance over them",
                   "(mean and range over seeds). clip2's bound set the loss of "
-                  f"{100 * fmean(clip['dual_clip_fraction']):.2f} % of the samples on average.", "",
+                  f"{fmean(clip['dual_clip_fraction']):.2g} of the samples on average (a share, not %).", "",
                   "| seed | variance, clip | variance, clip2 | clip / clip2 |", "|---|---|---|---|"]  # fmt: skip
         for s, c, d, q in zip(
             clip["seeds"],
@@ -618,8 +618,50 @@ def render(out: Path) -> str:
               "The same seed gives the same pool history: `tests/selfplay/test_selfplay_loop.py` compares two",
               "runs' archives and histories file for file, and a run resumed after a round with one run",
               "straight through.", ""]  # fmt: skip
+    lines += reading(out, cells, orderings, clip, overlap)
     lines += differences()
     return "\n".join(lines) + "\n"
+
+
+def reading(
+    out: Path,
+    cells: dict[str, dict[str, Any]],
+    orderings: list[dict[str, Any]],
+    clip: dict[str, Any] | None,
+    overlap: dict[str, Any] | None,
+) -> list[str]:
+    """What the numbers say about the claims that did not hold, from the numbers."""
+    lines = ["## Reading", ""]
+    learned = [v for v in variants_in(out)]
+    wins = {v: cells[v]["won"] for v in learned}
+    spread = fmean(float(np.std([fmean(g) for g in panel_groups(out, v, "won")])) for v in learned)
+    if orderings and all(r["verdict"] == "not shown" for r in orderings):
+        lines += [
+            f"- **The pool orderings are not shown.** Against the panel, the {len(learned)} variants' win rates lie",
+            f"  between {100 * min(wins.values()):.1f} % and {100 * max(wins.values()):.1f} %; one variant's seeds differ by"
+            f" {100 * spread:.1f} points (standard deviation, mean over variants). So the pool does not change what",
+            "  the learner becomes at this budget, baselines included.",
+        ]
+        if overlap is not None and overlap["shared_fraction"] is not None:
+            rounds = budget(out)["rounds"]
+            lines += [
+                f"  The data show one reason: the main variant's archives hold only {min(overlap['archived'])}-{max(overlap['archived'])} models after",
+                f"  {rounds} rounds, and pools of 4 drawn from one archive by performance or by k share",
+                f"  {100 * overlap['shared_fraction']:.0f} % of their members, so the strategies mostly play the same opponents.",
+                f"  The budget is the other: {rounds} updates from the same clone (all variants but one) leave",
+                "  little room for the opponents' differences to compound; the paper trains about 2000 rounds.",
+            ]
+    if clip is not None and not clip["lower_on_every_seed"]:
+        share = fmean(clip["dual_clip_fraction"])
+        lines += [
+            f"- **clip2's lower variance is not shown.** Its bound τ = 3 set the loss of {share:.2g} of the samples:",
+            "  with 2 epochs of 4 minibatches at a learning rate of 3e-4 a ratio rarely exceeds 3, so",
+            "  clip and clip2 made nearly the same updates and their variance ratio"
+            f" ({fmean(clip['ratios']):.2f}) measures run-to-run noise. The bound can only matter where ratios run far,",
+            "  with larger steps or more epochs per round; this budget does not reach that regime.",
+        ]
+    lines.append("")
+    return lines
 
 
 def differences() -> list[str]:

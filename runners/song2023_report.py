@@ -337,7 +337,7 @@ def reward_plot(out: Path, plots: Path) -> Path:
         axes[1].plot(rounds, wins, style, marker=".", label=LABELS[variant])
     axes[0].set(
         xlabel="round",
-        ylabel="mean return per decision step's state",
+        ylabel="mean discounted return of the round's steps",
         title="Fig. 5 analogue: training return",
     )
     axes[1].set(

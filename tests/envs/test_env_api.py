@@ -17,9 +17,9 @@ from uavspec.spec.loader import load_spec_data
 
 def is_game(path: str | Path) -> bool:
     """A spec of several agents or with outcomes: the multi-agent game's, not a gymnasium env's
-    (tests/envs/test_parallel_env.py checks those)."""
+    (tests/envs/test_parallel_env.py checks those), or a fleet game's (tests/selfplay)."""
     data = load_spec_data(path)[0]
-    return "outcomes" in data or len(data["scenario"]["agents"]) > 1
+    return "scenario" not in data or "outcomes" in data or len(data["scenario"]["agents"]) > 1
 
 
 SPECS = sorted(str(p) for p in Path("specs").rglob("*.yaml") if not is_game(p))

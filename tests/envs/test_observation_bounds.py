@@ -19,9 +19,10 @@ from uavspec.spec.loader import load_spec, load_spec_data
 
 
 def is_game(path: Path) -> bool:
-    """A spec of several agents or with outcomes: the multi-agent game's (not a gymnasium env)."""
+    """A spec of several agents or with outcomes (the multi-agent game's), or a fleet game's
+    (no scenario): not a gymnasium env."""
     data = load_spec_data(path)[0]
-    return "outcomes" in data or len(data["scenario"]["agents"]) > 1
+    return "scenario" not in data or "outcomes" in data or len(data["scenario"]["agents"]) > 1
 
 
 ROOT = Path(__file__).resolve().parents[2]

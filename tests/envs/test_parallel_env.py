@@ -16,8 +16,10 @@ from uavspec.spec.loader import load_spec, load_spec_data
 
 
 def _is_game(path: Path) -> bool:
+    """A scenario spec of several agents or with outcomes (the fleet game's specs, without a
+    scenario, have their own PettingZoo view: tests/fleet)."""
     data = load_spec_data(path)[0]
-    return "outcomes" in data or len(data["scenario"]["agents"]) > 1
+    return "scenario" in data and ("outcomes" in data or len(data["scenario"]["agents"]) > 1)
 
 
 GAMES = sorted(p for p in SPECS.rglob("*.yaml") if _is_game(p))

@@ -25,7 +25,7 @@ from uavspec.envs.factory import make_env
 from uavspec.envs.parallel import UavParallelEnv
 from uavspec.errors import SpecError
 from uavspec.spec._game_checks import is_game
-from uavspec.spec.loader import load_spec
+from uavspec.spec.loader import load_spec, load_spec_data
 
 ROOT = Path(__file__).resolve().parents[2]
 SPECS = ROOT / "specs"
@@ -115,7 +115,8 @@ def mutants(path: Path, n: int, seed: int) -> list[tuple[str, int, list[str]]]:
 
 
 def _committed_specs() -> list[Path]:
-    return sorted(SPECS.rglob("*.yaml"))
+    """The scenario specs (the fleet game's, without a scenario, have their own loader)."""
+    return sorted(p for p in SPECS.rglob("*.yaml") if "scenario" in load_spec_data(p)[0])
 
 
 def _is_yaml(text: str) -> bool:

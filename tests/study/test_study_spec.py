@@ -33,6 +33,12 @@ def _problems(path: Path) -> list[tuple[str, int, str]]:
 @pytest.mark.parametrize("path", SPECS, ids=lambda p: str(p.relative_to(ROOT)))
 def test_every_shipped_spec_is_valid(path: Path) -> None:
     data = load_spec_data(path)[0]
+    if "scenario" not in data:  # the fleet game's: a self-play study, or a bare game
+        from uavspec.fleet.loader import load_fleet_game
+        from uavspec.selfplay.spec import load_fleet_study
+
+        load_fleet_study(path) if "self_play" in data else load_fleet_game(path)
+        return
     game = "outcomes" in data or len(data["scenario"]["agents"]) > 1  # the multi-agent game's
     load_spec(path, several_agents=game)
 

@@ -21,7 +21,7 @@ from uavspec.selfplay.pretrain import record_teacher, run_pretrain
 from uavspec.selfplay.rollout import LearnerActor, collect
 from uavspec.selfplay.scripts import script_named
 from uavspec.selfplay.spec import load_fleet_study
-from uavspec.selfplay.update import ppo_update, unordinary
+from uavspec.selfplay.update import ppo_update
 
 
 def _net(study):  # type: ignore[no-untyped-def]
@@ -94,28 +94,6 @@ def test_the_update_reports_k_clip2_fraction_and_loss_variance() -> None:
         generator=torch.Generator().manual_seed(0),
     )
     assert plain["losses/dual_clip_fraction"] == 0.0
-
-
-def test_unordinary_by_side() -> None:
-    ratio = torch.tensor([0.7, 0.9, 1.0, 1.3, 1.3, 0.7])
-    adv = torch.tensor([-1.0, -1.0, -1.0, -1.0, 1.0, 1.0])
-    assert unordinary(ratio, adv, 0.2, "both").tolist() == [True, False, False, True, False, False]
-    assert unordinary(ratio, adv, 0.2, "above").tolist() == [
-        False,
-        False,
-        False,
-        True,
-        False,
-        False,
-    ]
-    assert unordinary(ratio, adv, 0.2, "below").tolist() == [
-        True,
-        False,
-        False,
-        False,
-        False,
-        False,
-    ]
 
 
 def test_play_games_refuses_opponents_that_do_not_cover_every_game() -> None:

@@ -16,23 +16,18 @@ import torch
 from torch import nn
 
 from uavspec.algos.common.entity_nets import EntityActorCritic, FleetBatch, LSTMState, fleet_batch
-from uavspec.algos.common.losses import dual_clip_active, ppo_policy_loss, ppo_value_loss
+from uavspec.algos.common.losses import (
+    dual_clip_active,
+    ppo_policy_loss,
+    ppo_value_loss,
+    unordinary_samples,
+)
 from uavspec.fleet.types import FleetObservation
 from uavspec.selfplay.ppo_config import FleetPPO
 from uavspec.selfplay.rollout import Samples
 
 RatioSide = Literal["both", "above", "below"]
 DiversityEpoch = Literal["last", "all", "first"]
-
-
-def unordinary(
-    ratio: torch.Tensor, advantages: torch.Tensor, clip_coef: float, side: RatioSide
-) -> torch.Tensor:
-    """(B,) bool: A < 0 and the ratio outside (1-ε, 1+ε) on ``side``."""
-    above = ratio >= 1.0 + clip_coef
-    below = ratio <= 1.0 - clip_coef
-    outside = {"both": above | below, "above": above, "below": below}[side]
-    return (advantages < 0) & outside
 
 
 def _index(samples: Samples, rows: torch.Tensor) -> tuple[FleetBatch, LSTMState | None]:
@@ -112,7 +107,7 @@ def ppo_update(
                 policy_losses.append(float(policy_loss))
                 if counts_k:
                     unordinary_count += int(
-                        unordinary(ratio, adv, config.clip_coef, diversity_side).sum()
+                        unordinary_samples(ratio, adv, config.clip_coef, diversity_side).sum()
                     )
                     diversity_count += len(rows)
             minibatches += 1

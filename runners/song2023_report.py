@@ -183,37 +183,24 @@ def ordering_rows(out: Path, league: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def rule_rows(out: Path) -> list[dict[str, Any]]:
-    """Each learned variant against each rule alone (strict wins; seeds, then games)."""
+    """Each learned variant against each rule alone (strict wins, and draws as half; seeds,
+    then games, resampled)."""
     rows = []
     for variant in variants_in(out):
+        tests = [
+            record(out, variant, s)["test_games_per_game"]["versus_rules"]
+            for s in seeds_of(out, variant)
+        ]
         for rule in RULES:
-            groups = [
-                [
-                    1.0 if w == 1.0 else 0.0
-                    for w in record(out, variant, s)["test_games_per_game"]["versus_rules"][rule][
-                        "win"
-                    ]
-                ]
-                for s in seeds_of(out, variant)
-            ]
-            points = [
-                [
-                    float(w)
-                    for w in record(out, variant, s)["test_games_per_game"]["versus_rules"][rule][
-                        "win"
-                    ]
-                ]
-                for s in seeds_of(out, variant)
-            ]
-            mean, low, high = _interval(groups)
-            p_mean, p_low, p_high = _interval(points)
+            won, low, high = _interval([_field(t[rule], "won") for t in tests])
+            points, p_low, p_high = _interval([_field(t[rule], "win") for t in tests])
             rows.append(
                 {
                     "variant": variant,
                     "rule": rule,
-                    "won": mean,
+                    "won": won,
                     "interval": [low, high],
-                    "points": p_mean,
+                    "points": points,
                     "points_interval": [p_low, p_high],
                     "beats": p_low > 0.5,
                 }

@@ -15,8 +15,9 @@ from uavspec.errors import SpecError
 from uavspec.fleet.env import BatchedFleet
 from uavspec.selfplay.evaluate import TABLE_FIELDS, panel_names, play_test_games
 from uavspec.selfplay.opponents import ScriptOpponent
-from uavspec.selfplay.play import play_games, spread
+from uavspec.selfplay.play import play_games
 from uavspec.selfplay.policy_io import build_policy, derived_seed, sizes_of
+from uavspec.selfplay.pools import spread
 from uavspec.selfplay.pretrain import record_teacher, run_pretrain
 from uavspec.selfplay.rollout import LearnerActor, collect
 from uavspec.selfplay.scripts import script_named

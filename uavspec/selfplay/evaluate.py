@@ -16,7 +16,8 @@ import torch
 from uavspec.algos.common.entity_nets import EntityActorCritic
 from uavspec.fleet.env import BatchedFleet
 from uavspec.selfplay.opponents import Opponent, PolicyOpponent, ScriptOpponent, script_opponents
-from uavspec.selfplay.play import GameResults, play_games, spread
+from uavspec.selfplay.play import GameResults, play_games
+from uavspec.selfplay.pools import spread
 from uavspec.selfplay.scripts import panel_variants, script_named
 from uavspec.selfplay.spec import FleetStudy
 

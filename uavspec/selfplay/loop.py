@@ -36,18 +36,22 @@ from uavspec.algos.common.checkpoint import load_checkpoint, save_checkpoint
 from uavspec.algos.common.entity_nets import EntityActorCritic
 from uavspec.algos.common.seeding import set_determinism
 from uavspec.fleet.env import BatchedFleet
-from uavspec.fleet.types import SIDES
 from uavspec.selfplay.archive import Archive, ArchiveEntry, PoolHistory
 from uavspec.selfplay.archiving import archive_decision, archive_due
 from uavspec.selfplay.config import PRETRAINED, SCRATCH, SELF
-from uavspec.selfplay.opponents import Opponent, PolicyOpponent, ScriptOpponent
+from uavspec.selfplay.opponents import (
+    Opponent,
+    PolicyOpponent,
+    ScriptOpponent,
+    script_opponents,
+)
 from uavspec.selfplay.play import GameResults, play_games
 from uavspec.selfplay.policy_io import (
     build_policy,
     derived_seed,
+    game_sizes,
     load_policy,
     save_policy,
-    sizes_of,
 )
 from uavspec.selfplay.pools import draw_opponents, pool_entries, pool_for
 from uavspec.selfplay.rollout import LearnerActor, collect
@@ -117,7 +121,7 @@ def gauge(study: FleetStudy, net: EntityActorCritic, seed: int, games_each: int)
     env = BatchedFleet(study.game, len(names), derived_seed(seed, 17))
     generator = torch.Generator().manual_seed(derived_seed(seed, 19))
     red = [PolicyOpponent(net, np.arange(len(names)), generator=generator)]
-    blue = Opponents(study, Archive(), Path("."), {}).of(names, net, generator, 1)
+    blue = script_opponents(study, names, side=1)
     results = play_games(env, red, blue)
     rates = win_rates(names, results)
     return float(np.mean(list(rates.values())))
@@ -138,8 +142,7 @@ class SelfPlayRun:
         self.folder = Path(folder)
         self.progress = progress
         set_determinism(study.ppo.torch_threads)
-        probe = BatchedFleet(study.game, 1, study.seed).reset()[SIDES[0]]
-        self.sizes = sizes_of(probe)
+        self.sizes = game_sizes(study.game)
         self.net = build_policy(
             self.sizes, study.ppo.net, torch.Generator().manual_seed(derived_seed(study.seed, 1))
         )

@@ -77,14 +77,3 @@ def play_games(
         stats={name: value.copy() for name, value in env.stats.items()},
         steps=steps,
     )
-
-
-def spread(names: Sequence[str], games: int) -> list[str]:
-    """``games`` opponent names spread evenly over ``names`` in order (the first get one more)."""
-    if not names:
-        raise ValueError("names must not be empty")
-    return [
-        names[i]
-        for i, part in enumerate(np.array_split(np.arange(games), len(names)))
-        for _ in part
-    ]

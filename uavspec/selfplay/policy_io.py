@@ -12,9 +12,17 @@ from uavspec.algos.common.checkpoint import load_checkpoint, save_checkpoint
 from uavspec.algos.common.entity_config import EntityNetConfig
 from uavspec.algos.common.entity_nets import EntityActorCritic, fleet_head_usage
 from uavspec.errors import CompatibilityError
+from uavspec.fleet.config import FleetGame
 from uavspec.fleet.types import FleetObservation
 
 ALGORITHM = "fleet_ppo"
+
+
+def game_sizes(game: FleetGame) -> dict[str, int]:
+    """The network's input sizes for ``game`` (from one observation of one game)."""
+    from uavspec.fleet.env import BatchedFleet
+
+    return sizes_of(BatchedFleet(game, 1, 0).reset()["red"])
 
 
 def sizes_of(obs: FleetObservation) -> dict[str, int]:

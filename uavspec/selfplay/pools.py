@@ -14,7 +14,7 @@ may also name :data:`~uavspec.selfplay.config.SELF`, the current learner.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Collection
+from collections.abc import Callable, Collection, Sequence
 
 import numpy as np
 
@@ -129,7 +129,7 @@ def draw_opponents(
                     f"{did_you_mean(name, scripts)}"
                 )
     n_scripted = scripted_games(config, num_games)
-    opponents = _spread(config.scripts, n_scripted)
+    opponents = spread(config.scripts, n_scripted)
     rest = num_games - n_scripted
     pool = [] if config.opponents == "scripted" else pool_for(config, archive)
     if not pool:
@@ -140,13 +140,16 @@ def draw_opponents(
         latest = rng.random(rest) < config.play_latest_ratio
         picks = rng.integers(len(pool), size=rest)
         return opponents + [SELF if s else pool[i] for s, i in zip(latest, picks, strict=True)]
-    return opponents + _spread(pool, rest)
+    return opponents + spread(pool, rest)
 
 
-def _spread(names: list[str], games: int) -> list[str]:
-    """``games`` games over ``names`` in contiguous blocks, sizes as ``np.array_split``."""
+def spread(names: Sequence[str], games: int) -> list[str]:
+    """``games`` games over ``names`` in contiguous blocks, in order, sizes as
+    ``np.array_split`` (the first get one more)."""
     if games == 0:
         return []
+    if not names:
+        raise UavspecError("names must not be empty when games are to be spread over them")
     sizes = [len(block) for block in np.array_split(np.arange(games), len(names))]
     return [name for name, size in zip(names, sizes, strict=True) for _ in range(size)]
 

@@ -24,18 +24,19 @@ import torch
 from uavspec.algos.common.entity_nets import EntityActorCritic, behaviour_cloning_loss, fleet_batch
 from uavspec.algos.common.seeding import set_determinism
 from uavspec.fleet.env import BatchedFleet
-from uavspec.fleet.types import SIDES, FleetObservation
+from uavspec.fleet.types import FleetObservation
 from uavspec.selfplay.archive import write_json_atomic
 from uavspec.selfplay.evaluate import versus
 from uavspec.selfplay.opponents import ScriptOpponent, script_opponents
-from uavspec.selfplay.play import play_games, spread
+from uavspec.selfplay.play import play_games
 from uavspec.selfplay.policy_io import (
     build_policy,
     derived_seed,
+    game_sizes,
     load_policy,
     save_policy,
-    sizes_of,
 )
+from uavspec.selfplay.pools import spread
 from uavspec.selfplay.scripts import script_named
 from uavspec.selfplay.spec import FleetStudy
 
@@ -145,8 +146,7 @@ def run_pretrain(study: FleetStudy, folder: Path) -> tuple[EntityActorCritic, di
     set_determinism(study.ppo.torch_threads)
     held_out = max(1, round(stage.games * stage.held_out)) if stage.held_out > 0 else 0
     train = record_teacher(study, stage.games - held_out, derived_seed(study.seed, 31))
-    probe = BatchedFleet(study.game, 1, study.seed).reset()[SIDES[0]]
-    sizes = sizes_of(probe)
+    sizes = game_sizes(study.game)
     net = build_policy(
         sizes, study.ppo.net, torch.Generator().manual_seed(derived_seed(study.seed, 1))
     )

@@ -109,7 +109,15 @@ def train(
             failed.append(f"{variant} seed {seed}")
     if failed:
         raise SystemExit(f"runs failed: {', '.join(failed)} (see their seed-S.log)")
-    return {"wall_s": time.perf_counter() - started, "jobs": jobs, "runs_s": walls}
+    commit = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True
+    )
+    return {
+        "wall_s": time.perf_counter() - started,
+        "jobs": jobs,
+        "commit": commit.stdout.strip() or None,
+        "runs_s": walls,
+    }
 
 
 def _read_lines(path: Path) -> list[dict[str, Any]]:

@@ -496,6 +496,7 @@ def render(out: Path) -> str:
         t = b["timing"]
         lines.append(
             f"- **Wall time**: {t['wall_s'] / 60:.1f} min of training with {t['jobs']} jobs"
+            + (f", on commit {t['commit']}" if t.get("commit") else "")
             + (
                 f", then {t['collect_s'] / 60:.1f} min to collect (rules against the panel, the league)."
                 if "collect_s" in t

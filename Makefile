@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 SPEC ?= specs/quickstart.yaml
 
-.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report kallstrom2020 kallstrom2020-report kallstrom2020-airstrike song2023 song2023-report clean
+.PHONY: setup run test lint typecheck unit bench bench-env bench-game bench-train quickstart-report pursuit-report sujecki2026 sujecki2026-report chen2024 chen2024-report kallstrom2020 kallstrom2020-report kallstrom2020-airstrike song2023 song2023-regime song2023-report clean
 
 setup: $(STAMP)
 
@@ -106,6 +106,10 @@ pursuit-report: setup
 # Writes reports/song2023/ (its README from the committed files: song2023-report).
 song2023: setup
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/song2023.py --jobs 2
+
+# clip vs clip2 at large updates, 3 seeds each (about 10 min, outside the study's budget).
+song2023-regime: setup
+	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/song2023.py --jobs 2 --regime
 
 song2023-report: setup
 	$(BIN)/python runners/song2023_report.py

@@ -15,8 +15,11 @@
    (the main variant's final policies and the seed-0 clone) and ``timing.json``.
 3. **Render** ``OUT/README.md`` and ``OUT/plots/`` with ``runners/song2023_report.py``.
 
+``--regime`` trains the clip vs clip2 pair at large updates (``pbdb_hot``, ``pbdb_clip_hot``)
+instead, outside the study's budget, and collects only their results (``make song2023-regime``).
+
 Usage: python runners/song2023.py [--seeds 0 1 2] [--jobs 2] [--variants pbdb ...]
-       [--runs runs/song2023] [--out reports/song2023] [--collect-only] [--quick]
+       [--runs runs/song2023] [--out reports/song2023] [--collect-only] [--quick] [--regime]
 """
 
 from __future__ import annotations
@@ -48,6 +51,8 @@ VARIANTS = (
     "scripted",
     "pbdb_scratch",
 )
+REGIME = ("pbdb_hot", "pbdb_clip_hot")
+"""clip vs clip2 at large updates (``--regime``): run apart from the study and its budget."""
 RULES = ("air_to_air_cooperative", "joint_air_defence")
 RULE_PANEL_GAMES = 1000  # each rule against the panel (Table 2's first two columns)
 LEAGUE_GAMES = 16  # per ordered pairing (12 entrants: 132 pairings)
@@ -127,6 +132,20 @@ def _read_lines(path: Path) -> list[dict[str, Any]]:
 def collect(
     runs: Path, out: Path, variants: list[str], seeds: list[int], timing: dict[str, Any] | None
 ) -> None:
+    collect_results(runs, out, variants, seeds)
+    first = seeds[0]
+    if (run_dir(runs, MAIN, first) / "pretrain" / "policy.pt").is_file():
+        shutil.copy(
+            run_dir(runs, MAIN, first) / "pretrain" / "policy.pt",
+            out / "checkpoints" / f"pretrained-seed{first}.pt",
+        )
+    if timing is not None:
+        (out / "timing.json").write_text(json.dumps(timing, indent=2) + "\n", encoding="utf-8")
+
+
+def collect_results(runs: Path, out: Path, variants: list[str], seeds: list[int]) -> None:
+    """Each run's results, tests, curve and archive (and the main variant's pool history and
+    final policy) into ``out``."""
     for folder in ("results", "archives", "checkpoints"):
         (out / folder).mkdir(parents=True, exist_ok=True)
     for variant in variants:
@@ -151,14 +170,6 @@ def collect(
                     out / "archives" / f"{name}-pool_history.json",
                 )
                 shutil.copy(run / "self_play" / "final.pt", out / "checkpoints" / f"{name}.pt")
-    first = seeds[0]
-    if (run_dir(runs, MAIN, first) / "pretrain" / "policy.pt").is_file():
-        shutil.copy(
-            run_dir(runs, MAIN, first) / "pretrain" / "policy.pt",
-            out / "checkpoints" / f"pretrained-seed{first}.pt",
-        )
-    if timing is not None:
-        (out / "timing.json").write_text(json.dumps(timing, indent=2) + "\n", encoding="utf-8")
 
 
 def rules_against_panel(out: Path, games: int) -> None:
@@ -199,11 +210,26 @@ def main() -> int:
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS)
+    p.add_argument(
+        "--regime",
+        action="store_true",
+        help="train and collect only the clip vs clip2 pair at large updates "
+        f"({', '.join(REGIME)}): their results and timing-regime.json; the study's other "
+        "files are left as they are",
+    )
     p.add_argument("--runs", type=Path, default=ROOT / "runs" / "song2023")
     p.add_argument("--out", type=Path, default=ROOT / "reports" / "song2023")
     p.add_argument("--collect-only", action="store_true")
     p.add_argument("--quick", action="store_true", help="every run with --quick (a smoke test)")
     args = p.parse_args()
+    if args.regime:
+        if not args.collect_only:
+            timing = train(args.runs, list(REGIME), args.seeds, args.jobs, args.quick)
+            path = args.out / "timing-regime.json"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(json.dumps(timing, indent=2) + "\n", encoding="utf-8")
+        collect_results(args.runs, args.out, list(REGIME), args.seeds)
+        return _render(args.out)
     timing = None
     if not args.collect_only:
         timing = train(args.runs, args.variants, args.seeds, args.jobs, args.quick)
@@ -216,9 +242,12 @@ def main() -> int:
     if timing is not None:
         timing["collect_s"] = time.perf_counter() - started
         (args.out / "timing.json").write_text(json.dumps(timing, indent=2) + "\n", encoding="utf-8")
-    return subprocess.call(
-        [sys.executable, str(ROOT / "runners" / "song2023_report.py"), "--out", str(args.out)]
-    )
+    return _render(args.out)
+
+
+def _render(out: Path) -> int:
+    report = ROOT / "runners" / "song2023_report.py"
+    return subprocess.call([sys.executable, str(report), "--out", str(out)])
 
 
 if __name__ == "__main__":

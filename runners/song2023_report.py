@@ -208,29 +208,33 @@ def rule_rows(out: Path) -> list[dict[str, Any]]:
     return rows
 
 
-def clip_rows(out: Path) -> dict[str, Any] | None:
-    """clip (pbdb_clip) against clip2 (pbdb), paired by seed: the policy-loss variance (mean
+REGIME = ("pbdb_hot", "pbdb_clip_hot")
+"""clip2 and clip at large updates (``runners/song2023.py --regime``), outside the study."""
+
+
+def clip_rows(out: Path, clip2: str = "pbdb", clip: str = "pbdb_clip") -> dict[str, Any] | None:
+    """The variant ``clip`` against ``clip2``, paired by seed: the policy-loss variance (mean
     over rounds of each round's variance over its minibatches) and the win rate."""
-    seeds = sorted(set(seeds_of(out, "pbdb")) & set(seeds_of(out, "pbdb_clip")))
+    seeds = sorted(set(seeds_of(out, clip2)) & set(seeds_of(out, clip)))
     if not seeds:
         return None
     var = {
         v: [fmean(record(out, v, s)["by_round"]["policy_loss_var"]) for s in seeds]
-        for v in ("pbdb", "pbdb_clip")
+        for v in (clip2, clip)
     }
-    ratios = [c / d for c, d in zip(var["pbdb_clip"], var["pbdb"], strict=True)]
-    dual = [fmean(record(out, "pbdb", s)["by_round"]["dual_clip_fraction"]) for s in seeds]
+    ratios = [c / d for c, d in zip(var[clip], var[clip2], strict=True)]
+    dual = [fmean(record(out, clip2, s)["by_round"]["dual_clip_fraction"]) for s in seeds]
     diff, low, high = difference_interval(
-        panel_groups(out, "pbdb", "won"),
-        panel_groups(out, "pbdb_clip", "won"),
-        resamples=RESAMPLES,
-        seed=0,
+        panel_groups(out, clip2, "won"), panel_groups(out, clip, "won"), resamples=RESAMPLES, seed=0
     )
     return {
-        "seeds": seeds, "variance": var, "ratios": ratios,
-        "lower_on_every_seed": all(d < c for c, d in zip(var["pbdb_clip"], var["pbdb"], strict=True)),
+        "variants": {"clip2": clip2, "clip": clip},
+        "seeds": seeds, "variance": {"clip2": var[clip2], "clip": var[clip]}, "ratios": ratios,
+        "lower_on_every_seed": all(d < c for c, d in zip(var[clip], var[clip2], strict=True)),
         "dual_clip_fraction": dual, "win_difference": diff, "win_interval": [low, high],
         "win_verdict": _verdict(low, high),
+        "win_rates": {"clip2": fmean(map(fmean, panel_groups(out, clip2, "won"))),
+                      "clip": fmean(map(fmean, panel_groups(out, clip, "won")))},
     }  # fmt: skip
 
 
@@ -269,17 +273,19 @@ def _save(fig: Any, path: Path) -> Path:
     return path
 
 
-def policy_loss_plot(out: Path, plots: Path) -> Path | None:
+def policy_loss_plot(
+    out: Path, plots: Path, clip2: str = "pbdb", clip: str = "pbdb_clip", name: str = "policy_loss"
+) -> Path | None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    if not (seeds_of(out, "pbdb") and seeds_of(out, "pbdb_clip")):
+    if not (seeds_of(out, clip2) and seeds_of(out, clip)):
         return None
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
-    for variant, colour in (("pbdb_clip", "tab:red"), ("pbdb", "tab:blue")):
-        label = "clip" if variant == "pbdb_clip" else "clip2 (τ = 3)"
+    for variant, colour in ((clip, "tab:red"), (clip2, "tab:blue")):
+        label = "clip" if variant == clip else "clip2 (τ = 3)"
         for k, key in enumerate(("policy_loss", "policy_loss_var")):
             series = np.array(
                 [record(out, variant, s)["by_round"][key] for s in seeds_of(out, variant)]
@@ -302,7 +308,7 @@ def policy_loss_plot(out: Path, plots: Path) -> Path | None:
     )
     axes[0].legend()
     fig.tight_layout()
-    return _save(fig, plots / "policy_loss.png")
+    return _save(fig, plots / f"{name}.png")
 
 
 def reward_plot(out: Path, plots: Path) -> Path:
@@ -448,9 +454,11 @@ def render(out: Path) -> str:
     orderings = ordering_rows(out, league)
     rules = rule_rows(out)
     clip = clip_rows(out)
+    regime = clip_rows(out, *REGIME)
     clone = cloning(out)
     b = budget(out)
     policy_loss_plot(out, plots)
+    policy_loss_plot(out, plots, *REGIME, name="policy_loss_large_updates")
     reward_plot(out, plots)
     league_plot(out, plots, league)
     seeds = {v: seeds_of(out, v) for v in variants_in(out)}
@@ -461,6 +469,7 @@ def render(out: Path) -> str:
         "orderings": orderings,
         "rules": rules,
         "clip": clip,
+        "clip_large_updates": regime,
         "cloning": clone,
         "budget": b,
     }
@@ -538,6 +547,12 @@ def render(out: Path) -> str:
         lines.append(
             f"| ... at no loss of win rate | clip2 − clip {100 * clip['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] | {'holds' if lo > -0.05 else 'not shown'} (no loss: lower end above −5 points) |"
         )
+    if regime is not None:
+        ratio = fmean(regime["ratios"])
+        lo, hi = regime["win_interval"]
+        lines.append(
+            f"| ... at large updates (learning rate × 10, 8 epochs: the bound binds) | clip / clip2 = {ratio:.2f} on average; lower on every seed: {'yes' if regime['lower_on_every_seed'] else 'no'}; clip2 − clip {100 * regime['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] | {'holds' if regime['lower_on_every_seed'] and lo > -0.05 else 'not shown'} |"
+        )
     if clone is not None:
         bc, sc = clone["bc_reaches"], clone["scratch_reaches"]
         sooner = bc is not None and (sc is None or bc < sc)
@@ -568,13 +583,31 @@ def render(out: Path) -> str:
                   "| seed | variance, clip | variance, clip2 | clip / clip2 |", "|---|---|---|---|"]  # fmt: skip
         for s, c, d, q in zip(
             clip["seeds"],
-            clip["variance"]["pbdb_clip"],
-            clip["variance"]["pbdb"],
+            clip["variance"]["clip"],
+            clip["variance"]["clip2"],
             clip["ratios"],
             strict=True,
         ):
             lines.append(f"| {s} | {c:.3g} | {d:.3g} | {q:.2f} |")
         lines += ["", "![policy loss](plots/policy_loss.png)", ""]
+    if regime is not None:
+        rates = regime["win_rates"]
+        lines += ["## clip and clip2 at large updates", "",
+                  "The same pair with ten times the learning rate (3e-3) and 8 epochs per round",
+                  "(`specs/song2023/pbdb_hot.yaml`, `pbdb_clip_hot.yaml`; `make song2023-regime`, outside the",
+                  "study's budget), where the ratios run far: clip2's bound set the loss of "
+                  f"{fmean(regime['dual_clip_fraction']):.2g} of the samples on average.",
+                  f"Win rate against the panel: clip2 {100 * rates['clip2']:.1f} %, clip {100 * rates['clip']:.1f} % (seed means).", "",
+                  "| seed | variance, clip | variance, clip2 | clip / clip2 |", "|---|---|---|---|"]  # fmt: skip
+        for s, c, d, q in zip(
+            regime["seeds"],
+            regime["variance"]["clip"],
+            regime["variance"]["clip2"],
+            regime["ratios"],
+            strict=True,
+        ):
+            lines.append(f"| {s} | {c:.3g} | {d:.3g} | {q:.2f} |")
+        lines += ["", "![policy loss at large updates](plots/policy_loss_large_updates.png)", ""]
     lines += ["## Training (Fig. 5)", "", "![reward](plots/reward.png)", ""]
     if clone is not None:
         h = clone["held_out"]
@@ -606,7 +639,7 @@ def render(out: Path) -> str:
               "The same seed gives the same pool history: `tests/selfplay/test_selfplay_loop.py` compares two",
               "runs' archives and histories file for file, and a run resumed after a round with one run",
               "straight through.", ""]  # fmt: skip
-    lines += reading(out, cells, orderings, clip, overlap)
+    lines += reading(out, cells, orderings, clip, overlap, regime)
     lines += differences()
     return "\n".join(lines) + "\n"
 
@@ -617,6 +650,7 @@ def reading(
     orderings: list[dict[str, Any]],
     clip: dict[str, Any] | None,
     overlap: dict[str, Any] | None,
+    regime: dict[str, Any] | None = None,
 ) -> list[str]:
     """What the numbers say about the claims that did not hold, from the numbers."""
     lines = ["## Reading", ""]
@@ -648,6 +682,14 @@ def reading(
             f" ({fmean(clip['ratios']):.2f}) measures run-to-run noise. The bound can only matter where ratios run far,",
             "  with larger steps or more epochs per round; this budget does not reach that regime.",
         ]
+        if regime is not None:
+            lo, hi = regime["win_interval"]
+            shown = regime["lower_on_every_seed"]
+            lines += [
+                f"  At large updates (learning rate × 10, 8 epochs) the bound set {fmean(regime['dual_clip_fraction']):.2g} of the losses, and clip's",
+                f"  variance was {fmean(regime['ratios']):.2f} times clip2's on average ({'lower on every seed' if shown else 'not lower on every seed'});",
+                f"  clip2 − clip won {100 * regime['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] against the panel.",
+            ]
     lines.append("")
     return lines
 

@@ -107,7 +107,7 @@ pursuit-report: setup
 song2023: setup
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/song2023.py --jobs 2
 
-# clip vs clip2 at large updates, 3 seeds each (about 10 min, outside the study's budget).
+# clip vs clip2 at large updates: 6 runs (3 seeds each), outside the study's budget.
 song2023-regime: setup
 	OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 $(BIN)/python runners/song2023.py --jobs 2 --regime
 

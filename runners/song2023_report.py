@@ -440,6 +440,16 @@ def selection_overlap(out: Path) -> dict[str, Any] | None:
     }
 
 
+def _regime_timing(out: Path) -> list[str]:
+    path = out / "timing-regime.json"
+    if not path.is_file():
+        return []
+    t = _load(path)
+    return [
+        f"The six runs took {t['wall_s'] / 60:.1f} min with {t['jobs']} jobs at commit {t['commit']} (`timing-regime.json`)."
+    ]
+
+
 def budget(out: Path) -> dict[str, Any]:
     first = record(out, "pbdb", seeds_of(out, "pbdb")[0])
     timing = _load(out / "timing.json") if (out / "timing.json").is_file() else None
@@ -548,10 +558,14 @@ def render(out: Path) -> str:
             f"| ... at no loss of win rate | clip2 − clip {100 * clip['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] | {'holds' if lo > -0.05 else 'not shown'} (no loss: lower end above −5 points) |"
         )
     if regime is not None:
-        ratio = fmean(regime["ratios"])
+        ratios = ", ".join(f"{q:.2f}" for q in regime["ratios"])
         lo, hi = regime["win_interval"]
+        lower = regime["lower_on_every_seed"]
         lines.append(
-            f"| ... at large updates (learning rate × 10, 8 epochs: the bound binds) | clip / clip2 = {ratio:.2f} on average; lower on every seed: {'yes' if regime['lower_on_every_seed'] else 'no'}; clip2 − clip {100 * regime['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] | {'holds' if regime['lower_on_every_seed'] and lo > -0.05 else 'not shown'} |"
+            f"| clip2 has a lower policy-loss variance than clip, at large updates (learning rate × 10, 8 epochs) | clip / clip2 = {ratios} (seeds); lower on every seed: {'yes' if lower else 'no'} | {'holds' if lower else 'not shown'} |"
+        )
+        lines.append(
+            f"| ... at no loss of win rate, at large updates | clip2 − clip {100 * regime['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] | {'holds' if lo > -0.05 else 'not shown'} (no loss: lower end above −5 points) |"
         )
     if clone is not None:
         bc, sc = clone["bc_reaches"], clone["scratch_reaches"]
@@ -597,7 +611,8 @@ def render(out: Path) -> str:
                   "(`specs/song2023/pbdb_hot.yaml`, `pbdb_clip_hot.yaml`; `make song2023-regime`, outside the",
                   "study's budget), where the ratios run far: clip2's bound set the loss of "
                   f"{fmean(regime['dual_clip_fraction']):.2g} of the samples on average.",
-                  f"Win rate against the panel: clip2 {100 * rates['clip2']:.1f} %, clip {100 * rates['clip']:.1f} % (seed means).", "",
+                  f"Win rate against the panel: clip2 {100 * rates['clip2']:.1f} %, clip {100 * rates['clip']:.1f} % (seed means).",
+                  *_regime_timing(out), "",
                   "| seed | variance, clip | variance, clip2 | clip / clip2 |", "|---|---|---|---|"]  # fmt: skip
         for s, c, d, q in zip(
             regime["seeds"],
@@ -687,8 +702,9 @@ def reading(
             shown = regime["lower_on_every_seed"]
             lines += [
                 f"  At large updates (learning rate × 10, 8 epochs) the bound set {fmean(regime['dual_clip_fraction']):.2g} of the losses, and clip's",
-                f"  variance was {fmean(regime['ratios']):.2f} times clip2's on average ({'lower on every seed' if shown else 'not lower on every seed'});",
-                f"  clip2 − clip won {100 * regime['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] against the panel.",
+                f"  variance was {', '.join(f'{q:.2f}' for q in regime['ratios'])} times clip2's on the seeds ({'lower on every seed' if shown else 'not lower on every seed'});",
+                f"  clip2 − clip won {100 * regime['win_difference']:+.1f} points [{100 * lo:+.1f}, {100 * hi:+.1f}] against the panel: the bound steadies the",
+                "  updates where they are large, and three seeds cannot tell whether that costs or gains win rate.",
             ]
     lines.append("")
     return lines

@@ -498,12 +498,12 @@ def _analysis(results: dict[str, Any], peer_rate: float) -> list[str]:
         "",
         "What would close the distance to the practical limit (millions of env-steps/s here):",
         "",
-        "1. Dynamics: the kernel is scalar per env and bound by its instruction count, not "
-        "by latency (stepping a block of envs inner step by inner step, so that independent "
-        "envs overlap, measured no faster): per inner step seven square roots, a few "
-        "divisions, an atan2 and some 300 other operations. Laying the state out as "
-        "structure-of-arrays and stepping 4-8 envs per SIMD register would give several x; "
-        "float32 doubles the lanes. All `action_repeat` physics steps of a decision already "
+        "1. Dynamics: the kernel steps blocks of envs in SIMD lanes (structure of arrays, "
+        "4-8 float64 per register); per env and inner step it still does seven square roots "
+        "and a few divisions (exact IEEE operations, which the vector units do at a fraction "
+        "of the rate of the rest), an atan2 from the C library in a scalar loop (the same "
+        "bits as before) and some 300 other operations. float32 would double the lanes but "
+        "change the numbers. All `action_repeat` physics steps of a decision already "
         "run in one kernel call (`Dynamics.step_path`, the wind of each physics step "
         "passed along), and the quaternion update takes its half-angle series in θ² (no "
         "square root). Trading the atan2 of the tilt error or the rotor square roots for "

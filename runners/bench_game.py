@@ -442,11 +442,14 @@ def _reading(res: dict[str, Any]) -> list[str]:
         f"{quad['dynamics'] * 1e3:.2f} ms of the {quad['step'] * 1e3:.2f} ms step "
         f"({quad['dynamics'] / quad['step']:.0%}), {quad['dynamics'] / inner * 1e9:.0f} ns per "
         "agent and inner step (10 inner steps of cascaded PID, rotor lag and rigid body per "
-        "decision, one env at a time in a numba kernel); the rest of the game costs "
+        "decision, the envs in SIMD lanes of a numba kernel); the rest of the game costs "
         f"{(quad['step'] - quad['dynamics']) * 1e3:.2f} ms, about what the point masses' "
-        f"whole step costs ({point['step'] * 1e3:.2f} ms). Faster quadrotor games need a "
-        "faster kernel (several envs per SIMD register, see `reports/bench/env.md`), not less "
-        "game overhead.",
+        f"whole step costs ({point['step'] * 1e3:.2f} ms). "
+        + (
+            "Faster quadrotor games need a faster kernel, not less game overhead."
+            if quad["dynamics"] > quad["step"] / 2
+            else "Faster quadrotor games now need less game overhead more than a faster kernel."
+        ),
         f"- Point masses at N = {PROFILE_N}: no part dominates; the physics kernel is "
         f"{point['dynamics'] * 1e3:.2f} ms, and the time is spread over a dozen parts of "
         "0.1-0.5 ms, each a handful of numpy calls over (N, 3) arrays per agent, and the "

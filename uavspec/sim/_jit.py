@@ -2,8 +2,10 @@
 
 The quadrotor step (:mod:`uavspec.sim.dynamics._quadrotor_kernel`) and the ray casts and
 clearances (:mod:`uavspec.sim._geometry_kernel`) exist twice: as readable batched numpy (the
-reference, in ``quadrotor.py`` and ``geometry.py``) and as numba kernels that loop over envs
-and compute each env on its own (the default, the same equations to rounding, ~1e-12).
+reference, in ``quadrotor.py`` and ``geometry.py``) and as numba kernels that compute each
+env on its own (the default, the same equations to rounding, ~1e-12): the ray casts one env
+at a time, the quadrotor a block of envs at a time, one per SIMD lane (the helpers at the end
+of this module keep its loops vectorisable and its library calls those of the C library).
 The point mass's steps and body (:mod:`uavspec.sim.dynamics._point_mass_kernel`) and the
 world-frame kinematic sensors (:mod:`uavspec.sensors._world_kernel`) have kernels too, written
 operation by operation as their numpy paths, so they give the same numbers bit for bit (the
@@ -30,6 +32,7 @@ each parallel call into a wait of a scheduler tick (milliseconds).
 
 from __future__ import annotations
 
+import math
 import os
 import threading
 from collections.abc import Callable, Iterator
@@ -45,6 +48,7 @@ PARALLEL_MIN_ENVS = 256
 
 try:
     import numba
+    from numba.np.unsafe.ndarray import to_fixed_tuple as _numba_to_fixed_tuple
 except ImportError:  # pragma: no cover - numba is a dependency; the reference still works
     numba = None  # type: ignore[assignment]
 
@@ -164,3 +168,70 @@ def njit(
 
 prange: Callable[..., Any] = range if numba is None else numba.prange
 """``numba.prange``: split over threads inside a parallel kernel, ``range`` elsewhere."""
+
+
+def _to_fixed_tuple(array: Any, length: int) -> tuple[float, ...]:
+    return tuple(array[:length])
+
+
+to_fixed_tuple: Callable[..., Any] = _to_fixed_tuple if numba is None else _numba_to_fixed_tuple
+"""``to_fixed_tuple(array, length)``: the first ``length`` (a compile-time constant) entries of
+a 1-D array as a tuple, inside a kernel (numba's ``to_fixed_tuple``). Indexed with constants,
+the tuple's values stay in registers: no loads that LLVM must assume may alias a store."""
+
+
+def _llvm_sqrt() -> Callable[..., Any]:
+    """``math.sqrt`` inside a kernel as LLVM's ``llvm.sqrt`` intrinsic (the instruction)."""
+    from numba.core import types
+    from numba.cpython.mathimpl import call_fp_intrinsic
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def sqrt(typingctx: Any, x: Any) -> Any:
+        def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+            return call_fp_intrinsic(builder, "llvm.sqrt.f64", args)
+
+        return types.float64(types.float64), codegen
+
+    return cast(Callable[..., Any], sqrt)
+
+
+def _c_call(name: str, arity: int) -> Callable[..., Any]:
+    """The C library's float64 function ``name`` of ``arity`` (1 or 2) arguments inside a kernel,
+    declared without numba's "pure" attributes: LLVM then takes it as a call that may set
+    errno, and never vectorises it."""
+    from llvmlite import ir
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        fnty = ir.FunctionType(ir.DoubleType(), [ir.DoubleType()] * arity)
+        return builder.call(cgutils.get_or_insert_function(builder.module, fnty, name), args)
+
+    if arity == 1:
+
+        @intrinsic
+        def call(typingctx: Any, x: Any) -> Any:
+            return types.float64(types.float64), codegen
+
+    else:
+
+        @intrinsic
+        def call(typingctx: Any, y: Any, x: Any) -> Any:
+            return types.float64(types.float64, types.float64), codegen
+
+    return cast(Callable[..., Any], call)
+
+
+sqrt: Callable[..., Any] = math.sqrt if numba is None else _llvm_sqrt()
+"""``sqrt(x)`` of a float64 in a kernel: the correctly rounded square root, as the C library's
+``sqrt`` that ``math.sqrt`` calls, but as an LLVM intrinsic rather than a call, which LLVM
+vectorises (it keeps the call where it cannot prove ``x >= 0``: one that may set errno)."""
+
+c_atan2: Callable[..., Any] = math.atan2 if numba is None else _c_call("atan2", 2)
+c_cos: Callable[..., Any] = math.cos if numba is None else _c_call("cos", 1)
+c_sin: Callable[..., Any] = math.sin if numba is None else _c_call("sin", 1)
+"""``math.atan2``, ``math.cos``, ``math.sin`` in a kernel that must give the C library's bits
+in a loop LLVM would otherwise vectorise: numba marks the library functions pure, so LLVM may
+vectorise a loop of them, into calls of a vector library's versions (Intel SVML, which numba
+uses where it is installed), whose results differ in the last bits."""

@@ -15,9 +15,10 @@ the body frame, products of 3-vectors element-wise)::
 controller on the current state, the motor lag, then one semi-implicit Euler step.
 
 Backends (:mod:`uavspec.sim._jit`): by default ``step`` runs the compiled kernel
-:mod:`uavspec.sim.dynamics._quadrotor_kernel` (all inner steps of each env in one loop, the
-same equations to ~1e-12); with the ``numpy`` backend it runs the batched numpy code below,
-the readable reference. ``Quadrotor(config, backend=...)`` fixes the choice for one instance.
+:mod:`uavspec.sim.dynamics._quadrotor_kernel` (all inner steps of all envs in one call, the
+envs in blocks of SIMD lanes, the same equations to ~1e-12); with the ``numpy`` backend it runs
+the batched numpy code below, the readable reference. ``Quadrotor(config, backend=...)`` fixes
+the choice for one instance.
 
 Control modes (``control``), every channel in [-1, 1] (``u`` below), ``T_h = m g`` the hover
 thrust, ``c = max(R_zz, 0.5)`` the cosine of the tilt (compensation capped at 60°)::

@@ -20,7 +20,8 @@ holds for the calling thread only, so sims with different backends can step side
 Without numba installed the numpy reference runs.
 
 Kernels are compiled on first use and cached on disk (``cache=True``), so only the first run
-after an install or an edit pays the compile time (seconds).
+after an install or an edit pays the compile time (seconds; the quadrotor step, compiled once
+per control mode used, up to half a minute each).
 
 Threads: kernels run on the calling thread unless ``UAVSPEC_SIM_THREADS`` (or
 :func:`set_threads`) asks for more; then batches of at least ``PARALLEL_MIN_ENVS`` envs are

@@ -3,6 +3,7 @@ bounds and action masks that follow the rules (re-derived here unit by unit)."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import replace
 
 import numpy as np
@@ -13,9 +14,18 @@ from uavspec.fleet._tables import wrap
 from uavspec.fleet.config import FleetGame
 from uavspec.fleet.observe import ENTITY_FEATURES, SCALAR_FEATURES, observe, sample_commands
 from uavspec.fleet.types import ATTACK, FIGHTER, FIGHTER_ACTIONS, SHIP_ACTIONS, FleetState
+from uavspec.sim import _jit
 
 GAME = FleetGame()
+
 US = GAME.side.units
+
+
+@pytest.fixture(autouse=True, params=_jit.BACKENDS)
+def backend(request: pytest.FixtureRequest) -> Iterator[str]:
+    """Every test on the compiled kernels and on the numpy reference."""
+    with _jit.use_backend(request.param):
+        yield request.param
 
 
 @pytest.fixture(scope="module")

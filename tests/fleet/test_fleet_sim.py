@@ -3,6 +3,7 @@ commands, frozen games, determinism and batched games equal to single ones."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import fields
 
 import numpy as np
@@ -15,10 +16,18 @@ from uavspec.fleet._weapons import kill_probability
 from uavspec.fleet.config import FleetGame
 from uavspec.fleet.observe import observe, sample_commands
 from uavspec.fleet.types import ATTACK, MACRO_ACTIONS, PATROL, FleetState
+from uavspec.sim import _jit
 
 A = {name: code for code, name in enumerate(MACRO_ACTIONS)}
 GAME = FleetGame()
 RNG = np.random.default_rng
+
+
+@pytest.fixture(autouse=True, params=_jit.BACKENDS)
+def backend(request: pytest.FixtureRequest) -> Iterator[str]:
+    """Every test on the compiled kernels and on the numpy reference."""
+    with _jit.use_backend(request.param):
+        yield request.param
 
 
 SHARED = ("kind", "role", "side")

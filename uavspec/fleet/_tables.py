@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import lru_cache, wraps
+from typing import TypeVar
 
 import numpy as np
 
@@ -12,6 +14,28 @@ from uavspec.fleet.types import CARRIER, DESTROYER, FIGHTER
 
 AA, AS, SAM = 0, 1, 2
 """Missile kinds (``m_kind``, ``weapon``): air-to-air, anti-ship, surface-to-air."""
+
+R = TypeVar("R")
+
+
+def per_game(fn: Callable[[FleetGame], R]) -> Callable[[FleetGame], R]:
+    """``fn(game)`` cached: by the game object first (a game is frozen, and hashing one walks
+    all its fields, which costs more than a simulator call at small N), then by its value."""
+    by_value = lru_cache(maxsize=32)(fn)
+    recent: dict[int, tuple[FleetGame, R]] = {}
+
+    @wraps(fn)
+    def cached(game: FleetGame) -> R:
+        hit = recent.get(id(game))
+        if hit is not None and hit[0] is game:
+            return hit[1]
+        value = by_value(game)
+        if len(recent) >= 64:
+            recent.clear()
+        recent[id(game)] = (game, value)  # holding the game keeps its id from being reused
+        return value
+
+    return cached
 
 
 @dataclass(frozen=True)
@@ -59,7 +83,7 @@ def _one_side(game: FleetGame) -> tuple[np.ndarray, np.ndarray]:
     return np.array(kind, np.int64), np.array(role, np.int64)
 
 
-@lru_cache(maxsize=32)
+@per_game
 def tables(game: FleetGame) -> Tables:
     """The per-unit constants of ``game`` (cached: a game is frozen)."""
     kind1, role1 = _one_side(game)

@@ -12,7 +12,7 @@ from uavspec.fleet._tables import SAM, Tables, wrap
 from uavspec.fleet.types import ATTACK, FIGHTER, MACRO_ACTIONS, FleetState
 
 AVOID = MACRO_ACTIONS.index("avoid")
-_IMPACT_EPS = 1e-9  # [s]: a missile whose time to impact is below this hits
+IMPACT_EPS = 1e-9  # [s]: a missile whose time to impact is below this hits
 
 
 def kill_probability(
@@ -99,7 +99,7 @@ def fly(t: Tables, s: FleetState, dt: float, uniform: np.ndarray) -> None:
     s.m_x[...] = np.where(active, s.m_x + (_gather(s.x, tgt) - s.m_x) * frac, s.m_x)
     s.m_y[...] = np.where(active, s.m_y + (_gather(s.y, tgt) - s.m_y) * frac, s.m_y)
     s.m_time[...] = np.where(active, s.m_time - dt, s.m_time)
-    impact = active & (s.m_time <= _IMPACT_EPS)
+    impact = active & (s.m_time <= IMPACT_EPS)
     decoyed = (_gather(s.mode, tgt) == AVOID) & (_gather(s.decoy_time, tgt) > 0)
     p = s.m_p_kill * np.where(decoyed, t.w_decoy[s.m_kind], 1.0)
     hit = impact & _gather(s.alive, tgt) & (uniform < p)

@@ -13,15 +13,19 @@ seen unit, ``decoy`` (a decoy out), ``incoming`` (missiles flying at it, min(cou
 ``alive``. Scalars, in :data:`SCALAR_NAMES` order: the time left / the time limit, the score
 difference and each side's score over ``(1 + loss_factor) ·`` a side's points, own and enemy
 carriers, destroyers and fighters alive as fractions, own and enemy missiles in flight / slots.
+
+:func:`observe` runs a compiled kernel (:mod:`._observe_kernel`, the same numbers bit for bit)
+unless the simulator backend is ``"numpy"`` (:mod:`uavspec.sim._jit`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from uavspec.fleet import _observe_kernel
 from uavspec.fleet._tables import tables
 from uavspec.fleet.config import FleetGame
-from uavspec.fleet.sim import attack_allowed, unit_allowed
+from uavspec.fleet.sim import attack_allowed, kernel_tables, unit_allowed
 from uavspec.fleet.types import (
     CARRIER,
     DESTROYER,
@@ -32,6 +36,7 @@ from uavspec.fleet.types import (
     FleetObservation,
     FleetState,
 )
+from uavspec.sim import _jit
 
 __all__ = [
     "ENTITY_FEATURES",
@@ -149,6 +154,8 @@ def observe(
     every command they allow is carried out by :func:`~uavspec.fleet.sim.transition`."""
     if side not in (0, 1):
         raise ValueError(f"side must be 0 (red) or 1 (blue), but got side={side}")
+    if _jit.backend() == "numba":
+        return _compiled_observe(game, state, side, detected)
     t = tables(game)
     us = t.u_side
     order = np.concatenate([np.arange(us) + side * us, np.arange(us) + (1 - side) * us])
@@ -165,6 +172,19 @@ def observe(
         type_mask=type_mask,
         unit_mask=unit_mask,
         target_mask=attack_allowed(game, state, side, detected),
+    )
+
+
+def _compiled_observe(
+    game: FleetGame, s: FleetState, side: int, detected: np.ndarray
+) -> FleetObservation:
+    """:func:`observe` by :func:`_observe_kernel.observation`."""
+    k = kernel_tables(game)
+    units = (s.x, s.y, s.heading, s.speed, s.alive, s.hits, s.mode, s.ammo, s.decoys, s.cooldown)
+    rest = (s.decoy_time, s.m_active, s.m_target, s.m_shooter, s.time, s.score)
+    seen = np.ascontiguousarray(detected)
+    return FleetObservation(
+        *_observe_kernel.observation(k.params, k.ints, k.floats, side, seen, *units, *rest)
     )
 
 

@@ -17,6 +17,11 @@ side or of the wrong kind for the fighter's weapon, or by a fighter without ammu
 :func:`attack_allowed`, which the observation's masks use too). Only commands that are not
 an (N, 3) integer array raise (a ``ValueError``: a caller's bug, not a player's move). Games that
 are done are returned unchanged.
+
+:func:`transition`, :func:`detected`, :func:`unit_allowed` and :func:`attack_allowed` run
+compiled kernels (:mod:`._step_kernel`) unless the simulator backend is ``"numpy"``
+(:mod:`uavspec.sim._jit`); the numpy functions here are the reference, which the kernels follow
+to the last bit.
 """
 
 from __future__ import annotations
@@ -27,9 +32,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uavspec.fleet import _motion, _weapons
+from uavspec.fleet import _motion, _step_kernel, _weapons
 from uavspec.fleet._motion import LOITER_RADIUS, patrol_centres
-from uavspec.fleet._tables import AA, AS, Tables, tables, wrap
+from uavspec.fleet._tables import AA, AS, Tables, per_game, tables, wrap
 from uavspec.fleet.config import FleetGame
 from uavspec.fleet.types import (
     ATTACK,
@@ -41,6 +46,7 @@ from uavspec.fleet.types import (
     Commands,
     FleetState,
 )
+from uavspec.sim import _jit
 
 __all__ = [
     "DECOY_SECONDS",
@@ -88,8 +94,13 @@ def _draw(rng: Rng, n: int, shape: tuple[int, ...], normal: bool = False) -> np.
         return rng.standard_normal((n, *shape)) if normal else rng.random((n, *shape))
     if len(rng) != n:
         raise ValueError(f"rng must hold one Generator per game ({n}), but got len(rng)={len(rng)}")
-    draw = [g.standard_normal(shape) if normal else g.random(shape) for g in rng]
-    return np.stack(draw).reshape(n, *shape)
+    out = np.empty((n, *shape))
+    for g, row in zip(rng, out, strict=True):  # each fills its row as it would a new array
+        if normal:
+            g.standard_normal(out=row)
+        else:
+            g.random(out=row)
+    return out
 
 
 def initial(game: FleetGame, n: int, rng: Rng) -> FleetState:
@@ -171,9 +182,30 @@ def distances(s: FleetState) -> np.ndarray:
     return np.sqrt(dx * dx + dy * dy)
 
 
+class KernelTables(NamedTuple):
+    """A game's constants as the kernels take them (:mod:`._step_kernel`)."""
+
+    params: np.ndarray
+    ints: np.ndarray
+    floats: np.ndarray
+    weapons: np.ndarray
+    carriers: np.ndarray
+
+
+@per_game
+def kernel_tables(game: FleetGame) -> KernelTables:
+    """The kernels' constants of ``game`` (cached)."""
+    t = tables(game)
+    params = _step_kernel.fleet_parameters(game, t, DECOY_SECONDS)
+    return KernelTables(params, *_step_kernel.unit_tables(t))
+
+
 def detected(game: FleetGame, state: FleetState, dist: np.ndarray | None = None) -> np.ndarray:
     """(N, 2, U) bool: side s sees unit u, an alive unit within the detect range (fighter or
     ship radar) of one of side s's alive units (so its own alive units always)."""
+    if dist is None and _jit.backend() == "numba":
+        k = kernel_tables(game)
+        return _step_kernel.detect(state.x, state.y, state.alive, k.ints, k.floats)
     t = tables(game)
     d = distances(state) if dist is None else dist
     covers = state.alive[:, :, None] & (d <= t.detect_range[None, :, None])  # observer, observed
@@ -185,6 +217,8 @@ def unit_allowed(game: FleetGame, state: FleetState, side: int, seen: np.ndarray
     """(N, T, U_side) bool: the own units that may carry out each command type: ``none`` any
     unit (the unit is ignored); fighter types an alive fighter; ``attack`` one with a target
     (:func:`attack_allowed`); ship types an alive ship."""
+    if _jit.backend() == "numba":
+        return _compiled_masks(game, state, side, seen)[1]
     t = tables(game)
     own = slice(side * t.u_side, (side + 1) * t.u_side)
     alive = state.alive[:, own]
@@ -202,6 +236,8 @@ def attack_allowed(game: FleetGame, state: FleetState, side: int, seen: np.ndarr
     """(N, U_side, U_side) bool: own unit i may attack enemy unit j: i an alive fighter with
     ammunition, j alive and seen by the side, a fighter for an AA weapon (air_to_air,
     air_defence) and a ship for an anti-ship weapon (air_to_surface)."""
+    if _jit.backend() == "numba":
+        return _compiled_masks(game, state, side, seen)[2]
     t = tables(game)
     us = t.u_side
     own = slice(side * us, (side + 1) * us)
@@ -212,6 +248,15 @@ def attack_allowed(game: FleetGame, state: FleetState, side: int, seen: np.ndarr
     fits = np.where((t.weapon[own] == AA)[:, None], e_fighter[None, :], False)
     fits |= np.where((t.weapon[own] == AS)[:, None], ~e_fighter[None, :], False)
     return shooter[:, :, None] & target[:, None, :] & fits[None]
+
+
+def _compiled_masks(
+    game: FleetGame, state: FleetState, side: int, seen: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The type, unit and target masks of ``side`` by :func:`_step_kernel.masks`."""
+    k = kernel_tables(game)
+    seen = np.ascontiguousarray(seen, np.bool_)
+    return _step_kernel.masks(k.ints, side, state.alive, state.ammo, seen)
 
 
 def command(game: FleetGame, state: FleetState, red: Commands, blue: Commands) -> FleetState:
@@ -228,13 +273,19 @@ def command(game: FleetGame, state: FleetState, red: Commands, blue: Commands) -
     return s
 
 
+def _checked(cmd: Commands, n: int) -> np.ndarray:
+    """``cmd`` as an array; a ``ValueError`` unless it is (N, 3)."""
+    cmd = np.asarray(cmd)
+    if cmd.shape != (n, 3):
+        raise ValueError(f"commands must have shape (N, 3) = ({n}, 3), but got {cmd.shape}")
+    return cmd
+
+
 def _commands(game: FleetGame, s: FleetState, cmd: Commands, side: int, seen: np.ndarray) -> None:
     """Apply one side's valid commands to the running games of ``s`` (in place)."""
     t = tables(game)
     n, us = s.done.shape[0], t.u_side
-    cmd = np.asarray(cmd)
-    if cmd.shape != (n, 3):
-        raise ValueError(f"commands must have shape (N, 3) = ({n}, 3), but got {cmd.shape}")
+    cmd = _checked(cmd, n)
     typ, unit, tgt = (
         cmd[:, 0].astype(np.int64),
         cmd[:, 1].astype(np.int64),
@@ -323,6 +374,8 @@ def transition(
     t = tables(game)
     n = state.done.shape[0]
     uniforms = _draw(rng, n, (game.substeps, game.max_missiles))
+    if _jit.backend() == "numba":
+        return _compiled_transition(game, t, state, red, blue, uniforms)
     s = command(game, state, red, blue)
     dt = game.decision_interval / game.substeps
     lost = np.zeros((n, 2 * t.u_side), np.bool_)
@@ -339,11 +392,52 @@ def transition(
     return s, _events(t, lost, fired)
 
 
+def _compiled_transition(
+    game: FleetGame,
+    t: Tables,
+    state: FleetState,
+    red: Commands,
+    blue: Commands,
+    uniforms: np.ndarray,
+) -> tuple[FleetState, StepEvents]:
+    """:func:`transition` by the kernels: the commands and the first substep's start
+    (:func:`_step_kernel.begin`), then per substep numpy's ``arctan2`` of the bearings the
+    kernels left and the substep's rest (:func:`_step_kernel.advance`)."""
+    n, u = state.x.shape
+    m = game.max_missiles
+    red_cmd = _checked(red, n).astype(np.int64)
+    blue_cmd = _checked(blue, n).astype(np.int64)
+    k = kernel_tables(game)
+    s = _copy(state)
+    ay, ax = np.zeros((n, u + m)), np.zeros((n, u + m))  # arctan2(ay, ax): bearings, launches
+    offset = np.zeros((n, u))
+    pending = np.zeros((n, m), np.bool_)
+    lost, fired = np.zeros((n, u), np.bool_), np.zeros((n, u), np.int64)
+    _step_kernel.begin(
+        k.params, k.ints, k.floats, k.carriers, red_cmd, blue_cmd, s.x, s.y, s.heading, s.speed,
+        s.cooldown, s.order_heading, s.decoy_time, s.alive, s.mode, s.target, s.ammo, s.decoys,
+        s.m_active, s.m_x, s.m_y, s.m_target, s.done, ay, ax, offset,
+    )  # fmt: skip
+    for j in range(game.substeps):
+        _step_kernel.advance(
+            k.params, k.ints, k.floats, k.weapons, k.carriers,
+            np.ascontiguousarray(uniforms[:, j]), np.arctan2(ay, ax), j == game.substeps - 1,
+            s.x, s.y, s.heading, s.speed, s.cooldown, s.order_heading, s.decoy_time, s.alive,
+            s.hits, s.mode, s.target, s.ammo, s.m_active, s.m_x, s.m_y, s.m_target, s.m_shooter,
+            s.m_time, s.m_p_kill, s.m_kind, s.time, s.score, s.done, s.winner, ay, ax, offset,
+            pending, lost, fired,
+        )  # fmt: skip
+    _step_kernel.finish(
+        k.weapons, np.arctan2(ay, ax), ay, ax, s.heading, s.m_target, s.m_kind, s.m_p_kill, pending
+    )
+    return s, _events(t, lost, fired)
+
+
 def _events(t: Tables, lost: np.ndarray, fired: np.ndarray) -> StepEvents:
     fighter = t.kind == FIGHTER
 
-    def per_side(a: np.ndarray) -> np.ndarray:
-        return np.stack([a[:, t.side == k].sum(axis=1) for k in (0, 1)], axis=1).astype(np.int64)
+    def per_side(a: np.ndarray) -> np.ndarray:  # side 0's units, then side 1's
+        return a.reshape(a.shape[0], 2, t.u_side).sum(axis=2, dtype=np.int64)
 
     fighters_lost, ships_lost = per_side(lost & fighter), per_side(lost & ~fighter)
     return StepEvents(

@@ -9,7 +9,9 @@ of this module keep its loops vectorisable and its library calls those of the C 
 The point mass's steps and body (:mod:`uavspec.sim.dynamics._point_mass_kernel`) and the
 world-frame kinematic sensors (:mod:`uavspec.sensors._world_kernel`) have kernels too, written
 operation by operation as their numpy paths, so they give the same numbers bit for bit (the
-cosines and sines from the C library, as numpy's here).
+cosines and sines from the C library, as numpy's here); so do the fleet game's step and
+observation (:mod:`uavspec.fleet._step_kernel`, :mod:`uavspec.fleet._observe_kernel`), which
+take their ``arctan2`` from numpy (its AVX-512 one rounds differently from the C library's).
 
 Backend, read at every call: ``"numba"`` (default) or ``"numpy"``. Process-wide, set it with
 the environment variable ``UAVSPEC_SIM_BACKEND`` before import, with :func:`set_backend`, or for

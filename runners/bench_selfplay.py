@@ -3,16 +3,17 @@
 Each checkout runs, in its own process one after the other, the study's cloning stage and its
 first ``--rounds`` self-play rounds (:func:`~uavspec.selfplay.pretrain.run_pretrain`, then
 :class:`~uavspec.selfplay.loop.SelfPlayRun`: the initial archive's gauge and learning-curve
-point, then the rounds) in ``OUT/<name>``, with the same seed. Printed: each stage's seconds
-and each round's (the loop's ``perf.jsonl``), side by side. Then the files both wrote are
-compared: ``rounds.jsonl``, ``curve.jsonl``, ``archive.json``, ``pool_history.json`` and the
-cloning report must be the same bytes (no timing in them: times go to ``perf.jsonl``), and the
-final policies' tensors equal. Exits 1 on a difference.
+point, then the rounds) in ``OUT/<name>``, with the same seed; ``--repeat`` times, alternating
+(the cloning stage is reused after the first). Printed: each stage's and each round's wall and
+CPU seconds, medians, side by side. Then the files both wrote are compared: ``rounds.jsonl``,
+``curve.jsonl``, ``archive.json``, ``pool_history.json`` and the cloning report must be the
+same bytes (no timing in them: times go to ``perf.jsonl``), and the final policies' tensors
+equal. Exits 1 on a difference.
 
 Usage::
 
     python runners/bench_selfplay.py --reference /tmp/wt-fleet-ref [--spec specs/song2023/pbdb.yaml]
-        [--rounds 2] [--seed 0] [--out /tmp/bench_selfplay]
+        [--rounds 2] [--seed 0] [--repeat 1] [--out /tmp/bench_selfplay]
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parent.parent
 SAME_BYTES = (
     "pretrain/report.json",
@@ -38,8 +41,9 @@ SAME_BYTES = (
 
 
 def run(spec: Path, rounds: int, seed: int, folder: Path) -> dict[str, Any]:
-    """Clone, then ``rounds`` self-play rounds of ``spec`` in ``folder`` (with the uavspec on
-    ``sys.path``); the stages' seconds, also written to ``folder/timing.json``."""
+    """Clone (or reuse ``folder/pretrain``), then ``rounds`` self-play rounds of ``spec`` in a
+    new ``folder/self_play`` (with the uavspec on ``sys.path``); the stages' wall and CPU
+    seconds, also written to ``folder/timing.json``."""
     from uavspec.selfplay.loop import SelfPlayRun
     from uavspec.selfplay.pretrain import run_pretrain
     from uavspec.selfplay.spec import FleetStudy, load_fleet_study
@@ -47,22 +51,31 @@ def run(spec: Path, rounds: int, seed: int, folder: Path) -> dict[str, Any]:
     data = load_fleet_study(spec, {"seed": seed}).model_dump()
     data["ppo"]["rounds"] = rounds
     study = FleetStudy.model_validate(data)
-    started = time.perf_counter()
+    shutil.rmtree(folder / "self_play", ignore_errors=True)
+    clock = _Clock()
     initial, _ = run_pretrain(study, folder / "pretrain")
-    cloned = time.perf_counter()
+    timing = {"pretrain": clock.lap()}
     loop = SelfPlayRun(study, folder / "self_play", initial=initial)
-    ready = time.perf_counter()
-    loop.run()
-    done = time.perf_counter()
-    perf = (folder / "self_play" / "perf.jsonl").read_text(encoding="utf-8").splitlines()
-    timing = {
-        "pretrain_s": cloned - started,
-        "self_play_setup_s": ready - cloned,
-        "rounds_s": [json.loads(line)["seconds"] for line in perf],
-        "self_play_s": done - ready,
-    }
+    timing["self_play_setup"] = clock.lap()
+    for round_ in range(1, rounds + 1):
+        loop.play_round(round_)
+        timing[f"round {round_}"] = clock.lap()
+    loop.run()  # no rounds left: writes the final policy
     (folder / "timing.json").write_text(json.dumps(timing, indent=1), encoding="utf-8")
     return timing
+
+
+class _Clock:
+    """Wall and CPU seconds since the last lap."""
+
+    def __init__(self) -> None:
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+
+    def lap(self) -> tuple[float, float]:
+        wall, cpu = time.perf_counter(), time.process_time()
+        out = (wall - self.wall, cpu - self.cpu)
+        self.wall, self.cpu = wall, cpu
+        return out
 
 
 def _same_policy(a: Path, b: Path) -> bool:
@@ -73,29 +86,30 @@ def _same_policy(a: Path, b: Path) -> bool:
 
 
 def versus(args: argparse.Namespace) -> int:
-    """Both checkouts in turn, then their times side by side and their files compared."""
+    """Both checkouts in turn (``--repeat`` times, the cloning stage kept after the first),
+    then their times side by side (medians) and their files compared."""
     checkouts = {"reference": Path(args.reference).resolve(), "this": ROOT}
-    timings = {}
-    for name, path in checkouts.items():
-        folder = Path(args.out) / name
-        shutil.rmtree(folder, ignore_errors=True)
-        cmd = [sys.executable, __file__, "--run", "--spec", str(args.spec)]
-        cmd += ["--rounds", str(args.rounds), "--seed", str(args.seed), "--out", str(folder)]
-        env = {**os.environ, "PYTHONPATH": str(path)}
-        subprocess.run(cmd, env=env, cwd=path, check=True)
-        timings[name] = json.loads((folder / "timing.json").read_text(encoding="utf-8"))
-    ref, this = timings["reference"], timings["this"]
-    print(f"{Path(args.spec).name}, seed {args.seed}: seconds (reference / this / speed-up)")
-    rows = [("pretrain", ref["pretrain_s"], this["pretrain_s"])]
-    rows.append(("self-play setup", ref["self_play_setup_s"], this["self_play_setup_s"]))
-    rows += [
-        (f"round {k + 1}", a, b)
-        for k, (a, b) in enumerate(zip(ref["rounds_s"], this["rounds_s"], strict=True))
-    ]
-    for label, a, b in rows:
-        print(f"  {label:16s} {a:8.2f} {b:8.2f} {a / b:6.2f}x")
-    status = 0
     out = Path(args.out)
+    for name in checkouts:
+        shutil.rmtree(out / name, ignore_errors=True)
+    timings: dict[str, list[dict[str, Any]]] = {name: [] for name in checkouts}
+    for _ in range(args.repeat):
+        for name, path in checkouts.items():
+            cmd = [sys.executable, __file__, "--run", "--spec", str(args.spec)]
+            cmd += ["--rounds", str(args.rounds), "--seed", str(args.seed)]
+            cmd += ["--out", str(out / name)]
+            env = {**os.environ, "PYTHONPATH": str(path)}
+            subprocess.run(cmd, env=env, cwd=path, check=True)
+            timings[name].append(json.loads((out / name / "timing.json").read_text("utf-8")))
+    print(f"{Path(args.spec).name}, seed {args.seed}, median of {args.repeat} alternating runs")
+    print(f"  {'stage':16s} {'wall s: reference':>18s} {'this':>7s} {'x':>6s}   cpu s: ref   this")
+    for stage in timings["reference"][0]:
+        runs = {n: [t[stage] for t in ts if stage in t] for n, ts in timings.items()}
+        if stage == "pretrain":  # computed by the first run only, then reused
+            runs = {n: r[:1] for n, r in runs.items()}
+        (rw, rc), (tw, tc) = (np.median(np.array(runs[n]), axis=0) for n in checkouts)
+        print(f"  {stage:16s} {rw:18.2f} {tw:7.2f} {rw / tw:5.2f}x {rc:12.2f} {tc:6.2f}")
+    status = 0
     for name in SAME_BYTES:
         same = (out / "reference" / name).read_bytes() == (out / "this" / name).read_bytes()
         print(f"  {name}: {'identical' if same else 'DIFFERS'}")
@@ -113,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--spec", type=Path, default=ROOT / "specs/song2023/pbdb.yaml")
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each, alternating")
     parser.add_argument("--out", default="/tmp/bench_selfplay")
     args = parser.parse_args(argv)
     if args.run:

@@ -15,7 +15,10 @@ columns ``U + m`` the line of sight of a missile launched into slot ``m`` (its k
 is set then, before it can fly: nothing reads it in between).
 
 Per-unit constants come as four tables (:func:`unit_tables`), rows named by the ``I_*``,
-``F_*`` and ``W_*`` constants; the game's numbers as one :class:`FleetParameters` vector.
+``F_*`` and ``W_*`` constants; the game's numbers as one :class:`FleetParameters` vector. The
+per-game pieces are compiled functions of their own, called once per game and phase: inlined
+at numba's level (``inline=True``, kept for the scalar helpers) they took twice as long to
+compile and ran no faster.
 """
 
 from __future__ import annotations
@@ -192,7 +195,7 @@ def _index(i: int, u: int) -> int:
     return min(max(i, 0), u - 1)
 
 
-@njit(inline=True)
+@njit()
 def _pairwise_block(a: np.ndarray, start: int, n: int) -> float:
     """numpy's pairwise sum of ``a[start:start + n]`` for ``n <= 128``: in order below 8,
     else 8 partial sums added as a tree, then the rest in order."""
@@ -222,7 +225,7 @@ def _pairwise_block(a: np.ndarray, start: int, n: int) -> float:
     return res
 
 
-@njit(inline=True)
+@njit()
 def _pairwise(a: np.ndarray, start: int, n: int) -> float:
     """numpy's pairwise sum of ``a[start:start + n]``, ``n <= 256`` (a side has at most 212
     units): above 128 the two halves (the first a multiple of 8) are summed apart."""
@@ -246,7 +249,7 @@ def _distance(x: np.ndarray, y: np.ndarray, g: int, i: int, j: int) -> float:
     return math.sqrt(dx * dx + dy * dy)
 
 
-@njit(inline=True)
+@njit()
 def _distances(x: np.ndarray, y: np.ndarray, g: int, d: np.ndarray) -> None:
     """``d`` (U, U) [m] between every unit of game ``g`` and every enemy unit (the entries of
     :func:`sim.distances` that the game reads; between two units of a side ``d`` is left as it
@@ -257,7 +260,7 @@ def _distances(x: np.ndarray, y: np.ndarray, g: int, d: np.ndarray) -> None:
             d[i, j] = d[j, i] = _distance(x, y, g, i, j)
 
 
-@njit(inline=True)
+@njit()
 def _detect(
     alive: np.ndarray, ti: np.ndarray, tf: np.ndarray, g: int, d: np.ndarray, seen: np.ndarray
 ) -> None:
@@ -277,7 +280,7 @@ def _detect(
                     seen[k, j] = alive[g, j]
 
 
-@njit(inline=True)
+@njit()
 def _fall_back(
     alive: np.ndarray, mode: np.ndarray, target: np.ndarray, ammo: np.ndarray, g: int
 ) -> None:
@@ -298,7 +301,7 @@ def _fits(weapon: int, fighter: bool) -> bool:
     return (weapon == AA and fighter) or (weapon == AS and not fighter)
 
 
-@njit(inline=True)
+@njit()
 def _may_attack(
     alive: np.ndarray,
     ammo: np.ndarray,
@@ -317,7 +320,7 @@ def _may_attack(
     return seen[side, victim] and _fits(ti[I_WEAPON, shooter], ti[I_KIND, victim] == FIGHTER)
 
 
-@njit(inline=True)
+@njit()
 def _may_carry_out(
     alive: np.ndarray,
     ammo: np.ndarray,
@@ -344,7 +347,7 @@ def _may_carry_out(
     return alive[g, unit] and not fighter
 
 
-@njit(inline=True)
+@njit()
 def command_masks(
     ti: np.ndarray,
     side: int,
@@ -385,7 +388,7 @@ def command_masks(
             type_mask[g, a] = type_mask[g, a] or allowed
 
 
-@njit(inline=True)
+@njit()
 def _command(
     p: np.ndarray,
     ti: np.ndarray,
@@ -432,7 +435,7 @@ def _command(
         decoy_time[g, u] = p[DECOY_SECONDS]
 
 
-@njit(inline=True)
+@njit()
 def _own_carrier(
     alive: np.ndarray, carriers: np.ndarray, x: np.ndarray, y: np.ndarray, g: int, k: int
 ) -> tuple[float, float]:
@@ -445,7 +448,7 @@ def _own_carrier(
     return x[g, first], y[g, first]
 
 
-@njit(inline=True)
+@njit()
 def _threat(
     ti: np.ndarray,
     seen: np.ndarray,
@@ -485,7 +488,7 @@ def _orbit_offset(x: float, y: float, cx: float, cy: float, radius: float, band:
     return HALF_PI * (1.0 + bend)
 
 
-@njit(inline=True)
+@njit()
 def _head(
     p: np.ndarray,
     ti: np.ndarray,
@@ -556,7 +559,7 @@ def _kill_probability(tw: np.ndarray, weapon: int, distance: float, aspect_angle
     return _clip(pk * aspect, 0.0, 1.0)
 
 
-@njit(inline=True)
+@njit()
 def _finish_launches(
     tw: np.ndarray,
     g: int,
@@ -581,7 +584,7 @@ def _finish_launches(
             pending[g, m] = False
 
 
-@njit(inline=True)
+@njit()
 def _side_sum(a: np.ndarray, start: int, n: int, pairwise: bool) -> float:
     """``a[start:start + n].sum()`` as numpy's ``sum(axis=1)`` of an (N, n) array adds it: in
     order for N > 1, pairwise for N = 1."""
@@ -593,7 +596,7 @@ def _side_sum(a: np.ndarray, start: int, n: int, pairwise: bool) -> float:
     return res
 
 
-@njit(inline=True)
+@njit()
 def _score_and_end(
     p: np.ndarray,
     carriers: np.ndarray,
@@ -629,7 +632,7 @@ def _score_and_end(
         done[g] = True
 
 
-@njit(inline=True)
+@njit()
 def _move(
     p: np.ndarray,
     ti: np.ndarray,
@@ -670,7 +673,7 @@ def _move(
             order_heading[g, v] = heading[g, v]
 
 
-@njit(inline=True)
+@njit()
 def _fly(
     p: np.ndarray,
     ti: np.ndarray,
@@ -712,7 +715,7 @@ def _fly(
         alive[g, v] = alive[g, v] and hits[g, v] < ti[I_HIT_POINTS, v]
 
 
-@njit(inline=True)
+@njit()
 def _requests(
     ti: np.ndarray,
     tw: np.ndarray,
@@ -753,7 +756,7 @@ def _requests(
             aim[v] = near
 
 
-@njit(inline=True)
+@njit()
 def _launch(
     ti: np.ndarray,
     tf: np.ndarray,

@@ -6,7 +6,7 @@ runs, each the median of ``bench_fleet.py``'s rounds) and their ratio.
 
 Usage::
 
-    python runners/bench_fleet_versus.py --reference /tmp/wt-fleet-ref [--num-envs 8 32 256]
+    python runners/bench_fleet_versus.py --reference ../uavspec-main [--num-envs 8 32 256]
         [--game specs/song2023/game_small.yaml] [--steps 120] [--rounds 3] [--repeat 3]
 """
 

@@ -12,8 +12,8 @@ equal. Exits 1 on a difference.
 
 Usage::
 
-    python runners/bench_selfplay.py --reference /tmp/wt-fleet-ref [--spec specs/song2023/pbdb.yaml]
-        [--rounds 2] [--seed 0] [--repeat 1] [--out /tmp/bench_selfplay]
+    python runners/bench_selfplay.py --reference ../uavspec-main [--spec specs/song2023/pbdb.yaml]
+        [--rounds 2] [--seed 0] [--repeat 1] [--out runs/bench_selfplay]
 """
 
 from __future__ import annotations
@@ -128,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--repeat", type=int, default=1, help="runs of each, alternating")
-    parser.add_argument("--out", default="/tmp/bench_selfplay")
+    parser.add_argument("--out", default=str(ROOT / "runs" / "bench_selfplay"))
     args = parser.parse_args(argv)
     if args.run:
         run(args.spec, args.rounds, args.seed, Path(args.out))

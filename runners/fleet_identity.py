@@ -1,7 +1,7 @@
 """Bit identity of the fleet game against another checkout: the same seeded games, step by step.
 
 A reference process (this file with ``--emit``, run with ``PYTHONPATH`` set to the reference
-checkout, e.g. ``git worktree add --detach /tmp/wt-fleet-ref main``) plays
+checkout, e.g. ``git worktree add --detach ../uavspec-main main``) plays
 :class:`~uavspec.fleet.env.BatchedFleet` games with random commands drawn from its masks
 (:func:`~uavspec.fleet.observe.sample_commands`), resetting finished games, and streams every
 step's record over a pipe: the whole state, both sides' observations (entities, masks), rewards,
@@ -13,7 +13,7 @@ included). The first difference is printed and the script exits 1.
 
 Usage::
 
-    python runners/fleet_identity.py --reference /tmp/wt-fleet-ref [--steps 300]
+    python runners/fleet_identity.py --reference ../uavspec-main [--steps 300]
         [--num-envs 1 8 32 256] [--games specs/song2023/game_small.yaml ...] [--seed 0]
 """
 

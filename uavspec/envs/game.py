@@ -35,10 +35,10 @@ from uavspec.envs.spaces import AgentSpaces, compiled_spaces
 from uavspec.errors import Problem, SpecError
 from uavspec.rewards._compose import RewardFunction
 from uavspec.sensors._pipeline import ObservationPipeline
-from uavspec.sim import _jit
+from uavspec.sim import _jit, _terminal_kernel
 from uavspec.sim._jit import Backend
 from uavspec.sim.goals import flat_action
-from uavspec.sim.types import OUTCOMES, Frame, GameResult, Transition
+from uavspec.sim.types import OUTCOMES, Events, Frame, GameResult, Transition
 from uavspec.sim.world import (
     GAME_EVENTS,
     Draws,
@@ -136,6 +136,7 @@ class BatchedGame:
         self._outcome_names = np.asarray(self.world.outcome_names, dtype=object)
         self.state: WorldState | None = None
         self.frames: tuple[Frame, ...] = ()
+        self._framed: WorldState | None = None  # the state whose bodies ``frames`` show
         self.done = np.zeros(num_envs, dtype=bool)
         self._zeros = np.zeros(num_envs, dtype=np.int64)
 
@@ -154,14 +155,19 @@ class BatchedGame:
             self.randomiser.reset(mask)
             self._apply_levels(mask)
             draws = Draws(self.randomiser.values, self.randomiser.random)
-            self.state = initial(self.world, draws, mask, self.streams, self.state)
+            before = self.state
+            self.state = initial(self.world, draws, mask, self.streams, before)
             for reward in self.rewards.values():
                 reward.reset(mask)
             shared = self._shared_preferences
             for reward in shared[1:]:  # one theta per game: the first shared agent's draw
                 reward.share_preference(shared[0], mask)
             self.done = self.done & ~mask
-            self.frames = frames_of(self.world, self.state)
+            if before is not None and before is self._framed and not mask.all():
+                self.frames = frames_of(self.world, self.state, self.frames, mask)
+            else:
+                self.frames = frames_of(self.world, self.state)
+            self._framed = self.state
         assert self.state is not None  # set by the first reset (mask all true)
         return self._observe(mask)
 
@@ -258,7 +264,7 @@ class BatchedGame:
         after, paths = transition(self.world, before, actions, self.streams)
         frames = frames_of(self.world, after)
         end = terminal(self.world, after, frames, paths)
-        self.state = replace(after, alive=end.alive)
+        self.state = self._framed = replace(after, alive=end.alive)
         if self._reads_end_code:
             frames = self._with_end_codes(frames, end)
         self.frames = frames
@@ -302,6 +308,7 @@ class BatchedGame:
         physics, max_steps = self.spec.scenario.physics, self.spec.termination.max_steps
         rewards, infos = {}, {}
         decided = end.outcome != 0  # code 0: running
+        everyone_alive = bool(alive.all())
         for g, group in enumerate(self.world.groups):
             for k, (name, i) in enumerate(zip(group.agents, group.indices, strict=True)):
                 events = agent_events(group, end.events[g], k)
@@ -314,17 +321,13 @@ class BatchedGame:
                     GameResult(self.teams[name], outcome, end.winner, end.collided[:, i], decided),
                 )
                 out = self.rewards[name](transition_k)
-                live = alive[:, i]
                 reward, terms, vector = out.reward, out.terms, out.vector
-                if not live.all():
-                    dead = ~live
+                if not everyone_alive and not alive[:, i].all():
+                    dead = ~alive[:, i]
                     reward, vector = _zeroed(reward, dead), _zeroed(vector, dead)
                     terms = {t: _zeroed(v, dead) for t, v in terms.items()}
                 ended = end.terminated[:, i] | end.truncated[:, i]
-                code = np.where(ended, events.outcome_codes(), 0) if ended.any() else self._zeros
-                collided = end.collided[:, i]
-                if collided.any():
-                    code = np.where(collided & (code == 0), _CRASH_AGENT, code)
+                code = _event_codes(events, ended, end.collided[:, i], self._zeros)
                 rewards[name] = reward
                 infos[name] = {
                     "reward_terms": terms,
@@ -353,7 +356,8 @@ class BatchedGame:
             if reset_mask is None:
                 obs = pipeline.observe(frame)
             else:
-                obs = pipeline.reset(frame, np.repeat(reset_mask, group.size))
+                rows = reset_mask if group.size == 1 else np.repeat(reset_mask, group.size)
+                obs = pipeline.reset(frame, rows)
             for k, name in enumerate(group.agents):
                 mine = obs if group.size == 1 else obs[group.rows(self.num_envs, k)]
                 weights = self.rewards[name].observed_weights()
@@ -396,6 +400,24 @@ class BatchedGame:
             group.scene.action_names,
             alive,
         )
+
+
+def _event_codes(
+    events: Events, ended: np.ndarray, collided: np.ndarray, zeros: np.ndarray
+) -> np.ndarray:
+    """(N,) int64 an agent's own ``event`` code (:data:`GAME_EVENTS`): where its episode
+    ``ended``, its first event (:meth:`Events.outcome_codes`), else 0; ``crash_agent`` where
+    it ``collided`` (N,) and no event holds. ``zeros`` (N,) int64 is returned when every code
+    is 0 (a shared array: callers index it, never write it)."""
+    if not ended.any() and not collided.any():
+        return zeros
+    if _jit.backend() == "numba":
+        return _terminal_kernel.event_codes(
+            events.success, events.crash_ground, events.crash_obstacle, events.out_of_bounds,
+            events.timeout, ended, collided, _CRASH_AGENT,
+        )  # fmt: skip
+    code = np.where(ended, events.outcome_codes(), 0)
+    return np.where(collided & (code == 0), _CRASH_AGENT, code)
 
 
 def _zeroed(values: np.ndarray, rows: np.ndarray) -> np.ndarray:

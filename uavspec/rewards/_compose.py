@@ -182,7 +182,10 @@ class RewardFunction:
     def __call__(self, transition: Transition) -> RewardOutput:
         n = self.num_envs
         contributions: dict[str, np.ndarray] = {}
-        vector = np.zeros((n, len(self.objective_names)))
+        objectives = len(self.objective_names)
+        # one objective: its column summed as a contiguous (N,) (the same additions from 0)
+        column = np.zeros(n) if objectives == 1 else None
+        vector = np.zeros((n, objectives)) if column is None else column.reshape(n, 1)
         for term, name, weight, k in self._plan:
             value = np.asarray(term(transition), dtype=np.float64)
             if value.shape != (n,):
@@ -191,9 +194,14 @@ class RewardFunction:
                 )
             contribution = weight * value
             contributions[name] = contribution
-            vector[:, k] += contribution
-        if self._weights is None:
-            reward = vector.sum(axis=1)
-        else:
+            if column is not None:
+                column += contribution
+            else:
+                vector[:, k] += contribution
+        if self._weights is not None:
             reward = np.einsum("nk,nk->n", vector, self._weights)
+        elif column is not None:
+            reward = column.copy()  # the sum of one column from 0 (never -0): the column
+        else:
+            reward = vector.sum(axis=1)
         return RewardOutput(reward=reward, terms=contributions, vector=vector)

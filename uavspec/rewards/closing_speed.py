@@ -9,6 +9,7 @@ from pydantic import Field
 
 from uavspec.rewards.base import RewardTerm, RewardTermConfig
 from uavspec.rewards.registry import REWARD_TERMS
+from uavspec.sim import _closing_kernel, _jit
 from uavspec.sim.types import Frame, Transition
 from uavspec.spec.base import PositiveFloat
 
@@ -23,12 +24,17 @@ class ClosingSpeedConfig(RewardTermConfig):
     )
 
 
-def _distance(frame: Frame, other: str) -> np.ndarray:
+def _other_position(frame: Frame, other: str) -> np.ndarray:
+    """(N, 3) the position of the body ``other`` (an agent, or the target) in ``frame``."""
     if other == "target":
-        return _norm(frame.body.position - frame.target)
+        return frame.target
     if frame.others is None or other not in frame.others:
         raise ValueError(f"closing_speed reads agent {other!r}, but the frame does not hold it")
-    return _norm(frame.body.position - frame.others[other].position)
+    return frame.others[other].position
+
+
+def _distance(frame: Frame, other: str) -> np.ndarray:
+    return _norm(frame.body.position - _other_position(frame, other))
 
 
 def _norm(d: np.ndarray) -> np.ndarray:
@@ -49,6 +55,17 @@ class ClosingSpeed(RewardTerm):
 
     def __call__(self, transition: Transition) -> np.ndarray:
         other = self.config.other
-        closing = _distance(transition.before, other) - _distance(transition.after, other)
+        before, after = transition.before, transition.after
         step_length = self.config.max_speed * transition.control_period
+        if _jit.backend() == "numba":
+            return _closing_kernel.closing_speed(
+                _f64(before.body.position), _f64(_other_position(before, other)),
+                _f64(after.body.position), _f64(_other_position(after, other)),
+                float(step_length),
+            )  # fmt: skip
+        closing = _distance(before, other) - _distance(after, other)
         return np.clip(closing / step_length, -1.0, 1.0)
+
+
+def _f64(x: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(x, dtype=np.float64)

@@ -41,7 +41,7 @@ class TeamOutcome(RewardTerm):
         out = np.zeros(ended.shape[0], dtype=np.float64)
         if not ended.any():  # most steps: no game ends, nothing to compare
             return out
-        rows = np.flatnonzero(ended)
+        rows = ended.nonzero()[0]
         winner = np.asarray(game.winner, dtype=object)[rows]
         c = self.config
         value = np.where(winner == game.team, c.win, c.loss)

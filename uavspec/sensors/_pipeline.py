@@ -25,7 +25,7 @@ import numpy as np
 
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
-from uavspec.sim.types import Frame, SceneInfo, take_body
+from uavspec.sim.types import Frame, SceneInfo, take_body, take_rows
 from uavspec.spec.distributions import is_random, largest
 
 NOISE_SIGMAS = 5.0
@@ -99,7 +99,6 @@ class ObservationPipeline:
             block = self._buffer[:, start:stop].reshape(num_envs, s.config.stack, s.width)
             self._history.append(block)
             start = stop
-        self._widths = {s.name: s.width for s in sensors}  # `width` walks the components
         self.layout = observation_layout(sensors)
         self.size = observation_size(sensors)
         configs = [s.config for s in sensors]
@@ -111,6 +110,10 @@ class ObservationPipeline:
         self._noisy = [is_random(c.noise_std) or _fixed(c.noise_std) > 0 for c in configs]
         self._lossy = [is_random(c.dropout) or _fixed(c.dropout) > 0 for c in configs]
         self._index = {s.name: k for k, s in enumerate(sensors)}
+        self._plan = [  # what every reading looks up: sensor, width, draws noise, drops out
+            (s, s.width, noisy, lossy)
+            for s, noisy, lossy in zip(sensors, self._noisy, self._lossy, strict=True)
+        ]
         self._bounds = {s.name: reading_bounds(s) for s in sensors}
         self.low, self.high = observation_bounds(sensors)
 
@@ -129,12 +132,17 @@ class ObservationPipeline:
         For a subset only those envs are read, but the noise and dropout draws are still taken
         for all N envs (and the rows kept), so the generator advances exactly as a full read.
         """
+        return self._read(self._index[sensor.name], frame, rows, sub)
+
+    def _read(
+        self, k: int, frame: Frame, rows: np.ndarray | None = None, sub: Frame | None = None
+    ) -> np.ndarray:
+        """:meth:`_reading` of sensor ``k``."""
         if rows is not None and sub is None:
             sub = take_frame(frame, rows)
+        sensor, width, noisy, lossy = self._plan[k]
         m = self.num_envs if rows is None else rows.shape[0]
-        width = self._widths[sensor.name]
-        k = self._index[sensor.name]
-        if m == 0 and not (self._noisy[k] or self._lossy[k]):
+        if m == 0 and not (noisy or lossy):
             return np.zeros((0, width), dtype=np.float32)  # nothing to read, nothing to draw
         x = np.asarray(sensor.read(frame if sub is None else sub), dtype=np.float32)
         if x.shape != (m, width):
@@ -142,13 +150,13 @@ class ObservationPipeline:
                 f"sensor {sensor.name!r} must read shape {(m, width)}, but got {x.shape}"
             )
         full = (self.num_envs, width)
-        if self._noisy[k]:  # std * N(0, 1): the same numbers as rng.normal(0, std) for one std
+        if noisy:  # std * N(0, 1): the same numbers as rng.normal(0, std) for one std
             noise = self.noise_std[k][:, None] * self.rng.standard_normal(full)
-            x = x + (noise if rows is None else noise[rows]).astype(np.float32)
+            x = x + (noise if rows is None else take_rows(noise, rows)).astype(np.float32)
             x = np.clip(x, *self._bounds[sensor.name])
-        if self._lossy[k]:
+        if lossy:
             lost = self.rng.random(full) < self.dropout[k][:, None]
-            x = np.where(lost if rows is None else lost[rows], sensor.null_value(), x)
+            x = np.where(lost if rows is None else take_rows(lost, rows), sensor.null_value(), x)
         return x.astype(np.float32, copy=False)
 
     def _assemble(self) -> np.ndarray:
@@ -158,10 +166,10 @@ class ObservationPipeline:
         """Fill the whole history of the envs where ``mask`` (N,) is true with their current
         reading; return the (N, size) observation (other envs keep their history)."""
         mask = np.asarray(mask, dtype=bool)
-        rows = None if mask.all() else np.flatnonzero(mask)
+        rows = None if mask.all() else mask.nonzero()[0]
         sub = None if rows is None or not rows.size else take_frame(frame, rows)
-        for sensor, hist in zip(self.sensors, self._history, strict=True):
-            x = self._reading(sensor, frame, rows, sub)
+        for k, hist in enumerate(self._history):
+            x = self._read(k, frame, rows, sub)
             if rows is None:
                 hist[:] = x[:, None, :]
             elif rows.size:
@@ -170,8 +178,8 @@ class ObservationPipeline:
 
     def observe(self, frame: Frame) -> np.ndarray:
         """Take a reading of every env, push it into the history; (N, size) float32."""
-        for sensor, hist in zip(self.sensors, self._history, strict=True):
-            x = self._reading(sensor, frame)
+        for k, hist in enumerate(self._history):
+            x = self._read(k, frame)
             if hist.shape[1] > 1:
                 hist[:, 1:] = hist[:, :-1].copy()
             hist[:, 0] = x
@@ -186,18 +194,25 @@ def _fixed(value: object) -> float:
 def take_frame(frame: Frame, rows: np.ndarray) -> Frame:
     """The frame of the envs ``rows`` (M,) only (sensors read envs independently)."""
     others = frame.others
+    body = take_body(frame.body, rows)
+
+    def take(x: np.ndarray | None) -> np.ndarray | None:
+        return None if x is None else take_rows(x, rows)
+
     return Frame(
-        body=take_body(frame.body, rows),
-        target=frame.target[rows],
+        body=body,
+        target=take_rows(frame.target, rows),
         obstacles=frame.obstacles.take(rows),
-        action=frame.action[rows],
-        step=np.asarray(frame.step)[rows],
-        others=None if others is None else {k: take_body(v, rows) for k, v in others.items()},
-        end_code=None if frame.end_code is None else frame.end_code[rows],
-        points=None if frame.points is None else frame.points[rows],
-        visited=None if frame.visited is None else frame.visited[rows],
-        new_points=None if frame.new_points is None else frame.new_points[rows],
-        own_new_points=None if frame.own_new_points is None else frame.own_new_points[rows],
+        action=take_rows(frame.action, rows),
+        step=take_rows(np.asarray(frame.step), rows),
+        others=None
+        if others is None
+        else {k: body if v is frame.body else take_body(v, rows) for k, v in others.items()},
+        end_code=take(frame.end_code),
+        points=take(frame.points),
+        visited=take(frame.visited),
+        new_points=take(frame.new_points),
+        own_new_points=take(frame.own_new_points),
     )
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 
@@ -60,8 +61,12 @@ def detect_events(
         path = np.concatenate([path, path])
     cr = scene.collision_radius
     target_radius = scene.target_radius if termination.target_success else -1.0  # never within
-    if termination.crash_obstacle:
-        obstacle = swept_obstacle_contact(path, frame.obstacles, cr, scene.ground)
+    obstacles = frame.obstacles
+    open_field = not (
+        obstacles.cylinders.shape[1] or obstacles.boxes.shape[1] or obstacles.spheres.shape[1]
+    )
+    if termination.crash_obstacle and not open_field:
+        obstacle = swept_obstacle_contact(path, obstacles, cr, scene.ground)
     else:
         obstacle = np.zeros((path.shape[0] - 1, path.shape[1]), dtype=bool)
     if _jit.backend() == "numba":
@@ -76,8 +81,11 @@ def detect_events(
         success, ground, obstacle_hit, out = _first_events(
             path, obstacle, frame, scene, termination, target_radius
         )
-    clearance = obstacle_clearance(p, frame.obstacles, ground=scene.ground)
-    trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
+    if open_field and math.isfinite(cr + scene.trigger_margin):
+        trigger = np.zeros(path.shape[1], dtype=bool)  # the clearance is +inf: never in the zone
+    else:
+        clearance = obstacle_clearance(p, obstacles, ground=scene.ground)
+        trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
     return Events(
         success=success,
         crash_ground=ground,

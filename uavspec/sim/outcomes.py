@@ -22,6 +22,7 @@ import numpy as np
 from pydantic import Field
 
 from uavspec.registry import Registry
+from uavspec.sim import _jit, _outcomes_kernel
 from uavspec.sim.zones import ZoneGeometry, segment_entry
 from uavspec.spec.base import PositiveFloat, Scalar, StrictModel
 
@@ -100,6 +101,10 @@ def _offsets(bodies: Bodies, between: tuple[str, str]) -> np.ndarray:
     return d[1:] if d.shape[0] > 1 else d
 
 
+def _f64(x: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(x, dtype=np.float64)
+
+
 class ProximityConfig(OutcomeConfig):
     kind: Literal["proximity"] = "proximity"
     between: tuple[str, str] = Field(description="Two body names: agents or `target`.")
@@ -121,8 +126,11 @@ class Proximity(Outcome):
         return self.config.between
 
     def holds(self, bodies: Bodies) -> np.ndarray:
-        d = _offsets(bodies, self.config.between)
         within = self.config.within
+        if not isinstance(within, tuple) and _jit.backend() == "numba":
+            a, b = (_f64(bodies.paths[name]) for name in self.config.between)
+            return _outcomes_kernel.within_distance(a, b, float(within))
+        d = _offsets(bodies, self.config.between)
         if isinstance(within, tuple):
             close = np.all(np.abs(d) <= np.asarray(within), axis=-1)
         else:

@@ -109,8 +109,8 @@ def sample_spawn(
     if isinstance(dist, FixedSpawn):
         out = np.tile(_planar_point(dist.position, world), (n, 1))
     elif isinstance(dist, UniformBoxSpawn):
-        low, high = np.asarray(dist.low), np.asarray(dist.high)
-        out = _on_the_plane(rng.uniform(low, high, (n, low.shape[0])), world)
+        low, high = np.asarray(dist.low, dtype=np.float64), np.asarray(dist.high, dtype=np.float64)
+        out = _on_the_plane(uniform(rng, low, high, n), world)
     elif isinstance(dist, AnnulusSpawn):
         out = _annulus(dist, world, n, rng, parameters)
     elif isinstance(dist, PerimeterSpawn):
@@ -120,6 +120,13 @@ def sample_spawn(
     if world.is_planar:
         out[:, 2] = world.flight_height  # every body of a planar world flies at its altitude
     return out
+
+
+def uniform(rng: np.random.Generator, low: np.ndarray, high: np.ndarray, n: int) -> np.ndarray:
+    """(n, D) ``rng.uniform(low, high, (n, D))`` for bounds ``low <= high`` (D,): numpy's own
+    formula ``low + (high - low) * U`` on the same doubles ``U``, the same numbers without the
+    cost of its broadcasting."""
+    return low + (high - low) * rng.random((n, low.shape[0]))
 
 
 def _planar_point(position: tuple[float, ...], world: World) -> np.ndarray:
@@ -136,4 +143,4 @@ def _on_the_plane(points: np.ndarray, world: World) -> np.ndarray:
     return np.concatenate([points, np.full((points.shape[0], 1), world.flight_height)], axis=1)
 
 
-__all__ = ["PARAMETERS", "Parameters", "sample_spawn", "spawn_parameters"]
+__all__ = ["PARAMETERS", "Parameters", "sample_spawn", "spawn_parameters", "uniform"]

@@ -68,14 +68,22 @@ def box_footprint(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return c * hx + s * hy, s * hx + c * hy
 
 
+def take_rows(x: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``x[rows]`` (N, ...) of an int or bool index over N: an int array through
+    ``ndarray.take`` (the same array, at a third of numpy's cost of fancy indexing)."""
+    if isinstance(rows, np.ndarray) and rows.dtype.kind in "iu":
+        return x.take(rows, axis=0)
+    return x[rows]
+
+
 def take_body(body: BodyState, rows: np.ndarray) -> BodyState:
     """The bodies of the rows ``rows`` (an int or bool index over N)."""
-    acceleration = None if body.acceleration is None else body.acceleration[rows]
+    acceleration = None if body.acceleration is None else take_rows(body.acceleration, rows)
     return BodyState(
-        body.position[rows],
-        body.velocity[rows],
-        body.attitude[rows],
-        body.angular_velocity[rows],
+        take_rows(body.position, rows),
+        take_rows(body.velocity, rows),
+        take_rows(body.attitude, rows),
+        take_rows(body.angular_velocity, rows),
         acceleration,
     )
 
@@ -112,12 +120,12 @@ class ObstacleArrays:
     def take(self, index: np.ndarray) -> ObstacleArrays:
         """The obstacles of the envs selected by ``index`` (an int or bool index over N)."""
         return ObstacleArrays(
-            self.cylinders[index],
-            self.cylinder_mask[index],
-            self.boxes[index],
-            self.box_mask[index],
-            self.spheres[index],
-            self.sphere_mask[index],
+            take_rows(self.cylinders, index),
+            take_rows(self.cylinder_mask, index),
+            take_rows(self.boxes, index),
+            take_rows(self.box_mask, index),
+            take_rows(self.spheres, index),
+            take_rows(self.sphere_mask, index),
         )
 
 

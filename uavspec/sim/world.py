@@ -39,7 +39,7 @@ import numpy as np
 from uavspec.sensors._pipeline import take_frame
 from uavspec.sensors.base import Sensor
 from uavspec.sensors.relative import TARGET
-from uavspec.sim import _jit, _rows_kernel
+from uavspec.sim import _jit, _rows_kernel, _terminal_kernel
 from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
@@ -104,6 +104,11 @@ class Group:
         """M_g, the agents of the group."""
         return len(self.agents)
 
+    @cached_property
+    def any_locked(self) -> bool:
+        """Some action channel is held at neutral (``locked``)."""
+        return bool(self.locked.any())
+
     def rows(self, n: int, k: int) -> np.ndarray:
         """(N,) the rows of the group's agent ``k`` in its ``n * M_g`` flattened rows."""
         return np.arange(n) * self.size + k
@@ -140,6 +145,11 @@ class World:
         """Game outcome codes: running, the spec's outcomes in order, eliminated, all_ended,
         timeout."""
         return (RUNNING, *(o.name for o in self.outcomes), ELIMINATED, ALL_ENDED, TIMEOUT)
+
+    @cached_property
+    def end_tables(self) -> EndTables:
+        """The end-of-step tables of this world (:func:`end_tables`), derived once."""
+        return end_tables(self)
 
 
 @dataclass(frozen=True)
@@ -228,6 +238,21 @@ def _assign(old: np.ndarray | None, rows: np.ndarray, value: np.ndarray, n: int)
     return out
 
 
+def _filled(
+    old: np.ndarray | None,
+    rows: np.ndarray,
+    shape: tuple[int, ...],
+    dtype: Any = np.float64,
+    fill: float = 0.0,
+) -> np.ndarray:
+    """A copy of ``old`` with the ``rows`` set to ``fill``; ``shape`` of ``fill`` when None."""
+    if old is None:
+        return np.full(shape, fill, dtype=dtype)
+    out = old.copy()
+    out[rows] = fill
+    return out
+
+
 def _plant(draws: Draws, indices: Sequence[int], mask: np.ndarray) -> np.ndarray:
     """(m * M_g, 2) airframe factors (mass, thrust) of the agents ``indices``, env-major."""
     per_agent = [
@@ -307,12 +332,15 @@ def initial(
     if m == 0 and state is not None:
         return state
     target, layout, starts, yaws = _spawns(world, draws, mask, streams.scenario)
-    envs = np.flatnonzero(mask)  # integer rows: cheaper to assign through than the mask
+    envs = mask.nonzero()[0]  # integer rows: cheaper to assign through than the mask
     dynamics, actions, obstacles, accelerations = [], [], [], []
     for g, group in enumerate(world.groups):
-        rows = envs if group.size == 1 else np.flatnonzero(np.repeat(mask, group.size))
-        start = np.stack([starts[i] for i in group.indices], axis=1).reshape(-1, 3)
-        yaw = np.stack([yaws[i] for i in group.indices], axis=1).reshape(-1)
+        rows = envs if group.size == 1 else np.repeat(mask, group.size).nonzero()[0]
+        if group.size == 1:
+            start, yaw = starts[group.indices[0]], yaws[group.indices[0]]
+        else:
+            start = np.stack([starts[i] for i in group.indices], axis=1).reshape(-1, 3)
+            yaw = np.stack([yaws[i] for i in group.indices], axis=1).reshape(-1)
         fresh = group.dynamics.initial_state(start, yaw)
         if PLANT_SCALE in fresh:  # this episode's airframe factors
             fresh[PLANT_SCALE] = _plant(draws, group.indices, mask)
@@ -323,19 +351,19 @@ def initial(
         )
         a = len(group.dynamics.action_names)
         previous = None if state is None else state.action[g]
-        actions.append(_assign(previous, rows, np.zeros((rows.shape[0], a)), width))
+        actions.append(_filled(previous, rows, (width, a)))
         moved = None if state is None or not state.acceleration else state.acceleration[g]
-        accelerations.append(_assign(moved, rows, np.zeros((rows.shape[0], 3)), width))
+        accelerations.append(_filled(moved, rows, (width, 3)))
     if state is not None and world.obstacle_widths == (0, 0, 0):
         world_obstacles = state.world_obstacles  # empty in every env: nothing to replace
+        obstacles = list(state.obstacles)
     else:
         old_obstacles = None if state is None else state.world_obstacles
         world_obstacles = _replace_rows(old_obstacles, mask, layout)
-    for group in world.groups:  # each row its env's (never written in place: shared at M_g = 1)
-        size = group.size
-        obstacles.append(
-            world_obstacles if size == 1 else world_obstacles.take(np.repeat(np.arange(n), size))
-        )
+        for group in world.groups:  # each row its env's (never written in place)
+            size = group.size
+            every = np.repeat(np.arange(n), size)
+            obstacles.append(world_obstacles if size == 1 else world_obstacles.take(every))
     wind_cfg = world.spec.scenario.wind
     values = draws.values
     wind_paths = [f"scenario.wind.{p}" for p in ("speed", "direction_deg", "gust_std")]
@@ -343,8 +371,11 @@ def initial(
         wind = state.wind  # given by numbers: every env's the same as before
     else:
         wind = WindParams.from_values(wind_cfg, *(values[p].copy() for p in wind_paths))
-    gust = wind_init(wind.take(mask), m, streams.wind)
-    alive = np.ones((m, len(world.agents)), dtype=bool)
+    old_gust = None if state is None else state.gust
+    if wind.gusty:
+        gust = _assign(old_gust, envs, wind_init(wind.take(mask), m, streams.wind), n)
+    else:  # no draws: the gusts start at zero
+        gust = _filled(old_gust, envs, (n, 3))
     points = visited = new = None
     poi = world.spec.scenario.points
     if poi is not None:  # drawn last: the other draws of the scenario stream are as without
@@ -362,10 +393,12 @@ def initial(
         obstacles=tuple(obstacles),
         target=_assign(None if state is None else state.target, envs, target, n),
         world_obstacles=world_obstacles,
-        steps=_assign(None if state is None else state.steps, envs, np.zeros(m, np.int64), n),
-        gust=_assign(None if state is None else state.gust, envs, gust, n),
+        steps=_filled(None if state is None else state.steps, envs, (n,), np.int64),
+        gust=gust,
         wind=wind,
-        alive=_assign(None if state is None else state.alive, envs, alive, n),
+        alive=_filled(
+            None if state is None else state.alive, envs, (n, len(world.agents)), bool, True
+        ),
         acceleration=tuple(accelerations),
         points=points,
         visited=visited,
@@ -419,10 +452,12 @@ def _group_action(
     alive: np.ndarray,
     n: int,
     goal_view: tuple[dict[str, np.ndarray], dict[str, BodyState]] | None = None,
+    everyone_alive: bool = False,
 ) -> np.ndarray:
     """(N * M_g, A) the group's actions: clipped to [-1, 1], locked channels and dead agents
     at zero. A goal-choice group's flat actions (:mod:`uavspec.sim.goals`) become its
-    dynamics' actions first, from ``goal_view`` (every body's position, every agent's body)."""
+    dynamics' actions first, from ``goal_view`` (every body's position, every agent's body).
+    ``everyone_alive``: ``alive`` (N, M) is known to be all true (nothing to zero)."""
     width = len(group.dynamics.action_names)
     parts = []
     for name, i in zip(group.agents, group.indices, strict=True):
@@ -431,7 +466,7 @@ def _group_action(
         a = np.asarray(actions[name], dtype=np.float64).reshape(n, -1)
         if group.goal_choice is not None and goal_view is not None:
             positions, own = goal_view
-            if not alive[:, i].all():
+            if not everyone_alive and not alive[:, i].all():
                 a = a.copy()
                 a[~alive[:, i]] = 0.0  # the dead hold goal 0 (their action is ignored)
             body = own[name]
@@ -442,9 +477,9 @@ def _group_action(
         a = np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's numbers, without its wrapper
         if a.shape[1] != width:
             raise ValueError(f"action of {name!r} must have shape (N, {width}), but got {a.shape}")
-        if group.locked.any():
+        if group.any_locked:
             a[:, group.locked] = 0.0
-        if not alive[:, i].all():
+        if not everyone_alive and not alive[:, i].all():
             a[~alive[:, i]] = 0.0  # a is this function's own array
         parts.append(a)
     return parts[0] if group.size == 1 else np.stack(parts, axis=1).reshape(n * group.size, -1)
@@ -474,8 +509,9 @@ def transition(
         positions = {name: body.position for name, body in own.items()}
         positions[TARGET] = state.target
         goal_view = (positions, own)
+    everyone_alive = bool(state.alive.all())
     for g, group in enumerate(world.groups):
-        action = _group_action(group, actions, state.alive, n, goal_view)
+        action = _group_action(group, actions, state.alive, n, goal_view, everyone_alive)
         old = state.dynamics[g]
         start = group.dynamics.position(old)
         wind_rows = winds if group.size == 1 else np.repeat(winds, group.size, axis=1)
@@ -485,7 +521,7 @@ def transition(
             if group.size == 1
             else state.alive[:, list(group.indices)].reshape(-1)
         )
-        if not alive.all():  # the dead are frozen where they died
+        if not everyone_alive and not alive.all():  # the dead are frozen where they died
             new, flown = _frozen(new, old, flown, start, ~alive)
         accelerations.append((new["velocity"] - old["velocity"]) / period)
         dynamics.append(new)
@@ -520,7 +556,7 @@ def _frozen(
     new: State, old: State, flown: np.ndarray, start: np.ndarray, dead: np.ndarray
 ) -> tuple[State, np.ndarray]:
     """``new`` and the path ``flown`` with the ``dead`` rows kept as they were (copies)."""
-    rows = np.flatnonzero(dead)
+    rows = dead.nonzero()[0]
     kept = {}
     for k, v in new.items():
         if _jit.backend() == "numba" and v.dtype == np.float64 and v.ndim in (1, 2):
@@ -554,28 +590,43 @@ def _by_agent(world: World, rows: Sequence[BodyState], n: int) -> dict[str, Body
 def bodies(world: World, state: WorldState) -> dict[str, BodyState]:
     """Agent name -> its (N,) body in every env (with its acceleration, as the frames)."""
     rows = [g.dynamics.body(d) for g, d in zip(world.groups, state.dynamics, strict=True)]
-    rows = [
-        replace(body, acceleration=_acceleration(state, g, body)) for g, body in enumerate(rows)
-    ]
+    rows = [_with_acceleration(body, _acceleration(state, g, body)) for g, body in enumerate(rows)]
     return _by_agent(world, rows, state.num_envs)
 
 
-def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
+def frames_of(
+    world: World,
+    state: WorldState,
+    previous: Sequence[Frame] | None = None,
+    changed: np.ndarray | None = None,
+) -> tuple[Frame, ...]:
     """Per group, the frame of its ``N * M_g`` rows; ``others`` holds every agent's body in
-    the row's env (what relative sensors read)."""
+    the row's env (what relative sensors read). ``previous``: the frames of a state equal to
+    ``state`` but in the envs where ``changed`` (N,) holds (before a reset of them); then only
+    those envs' bodies are derived again (:meth:`Dynamics.body_rows`, the same numbers)."""
     n = state.num_envs
-    rows = [g.dynamics.body(d) for g, d in zip(world.groups, state.dynamics, strict=True)]
-    rows = [
-        replace(body, acceleration=_acceleration(state, g, body)) for g, body in enumerate(rows)
-    ]
+    rows = []
+    for g, (group, d) in enumerate(zip(world.groups, state.dynamics, strict=True)):
+        if previous is None or changed is None:
+            body = group.dynamics.body(d)
+        else:
+            size = group.size
+            envs = (changed if size == 1 else np.repeat(changed, size)).nonzero()[0]
+            body = group.dynamics.body_rows(d, previous[g].body, envs)
+        rows.append(_with_acceleration(body, _acceleration(state, g, body)))
     everyone = _by_agent(world, rows, n) if len(world.agents) > 1 else None
     frames = []
     for g, group in enumerate(world.groups):
         size = group.size
         others = None
-        if everyone is not None:
+        if everyone is not None and size == 1:
+            others = dict(everyone)
+        elif everyone is not None:
             env = np.repeat(np.arange(n), size)
-            others = {k: v if size == 1 else take_body(v, env) for k, v in everyone.items()}
+            others = {k: take_body(v, env) for k, v in everyone.items()}
+        points = visited = anyone = own = None
+        if state.points is not None:
+            points, visited, anyone, own = _point_fields(group, state)
         frame = Frame(
             body=rows[g],
             target=state.target if size == 1 else np.repeat(state.target, size, axis=0),
@@ -583,14 +634,20 @@ def frames_of(world: World, state: WorldState) -> tuple[Frame, ...]:
             action=state.action[g],
             step=state.steps if size == 1 else np.repeat(state.steps, size),
             others=others,
+            points=points,
+            visited=visited,
+            new_points=anyone,
+            own_new_points=own,
         )
-        if state.points is not None:
-            points, visited, anyone, own = _point_fields(group, state)
-            frame = replace(
-                frame, points=points, visited=visited, new_points=anyone, own_new_points=own
-            )
         frames.append(frame)
     return tuple(frames)
+
+
+def _with_acceleration(body: BodyState, acceleration: np.ndarray) -> BodyState:
+    """``body`` with its ``acceleration`` (``dataclasses.replace`` without its cost)."""
+    return BodyState(
+        body.position, body.velocity, body.attitude, body.angular_velocity, acceleration
+    )
 
 
 def _point_fields(
@@ -641,7 +698,10 @@ def _agent_columns(world: World, per_group: Sequence[np.ndarray], n: int) -> np.
     """(N, M) in scenario order from per-group (N * M_g,) row arrays."""
     out = np.zeros((n, len(world.agents)), dtype=per_group[0].dtype)
     for group, values in zip(world.groups, per_group, strict=True):
-        out[:, list(group.indices)] = values.reshape(n, group.size)
+        if group.size == 1:
+            out[:, group.indices[0]] = values
+        else:
+            out[:, list(group.indices)] = values.reshape(n, group.size)
     return out
 
 
@@ -657,21 +717,59 @@ def terminal(
         for group, frame, path in zip(world.groups, frames, paths, strict=True)
     )
     own_end = _agent_columns(world, [e.terminated for e in events], n)
-    alive = state.alive
-    code = np.zeros(n, dtype=np.int64)
-    collided = np.zeros_like(alive)
+    code, collided = _fired(world, state, paths)
+    timeout = state.steps >= spec.termination.max_steps
+    terminated, truncated, left, outcome, winner = _decided(
+        world, own_end, state.alive, code, timeout
+    )
+    return Terminal(events, terminated, truncated, left, outcome, winner, collided)
+
+
+def _fired(
+    world: World, state: WorldState, paths: Sequence[np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(code (N,), collided (N, M))``: 1 + the first outcome of :attr:`World.outcomes` that
+    fired (0: none) and the agents a fired ``collision`` crashed."""
+    if not world.outcomes:
+        n = state.num_envs
+        return np.zeros(n, dtype=np.int64), np.zeros_like(state.alive)
+    outcome_bodies = _outcome_bodies(world, state, paths)
+    code = first_outcome(list(world.outcomes), outcome_bodies)
+    return code, _collided(world, outcome_bodies, code)
+
+
+Decided = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+"""``(terminated, truncated, left (N, M), outcome (N,) int64, winner (N,) object)``."""
+
+
+def _decided(
+    world: World, own_end: np.ndarray, alive: np.ndarray, code: np.ndarray, timeout: np.ndarray
+) -> Decided:
+    """Who the step ended and how the game stands, from each agent's own end (N, M), who was
+    alive during it (N, M), the outcome ``code`` (N,) of :func:`_fired` and the episode limit
+    ``timeout`` (N,): elimination, then each agent's termination or truncation, the game's
+    outcome code and winner (:class:`Terminal`)."""
+    if _jit.backend() != "numba":
+        return _decided_numpy(world, own_end, alive, code, timeout)
+    t = world.end_tables
+    terminated, truncated, left, outcome, winner = _terminal_kernel.decide(
+        np.ascontiguousarray(own_end), np.ascontiguousarray(alive), code, timeout,
+        t.terminates, t.winner_of, t.team, t.team_winner, t.tie, t.eliminate,
+    )  # fmt: skip
+    return terminated, truncated, left, outcome, t.names[winner]
+
+
+def _decided_numpy(
+    world: World, own_end: np.ndarray, alive: np.ndarray, code: np.ndarray, timeout: np.ndarray
+) -> Decided:
+    """The numpy reference of :func:`_decided` (the kernel: :mod:`uavspec.sim._terminal_kernel`)."""
     k = len(world.outcomes)
-    if world.outcomes:
-        outcome_bodies = _outcome_bodies(world, state, paths)
-        code = first_outcome(list(world.outcomes), outcome_bodies)
-        collided = _collided(world, outcome_bodies, code)
     last = None
-    if spec.termination.elimination and len(set(world.teams)) > 1:
+    if world.end_tables.eliminate:
         gone, last = elimination(alive & ~own_end, world.teams)
         code = np.where((code == 0) & gone, k + 1, code)
     terminates = np.array([False, *(o.terminates for o in world.outcomes), True])
     terminated = alive & (own_end | terminates[code][:, None])
-    timeout = state.steps >= spec.termination.max_steps
     cut = timeout | ((code > 0) & ~terminates[code])
     truncated = alive & ~terminated & cut[:, None]
     left = alive & ~terminated & ~truncated
@@ -682,7 +780,37 @@ def terminal(
     winner = winners[outcome]
     if last is not None:
         winner = np.where(outcome == k + 1, last, winner)
-    return Terminal(events, terminated, truncated, left, outcome, winner, collided)
+    return terminated, truncated, left, outcome, winner
+
+
+@dataclass(frozen=True)
+class EndTables:
+    """What the compiled end-of-step algebra reads of a world (:func:`end_tables`)."""
+
+    terminates: np.ndarray  # (K + 2,) bool: code 0 none, 1..K the outcomes, K + 1 eliminated
+    winner_of: np.ndarray  # (K + 4,) int64: each outcome code's winner, an index into names
+    team: np.ndarray  # (M,) int64: each agent's team, an index into the teams in order
+    team_winner: np.ndarray  # (T,) int64: each team's index into names
+    tie: int  # the index of TIE in names
+    names: np.ndarray  # object: "" (no winner), TIE, the teams, the outcomes' other winners
+    eliminate: bool  # termination.elimination with several teams
+
+
+def end_tables(world: World) -> EndTables:
+    """The tables :func:`_terminal_kernel.decide` reads for ``world``."""
+    teams = list(dict.fromkeys(world.teams))
+    outcome_winners = [o.config.winner for o in world.outcomes]
+    names = list(dict.fromkeys(["", TIE, *teams, *outcome_winners]))
+    codes = ["", *outcome_winners, "", "", ""]
+    return EndTables(
+        terminates=np.array([False, *(o.terminates for o in world.outcomes), True]),
+        winner_of=np.array([names.index(w) for w in codes], dtype=np.int64),
+        team=np.array([teams.index(t) for t in world.teams], dtype=np.int64),
+        team_winner=np.array([names.index(t) for t in teams], dtype=np.int64),
+        tie=names.index(TIE),
+        names=np.array(names, dtype=object),
+        eliminate=world.spec.termination.elimination and len(teams) > 1,
+    )
 
 
 def end_codes(world: World, end: Terminal) -> np.ndarray:

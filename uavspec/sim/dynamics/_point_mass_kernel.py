@@ -101,3 +101,23 @@ def point_mass_attitude(yaw: np.ndarray, yaw_rate: np.ndarray) -> tuple[np.ndarr
         q[i, 3] = math.sin(half)
         omega[i, 2] = yaw_rate[i]
     return q, omega
+
+
+@njit()
+def point_mass_attitude_rows(
+    yaw: np.ndarray, yaw_rate: np.ndarray, attitude: np.ndarray, omega: np.ndarray, rows: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Copies of ``attitude`` (N, 4) and ``omega`` (N, 3) with the ``rows`` (M,) int those of
+    :func:`point_mass_attitude` of ``yaw`` and ``yaw_rate`` (N,)."""
+    q = attitude.copy()
+    w = omega.copy()
+    for i in rows:
+        half = 0.5 * yaw[i]
+        q[i, 0] = math.cos(half)
+        q[i, 1] = 0.0
+        q[i, 2] = 0.0
+        q[i, 3] = math.sin(half)
+        w[i, 0] = 0.0
+        w[i, 1] = 0.0
+        w[i, 2] = yaw_rate[i]
+    return q, w

@@ -92,6 +92,12 @@ class Dynamics(ABC, Generic[ConfigT]):
     def body(self, state: State) -> BodyState:
         """Rigid-body view of ``state``."""
 
+    def body_rows(self, state: State, previous: BodyState, rows: np.ndarray) -> BodyState:
+        """:meth:`body` of ``state``, given ``previous``, the body of a state equal to it but in
+        the ``rows`` (M,) int (a reset of some envs): models whose body costs more than a view
+        derive those rows only (the same numbers). This one derives every row."""
+        return self.body(state)
+
 
 def yaw_only_body(state: State) -> BodyState:
     """The body of a model whose attitude is its heading alone (``yaw`` (N,) [rad], turning at

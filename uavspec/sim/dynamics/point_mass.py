@@ -131,3 +131,16 @@ class PointMass(Dynamics[PointMassConfig]):
             )
             return BodyState(state["position"], state["velocity"], attitude, omega)
         return yaw_only_body(state)
+
+    def body_rows(self, state: State, previous: BodyState, rows: np.ndarray) -> BodyState:
+        """:meth:`body`, the attitude and body rates of the ``rows`` only (numba backend)."""
+        if self.backend != "numba":
+            return self.body(state)
+        attitude, omega = _point_mass_kernel.point_mass_attitude_rows(
+            np.ascontiguousarray(state["yaw"], dtype=np.float64),
+            np.ascontiguousarray(state["yaw_rate"], dtype=np.float64),
+            np.ascontiguousarray(previous.attitude, dtype=np.float64),
+            np.ascontiguousarray(previous.angular_velocity, dtype=np.float64),
+            np.asarray(rows, dtype=np.int64),
+        )
+        return BodyState(state["position"], state["velocity"], attitude, omega)

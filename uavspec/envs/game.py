@@ -184,12 +184,11 @@ class BatchedGame:
     def _apply_levels(self, mask: np.ndarray, *, fixed_too: bool = False) -> None:
         """Each group's sensor noise and dropout of the envs of ``mask`` (its agents' draws);
         a group whose levels are all numbers only with ``fixed_too`` (they never change)."""
-        values, random = self.randomiser.values, set(self.randomiser.random)
-        for group, pipeline, keys in zip(
-            self.world.groups, self.pipelines, self._level_keys, strict=True
+        values = self.randomiser.values
+        for group, pipeline, keys, drawn in zip(
+            self.world.groups, self.pipelines, self._level_keys, self._levels_drawn, strict=True
         ):
-            paths = [p for noise_paths, dropout_paths in keys for p in noise_paths + dropout_paths]
-            if not fixed_too and random.isdisjoint(paths):
+            if not fixed_too and not drawn:
                 continue
             noise = [[values[p][mask] for p in agent_noise] for agent_noise, _ in keys]
             dropout = [[values[p][mask] for p in agent_dropout] for _, agent_dropout in keys]
@@ -216,6 +215,15 @@ class BatchedGame:
                 )  # fmt: skip
             out.append(per_agent)
         return out
+
+    @cached_property
+    def _levels_drawn(self) -> list[bool]:
+        """Per group, whether some noise std or dropout of its sensors is drawn (randomised)."""
+        random = set(self.randomiser.random)
+        return [
+            not random.isdisjoint(p for noise, dropout in keys for p in noise + dropout)
+            for keys in self._level_keys
+        ]
 
     def _check_plant_factors(self) -> None:
         """Airframe factors other than 1 need dynamics that carry them (the quadrotor)."""

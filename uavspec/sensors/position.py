@@ -3,6 +3,7 @@ observation only when a spec lists it."""
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -33,16 +34,22 @@ class Position(Sensor):
     def components(self) -> list[tuple[str, int]]:
         return [("x", 1), ("y", 1), ("z", 1)]
 
+    @cached_property
+    def _box(self) -> tuple[np.ndarray, np.ndarray]:
+        """A box world's lower x/y corner and x/y extent (2,) [m]."""
+        s = self.scene
+        lo = np.array([s.world_x[0], s.world_y[0]])
+        span = np.array([s.world_x[1] - s.world_x[0], s.world_y[1] - s.world_y[0]])
+        return lo, span
+
     def read(self, frame: Frame) -> np.ndarray:
         p, s = frame.body.position, self.scene
         if s.world_shape == "box" and _jit.backend() == "numba":
-            lo = np.array([s.world_x[0], s.world_y[0]])
-            span = np.array([s.world_x[1] - s.world_x[0], s.world_y[1] - s.world_y[0]])
+            lo, span = self._box
             p = np.ascontiguousarray(p, dtype=np.float64)
             return position_reading(p, lo, span, float(s.ground), float(s.ceiling), LIMIT)
         if s.world_shape == "box":
-            lo = np.array([s.world_x[0], s.world_y[0]])
-            span = np.array([s.world_x[1] - s.world_x[0], s.world_y[1] - s.world_y[0]])
+            lo, span = self._box
             xy = 2.0 * (p[:, :2] - lo) / span - 1.0
         else:
             xy = (p[:, :2] - np.asarray(s.world_center)) / s.world_radius

@@ -190,10 +190,10 @@ def test_a_game_gives_the_same_numbers_under_both_backends(tmp_path: Path, which
         np.testing.assert_array_equal(a, b)  # point masses: the kernels' numbers, bit for bit
 
 
-def _frame_arrays(frame: Frame) -> list[np.ndarray | None]:
+def _frame_arrays(frame: Frame) -> list[np.ndarray]:
     body = frame.body
     out = [body.position, body.velocity, body.attitude, body.angular_velocity,
-           body.acceleration, frame.target, frame.action, frame.step]  # fmt: skip
+           np.asarray(body.acceleration), frame.target, frame.action, frame.step]  # fmt: skip
     for other in (frame.others or {}).values():
         out += [other.position, other.velocity, other.attitude, other.angular_velocity]
     return out

@@ -107,12 +107,10 @@ class ObservationPipeline:
             shape
         )
         self.dropout = np.array([[_fixed(c.dropout)] * num_envs for c in configs]).reshape(shape)
-        self._noisy = [is_random(c.noise_std) or _fixed(c.noise_std) > 0 for c in configs]
-        self._lossy = [is_random(c.dropout) or _fixed(c.dropout) > 0 for c in configs]
-        self._index = {s.name: k for k, s in enumerate(sensors)}
+        noisy = [is_random(c.noise_std) or _fixed(c.noise_std) > 0 for c in configs]
+        lossy = [is_random(c.dropout) or _fixed(c.dropout) > 0 for c in configs]
         self._plan = [  # what every reading looks up: sensor, width, draws noise, drops out
-            (s, s.width, noisy, lossy)
-            for s, noisy, lossy in zip(sensors, self._noisy, self._lossy, strict=True)
+            (s, s.width, n, d) for s, n, d in zip(sensors, noisy, lossy, strict=True)
         ]
         self._bounds = {s.name: reading_bounds(s) for s in sensors}
         self.low, self.high = observation_bounds(sensors)
@@ -123,21 +121,15 @@ class ObservationPipeline:
         self.noise_std[:, mask] = noise_std
         self.dropout[:, mask] = dropout
 
-    def _reading(
-        self, sensor: Sensor, frame: Frame, rows: np.ndarray | None = None, sub: Frame | None = None
+    def _read(
+        self, k: int, frame: Frame, rows: np.ndarray | None = None, sub: Frame | None = None
     ) -> np.ndarray:
-        """(N, width) corrupted reading of one sensor; (M, width) of the envs ``rows`` (M,),
+        """(N, width) corrupted reading of sensor ``k``; (M, width) of the envs ``rows`` (M,),
         whose frame ``sub`` is (``take_frame(frame, rows)`` when not given).
 
         For a subset only those envs are read, but the noise and dropout draws are still taken
         for all N envs (and the rows kept), so the generator advances exactly as a full read.
         """
-        return self._read(self._index[sensor.name], frame, rows, sub)
-
-    def _read(
-        self, k: int, frame: Frame, rows: np.ndarray | None = None, sub: Frame | None = None
-    ) -> np.ndarray:
-        """:meth:`_reading` of sensor ``k``."""
         if rows is not None and sub is None:
             sub = take_frame(frame, rows)
         sensor, width, noisy, lossy = self._plan[k]

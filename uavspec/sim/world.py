@@ -765,7 +765,7 @@ def _decided_numpy(
     """The numpy reference of :func:`_decided` (the kernel: :mod:`uavspec.sim._terminal_kernel`)."""
     k = len(world.outcomes)
     last = None
-    if world.end_tables.eliminate:
+    if world.spec.termination.elimination and len(set(world.teams)) > 1:
         gone, last = elimination(alive & ~own_end, world.teams)
         code = np.where((code == 0) & gone, k + 1, code)
     terminates = np.array([False, *(o.terminates for o in world.outcomes), True])

@@ -144,6 +144,8 @@ class BatchedGame:
 
     def reset(self, mask: np.ndarray | None = None) -> Obs:
         """Start new games where ``mask`` (N,) is true (all when None); observations by agent."""
+        if self.backend is None:  # the backend in effect: no scope to enter
+            return self._reset(mask)
         with _jit.backend_scope(self.backend):
             return self._reset(mask)
 
@@ -250,6 +252,8 @@ class BatchedGame:
         (a tuple action) is its flat (N, 1 + C) array, a goal index then its Box channels, or
         the tuple ``(index (N,), box (N, C))`` (gymnasium's batched Tuple)."""
         flat = {name: self._flat(name, a) for name, a in actions.items()}
+        if self.backend is None:  # the backend in effect: no scope to enter
+            return self._step(flat)
         with _jit.backend_scope(self.backend):
             return self._step(flat)
 

@@ -149,7 +149,7 @@ class ObservationPipeline:
         if lossy:
             lost = self.rng.random(full) < self.dropout[k][:, None]
             x = np.where(lost if rows is None else take_rows(lost, rows), sensor.null_value(), x)
-        return x.astype(np.float32, copy=False)
+        return x if x.dtype == np.float32 else x.astype(np.float32)
 
     def _assemble(self) -> np.ndarray:
         return self._buffer.copy()  # the histories side by side, in the observation's layout

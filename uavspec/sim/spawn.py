@@ -107,7 +107,7 @@ def sample_spawn(
     ``parameters`` gives the rows' values of the scenario parameters an annulus' radius names.
     """
     if isinstance(dist, FixedSpawn):
-        out = np.tile(_planar_point(dist.position, world), (n, 1))
+        out = np.repeat(_planar_point(dist.position, world)[None], n, axis=0)
     elif isinstance(dist, UniformBoxSpawn):
         low, high = np.asarray(dist.low, dtype=np.float64), np.asarray(dist.high, dtype=np.float64)
         out = _on_the_plane(uniform(rng, low, high, n), world)

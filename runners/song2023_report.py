@@ -440,6 +440,15 @@ def selection_overlap(out: Path) -> dict[str, Any] | None:
     }
 
 
+def _variance_rows(pair: dict[str, Any]) -> list[str]:
+    """The per-seed policy-loss variances of a clip / clip2 pair (:func:`clip_rows`)."""
+    lines = ["| seed | variance, clip | variance, clip2 | clip / clip2 |", "|---|---|---|---|"]
+    var = pair["variance"]
+    for s, c, d, q in zip(pair["seeds"], var["clip"], var["clip2"], pair["ratios"], strict=True):
+        lines.append(f"| {s} | {c:.3g} | {d:.3g} | {q:.2f} |")
+    return lines
+
+
 def _regime_timing(out: Path) -> list[str]:
     path = out / "timing-regime.json"
     if not path.is_file():
@@ -594,15 +603,8 @@ def render(out: Path) -> str:
                   "Per round, the policy loss averaged over the update's minibatches, and its variance over them",
                   "(mean and range over seeds). clip2's bound set the loss of "
                   f"{fmean(clip['dual_clip_fraction']):.2g} of the samples on average (a share, not %).", "",
-                  "| seed | variance, clip | variance, clip2 | clip / clip2 |", "|---|---|---|---|"]  # fmt: skip
-        for s, c, d, q in zip(
-            clip["seeds"],
-            clip["variance"]["clip"],
-            clip["variance"]["clip2"],
-            clip["ratios"],
-            strict=True,
-        ):
-            lines.append(f"| {s} | {c:.3g} | {d:.3g} | {q:.2f} |")
+                  ]  # fmt: skip
+        lines += _variance_rows(clip)
         lines += ["", "![policy loss](plots/policy_loss.png)", ""]
     if regime is not None:
         rates = regime["win_rates"]
@@ -613,15 +615,8 @@ def render(out: Path) -> str:
                   f"{fmean(regime['dual_clip_fraction']):.2g} of the samples on average.",
                   f"Win rate against the panel: clip2 {100 * rates['clip2']:.1f} %, clip {100 * rates['clip']:.1f} % (seed means).",
                   *_regime_timing(out), "",
-                  "| seed | variance, clip | variance, clip2 | clip / clip2 |", "|---|---|---|---|"]  # fmt: skip
-        for s, c, d, q in zip(
-            regime["seeds"],
-            regime["variance"]["clip"],
-            regime["variance"]["clip2"],
-            regime["ratios"],
-            strict=True,
-        ):
-            lines.append(f"| {s} | {c:.3g} | {d:.3g} | {q:.2f} |")
+                  ]  # fmt: skip
+        lines += _variance_rows(regime)
         lines += ["", "![policy loss at large updates](plots/policy_loss_large_updates.png)", ""]
     lines += ["## Training (Fig. 5)", "", "![reward](plots/reward.png)", ""]
     if clone is not None:

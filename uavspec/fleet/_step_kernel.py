@@ -28,8 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uavspec.fleet import _weapons
-from uavspec.fleet._motion import AVOID, LOITER_RADIUS, ORBIT_BAND, RETURN, patrol_centres
+from uavspec.fleet import _motion, _weapons
+from uavspec.fleet._motion import AVOID, RETURN, patrol_centres
 from uavspec.fleet._tables import AA, AS, SAM, Tables
 from uavspec.fleet.config import FleetGame
 from uavspec.fleet.types import (
@@ -87,22 +87,31 @@ class FleetParameters(KernelParameters):
 
 
 _AT = FleetParameters.offsets()
+# Indices into the packed vector, one per field (tests/sim/test_dynamics_parameters.py).
 DT = _AT["dt"]
 HALF_WIDTH = _AT["half_width"]
-LOITER = _AT["loiter_radius"]
-BAND = _AT["orbit_band"]
+LOITER_RADIUS = _AT["loiter_radius"]
+ORBIT_BAND = _AT["orbit_band"]
 PATROL_RADIUS = _AT["patrol_radius"]
-PATROL_CENTRES = _AT["red_patrol_x"]  # side k's centre: p[PATROL_CENTRES + 2k], then y
+RED_PATROL_X, RED_PATROL_Y = _AT["red_patrol_x"], _AT["red_patrol_y"]
+BLUE_PATROL_X, BLUE_PATROL_Y = _AT["blue_patrol_x"], _AT["blue_patrol_y"]
+PATROL_CENTRES = RED_PATROL_X  # side k's centre: p[PATROL_CENTRES + 2k], then y
 TIME_LIMIT = _AT["time_limit"]
 END_TIME = _AT["end_time"]
 LOSS_FACTOR = _AT["loss_factor"]
-F_LOW, F_STEP, F_MAX = _AT["fighter_speed_low"], _AT["fighter_speed_step"], _AT["fighter_speed_max"]
-S_STEP, S_MAX = _AT["ship_speed_step"], _AT["ship_speed_max"]
+FIGHTER_SPEED_LOW = _AT["fighter_speed_low"]
+FIGHTER_SPEED_STEP = _AT["fighter_speed_step"]
+FIGHTER_SPEED_MAX = _AT["fighter_speed_max"]
+SHIP_SPEED_STEP = _AT["ship_speed_step"]
+SHIP_SPEED_MAX = _AT["ship_speed_max"]
+F_LOW, F_STEP, F_MAX = FIGHTER_SPEED_LOW, FIGHTER_SPEED_STEP, FIGHTER_SPEED_MAX
+S_STEP, S_MAX = SHIP_SPEED_STEP, SHIP_SPEED_MAX
 SHIP_TURN = _AT["ship_turn"]
 DECOY_SECONDS = _AT["decoy_seconds"]
 IMPACT_EPS = _AT["impact_eps"]
 MAX_MISSILES = _AT["max_missiles"]
 SCORE_NORM = _AT["score_norm"]
+N_PARAMETERS = FleetParameters.size()
 
 I_KIND, I_ROLE, I_SIDE, I_WEAPON, I_HIT_POINTS, I_AMMO, I_DECOYS = range(7)
 F_POINTS, F_SPEED_MAX, F_TURN_RATE, F_DETECT, F_INTERVAL = range(5)
@@ -116,8 +125,8 @@ def fleet_parameters(game: FleetGame, t: Tables, decoy_seconds: float) -> np.nda
     return FleetParameters(
         dt=game.decision_interval / game.substeps,
         half_width=game.half_width,
-        loiter_radius=LOITER_RADIUS,
-        orbit_band=ORBIT_BAND,
+        loiter_radius=_motion.LOITER_RADIUS,
+        orbit_band=_motion.ORBIT_BAND,
         patrol_radius=game.patrol.radius,
         red_patrol_x=centre[0, 0],
         red_patrol_y=centre[0, 1],
@@ -543,11 +552,11 @@ def _head(
         elif mode[g, v] == RETURN:
             cx, cy = _own_carrier(alive, carriers, x, y, g, k)
             ay[g, v], ax[g, v] = y[g, v] - cy, x[g, v] - cx
-            offset[g, v] = _orbit_offset(x[g, v], y[g, v], cx, cy, p[LOITER], p[BAND])
+            offset[g, v] = _orbit_offset(x[g, v], y[g, v], cx, cy, p[LOITER_RADIUS], p[ORBIT_BAND])
         elif mode[g, v] == PATROL:
             cx, cy = p[PATROL_CENTRES + 2 * k], p[PATROL_CENTRES + 2 * k + 1]
             ay[g, v], ax[g, v] = y[g, v] - cy, x[g, v] - cx
-            offset[g, v] = _orbit_offset(x[g, v], y[g, v], cx, cy, p[PATROL_RADIUS], p[BAND])
+            offset[g, v] = _orbit_offset(x[g, v], y[g, v], cx, cy, p[PATROL_RADIUS], p[ORBIT_BAND])
 
 
 @njit(inline=True)

@@ -35,10 +35,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import uavspec  # noqa: E402
-from uavspec.envs import core  # noqa: E402
 from uavspec.rewards._compose import RewardFunction  # noqa: E402
 from uavspec.sensors import rays as rays_sensor  # noqa: E402
-from uavspec.sim import _jit  # noqa: E402
+from uavspec.sim import _jit, world  # noqa: E402
 
 CASES = {
     "quadrotor + rays": ROOT / "specs/bench/quadrotor_rays.yaml",
@@ -175,10 +174,10 @@ def breakdown(spec: Path, n: int, seconds: float) -> tuple[dict[str, float], Rat
     actions = _actions(n, sim.action_size)
     with (
         _patched(rays_sensor, "cast_rays", timers.wrap(RAY_CAST, rays_sensor.cast_rays)),
-        _patched(core, "detect_events", timers.wrap("events", core.detect_events)),
+        _patched(world, "detect_events", timers.wrap("events", world.detect_events)),
         _patched(RewardFunction, "__call__", timers.wrap("rewards", RewardFunction.__call__)),
-        _patched(core, "sample_obstacles", timers.wrap("reset: layout", core.sample_obstacles)),
-        _patched(core, "wind_step", timers.wrap("wind", core.wind_step)),
+        _patched(world, "sample_obstacles", timers.wrap("reset: layout", world.sample_obstacles)),
+        _patched(world, "wind_step", timers.wrap("wind", world.wind_step)),
     ):
         for i in range(3):
             env.step(actions[i])

@@ -79,7 +79,7 @@ def test_acceleration_magnitude_makes_the_one_agent_simulator_give_accelerations
                               {"kind": "elapsed_time", "weight": -1.0}]}  # fmt: skip
     spec = load_spec(SPECS / "quickstart.yaml", over)
     sim, game = BatchedSim(spec, 4, 0), BatchedGame(spec, 4, seed=0)
-    assert sim._accelerations
+    assert sim.world.accelerations
     assert np.array_equal(sim.reset(), game.reset()["uav"])
     rng = np.random.default_rng(1)
     charged = []
@@ -98,4 +98,9 @@ def test_acceleration_magnitude_makes_the_one_agent_simulator_give_accelerations
 
 
 def test_specs_without_such_terms_or_sensors_compute_no_accelerations() -> None:
-    assert not BatchedSim(load_spec(SPECS / "quickstart.yaml"), 2, 0)._accelerations
+    sim = BatchedSim(load_spec(SPECS / "quickstart.yaml"), 2, 0)
+    assert not sim.world.accelerations
+    sim.reset()
+    sim.step(np.zeros((2, sim.action_size)))
+    assert sim.current_frame.body.acceleration is None and sim.world_state is not None
+    assert sim.world_state.acceleration == ()

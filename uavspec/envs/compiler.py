@@ -106,6 +106,18 @@ def group_agents(spec: Spec) -> list[list[int]]:
     return groups
 
 
+def obstacle_widths(spec: Spec) -> tuple[int, int, int]:
+    """The widths every env's obstacle arrays are padded to: cylinders (the fixed ones and
+    the most random trees), boxes and spheres."""
+    obstacles = spec.scenario.obstacles
+    kinds = [o.kind for o in obstacles.fixed]
+    return (
+        kinds.count("cylinder") + obstacles.count_range[1],
+        kinds.count("box"),
+        kinds.count("sphere"),
+    )
+
+
 def compile_world(spec: Spec, *, backend: Backend | None = None) -> World:
     """The static parts of a game of ``spec``'s agents (any number): each group compiled once,
     from its first agent (:func:`compile_agent`), and the outcomes."""
@@ -121,9 +133,5 @@ def compile_world(spec: Spec, *, backend: Backend | None = None) -> World:
                 compiled.locked, spec.scenario.agents[indices[0]].goal_choice,
             )
         )  # fmt: skip
-    obstacles = spec.scenario.obstacles
-    kinds = [o.kind for o in obstacles.fixed]
-    widths = (kinds.count("cylinder") + obstacles.count_range[1], kinds.count("box"),
-              kinds.count("sphere"))  # fmt: skip
     outcomes = tuple(build_outcomes(list(spec.outcomes)))
-    return World(spec, tuple(groups), outcomes, widths)
+    return World(spec, tuple(groups), outcomes, obstacle_widths(spec))

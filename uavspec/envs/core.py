@@ -1,19 +1,29 @@
 """The batched simulator: N envs of one single-agent spec, all state in arrays.
 
-One ``step`` call advances every env by one decision (``action_repeat`` physics steps); envs are
-reset by mask. The gymnasium adapters in :mod:`uavspec.envs.vector` and
-:mod:`uavspec.envs.single` only add autoreset bookkeeping and the gymnasium types.
+:class:`BatchedSim` is the one-agent view of :mod:`uavspec.sim.world`: a world of one group of
+one agent, reset and stepped by its functions (``initial``, ``transition``, ``frames_of`` and
+``events_of``, all that ``terminal`` decides with one agent and no outcomes), plus the agent's
+sensors' pipeline and reward function; the agent's arrays keep their one-agent names
+(``state``, ``target``, ``obstacles``, ``frame``, ...). Resets write the new episodes' rows
+into the state's arrays in place (``initial(..., in_place=True)``: the sim keeps only the
+newest state), and the world carries accelerations only when a sensor or reward term reads
+them (:attr:`~uavspec.sim.world.World.accelerations`).
+
+One ``step`` call advances every env by one decision (``action_repeat`` physics steps); envs
+are reset by mask and never frozen (an ended episode steps on until it is reset). The
+gymnasium adapters in :mod:`uavspec.envs.vector` and :mod:`uavspec.envs.single` only add
+autoreset bookkeeping and the gymnasium types.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
-from uavspec.envs.compiler import CompiledAgent, compile_agent
-from uavspec.envs.randomise import DomainRandomiser, agent_parameters, spawn_parameters
+from uavspec.envs.compiler import CompiledAgent, compile_agent, obstacle_widths
+from uavspec.envs.randomise import DomainRandomiser, agent_parameters
 from uavspec.envs.schedule import ParameterSchedule, schedule_of
 from uavspec.envs.spaces import AgentSpaces, compiled_spaces
 from uavspec.rewards._compose import RewardFunction
@@ -21,14 +31,21 @@ from uavspec.sensors._pipeline import ObservationPipeline
 from uavspec.sim import _jit
 from uavspec.sim._jit import Backend
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
-from uavspec.sim.events import detect_events
-from uavspec.sim.layout import sample_obstacles
-from uavspec.sim.placement import clear_of_obstacles, padded_obstacles, size_fixed_obstacles
-from uavspec.sim.spawn import sample_spawn
+from uavspec.sim.placement import padded_obstacles
 from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
-from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
+from uavspec.sim.wind import WindParams
+from uavspec.sim.world import (
+    Draws,
+    Group,
+    Streams,
+    World,
+    WorldState,
+    events_of,
+    frames_of,
+    initial,
+    transition,
+)
 from uavspec.spec.models import Spec
-from uavspec.spec.scenario import SpawnDistribution
 from uavspec.spec.study import ScheduleSegment
 
 _OUTCOME_NAMES = np.asarray(OUTCOMES, dtype=object)
@@ -45,11 +62,6 @@ class StepResult:
     reward_terms: dict[str, np.ndarray]  # name -> (N,) weighted contribution
     reward_vector: np.ndarray  # (N, K) per objective
     outcome: np.ndarray  # (N,) int index into OUTCOMES
-
-
-def _padded(arrays: ObstacleArrays, widths: tuple[int, int, int]) -> ObstacleArrays:
-    """Pad (or keep) obstacle arrays to fixed widths (:func:`padded_obstacles`)."""
-    return padded_obstacles(arrays, widths)
 
 
 def _refuse_several_agents(spec: Spec) -> None:
@@ -77,6 +89,21 @@ def _refuse_several_agents(spec: Spec) -> None:
         raise SpecError(problems)
 
 
+def _world_of(compiled: CompiledAgent, agent_index: int, rewards: RewardFunction) -> World:
+    """The world of ``compiled``'s agent alone: one group of one agent, no outcomes (the
+    compiled dynamics, scene and sensors themselves); it carries accelerations only when a
+    sensor or a term of ``rewards`` reads them."""
+    group = Group(
+        (compiled.agent.name,), (agent_index,), compiled.dynamics, compiled.scene,
+        compiled.sensors, compiled.locked,
+    )  # fmt: skip
+    accelerations = any(s.reads_acceleration for s in compiled.sensors) or any(
+        t.reads_acceleration for t in rewards.terms
+    )
+    spec = compiled.spec
+    return World(spec, (group,), (), obstacle_widths(spec), accelerations)
+
+
 class BatchedSim:
     """N independent episodes of agent ``agent_index`` of ``spec``, stepped together.
 
@@ -94,6 +121,10 @@ class BatchedSim:
     paths per env and episode from the segment current at the sim's count of finished
     episodes (or env steps); :attr:`schedule` holds the counts and :meth:`scheduled` each
     env's segment.
+
+    ``world_state`` is the :class:`~uavspec.sim.world.WorldState` of :attr:`world` (None
+    before the first reset); ``state``, ``target``, ``obstacles``, ``action``, ``steps``,
+    ``gust`` and ``wind`` read its arrays of the one agent.
     """
 
     def __init__(
@@ -115,10 +146,10 @@ class BatchedSim:
         self.compiled: CompiledAgent = compile_agent(spec, agent_index, backend=self.backend)
         self.scene = self.compiled.scene
         self.dynamics = self.compiled.dynamics
+        self._agent = self.compiled.agent.name
         streams = np.random.SeedSequence(seed).spawn(4)
-        self._rng_scenario, self._rng_wind, rng_obs, rng_reward = (
-            np.random.default_rng(s) for s in streams
-        )
+        rng_scenario, rng_wind, rng_obs, rng_reward = (np.random.default_rng(s) for s in streams)
+        self.streams = Streams(rng_scenario, rng_wind)
         self.pipeline = ObservationPipeline(self.compiled.sensors, num_envs, rng_obs)
         self.schedule: ParameterSchedule | None = schedule_of(schedule, num_envs)
         self.randomiser = DomainRandomiser(
@@ -130,20 +161,16 @@ class BatchedSim:
             f"scenario.agents.{agent_index}.thrust_scale",
         )
         self._check_plant_factors()
-        self._apply_randomised(np.ones(num_envs, dtype=bool))
+        values = self.randomiser.values  # drawn in place at each reset: one Draws holds them
+        self._draws = Draws(values, self.randomiser.random)
+        self._level_sensors = [p.rsplit(".", 1)[0] for p in values if p.endswith(".noise_std")]
+        levels = [f"{s}.{k}" for s in self._level_sensors for k in ("noise_std", "dropout")]
+        self._random_levels = not set(self.randomiser.random).isdisjoint(levels)
+        self._apply_levels(np.ones(num_envs, dtype=bool))
         self.rewards = RewardFunction(
             spec.agent_rewards(agent_index), self.scene, num_envs, rng_reward
         )
-        self._accelerations = any(s.reads_acceleration for s in self.compiled.sensors) or any(
-            t.reads_acceleration for t in self.rewards.terms
-        )
-        obstacles = spec.scenario.obstacles
-        fixed_kinds = [o.kind for o in obstacles.fixed]
-        self._obstacle_widths = (
-            fixed_kinds.count("cylinder") + obstacles.count_range[1],
-            fixed_kinds.count("box"),
-            fixed_kinds.count("sphere"),
-        )
+        self.world: World = _world_of(self.compiled, agent_index, self.rewards)
         self.spaces: AgentSpaces = compiled_spaces(self.compiled, spec.agent_rewards(agent_index))
         self.action_size = self.spaces.action_size
         self.weights_size = self.spaces.weights_size
@@ -151,18 +178,64 @@ class BatchedSim:
         self.observation_low = self.spaces.observation_low
         self.observation_high = self.spaces.observation_high
         self.observation_layout: list[tuple[str, slice]] = list(self.spaces.observation_layout)
-        self.state: State = {}
-        self.target = np.zeros((num_envs, 3))
-        self.obstacles = _padded(ObstacleArrays.empty(num_envs), self._obstacle_widths)
-        self.action = np.zeros((num_envs, self.action_size))
-        self.steps = np.zeros(num_envs, dtype=np.int64)
-        self.gust = np.zeros((num_envs, 3))
+        self.world_state: WorldState | None = None
         self.frame: Frame | None = None
+
+    # --- the one agent's arrays of the world state -----------------------------------------
+
+    @property
+    def state(self) -> State:
+        """The dynamics state, key -> (N, ...) (empty before the first reset)."""
+        return {} if self.world_state is None else self.world_state.dynamics[0]
+
+    @property
+    def target(self) -> np.ndarray:
+        """(N, 3) target positions [m]."""
+        s = self.world_state
+        return np.zeros((self.num_envs, 3)) if s is None else s.target
+
+    @property
+    def obstacles(self) -> ObstacleArrays:
+        """Each env's obstacles, padded to the spec's widths."""
+        if self.world_state is None:
+            return padded_obstacles(ObstacleArrays.empty(self.num_envs), self.world.obstacle_widths)
+        return self.world_state.obstacles[0]
+
+    @property
+    def action(self) -> np.ndarray:
+        """(N, A) the last action applied (clipped, locked channels at zero)."""
+        s = self.world_state
+        return np.zeros((self.num_envs, self.action_size)) if s is None else s.action[0]
+
+    @property
+    def steps(self) -> np.ndarray:
+        """(N,) decisions since each env's reset."""
+        s = self.world_state
+        return np.zeros(self.num_envs, dtype=np.int64) if s is None else s.steps
+
+    @property
+    def gust(self) -> np.ndarray:
+        """(N, 3) the gust part of the wind [m/s]."""
+        return np.zeros((self.num_envs, 3)) if self.world_state is None else self.world_state.gust
+
+    @property
+    def wind(self) -> WindParams:
+        """Each env's wind (the spec's, with this episode's draws)."""
+        if self.world_state is not None:
+            return self.world_state.wind
+        values = self.randomiser.values
+        return WindParams.from_values(
+            self.spec.scenario.wind,
+            values["scenario.wind.speed"],
+            values["scenario.wind.direction_deg"],
+            values["scenario.wind.gust_std"],
+        )
 
     # --- reset ----------------------------------------------------------------------------
 
     def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
-        """Start new episodes where ``mask`` (N,) is true (all when None); returns observations."""
+        """Start new episodes where ``mask`` (N,) is true (all when None; the first reset must
+        start every env); returns observations."""
         if self.backend is not None:
             with _jit.backend_scope(self.backend):
                 return self._reset(mask)
@@ -170,76 +243,35 @@ class BatchedSim:
 
     def _reset(self, mask: np.ndarray | None) -> np.ndarray:
         mask = np.ones(self.num_envs, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
-        m = int(mask.sum())
-        if m:
+        m = int(np.count_nonzero(mask))
+        if m or self.world_state is None:
             self._reset_rows(mask, m)
         return self._observe(reset_mask=mask)
 
     def _reset_rows(self, mask: np.ndarray, m: int) -> None:
+        """New draws, then :func:`~uavspec.sim.world.initial`, for the ``m`` envs of ``mask``."""
         self.randomiser.reset(mask)
-        self._apply_randomised(mask)
-        scenario = self.spec.scenario
-        world, rng = scenario.world, self._rng_scenario
-        agent = self.compiled.agent
-        params = spawn_parameters(self.randomiser.values, mask)
-        target = sample_spawn(scenario.target.spawn, world, m, rng, params)
-        start = sample_spawn(agent.spawn, world, m, rng, params)
-        keep_out = np.stack([start, target], axis=1)
-        layout = _padded(
-            sample_obstacles(scenario.obstacles, world, m, rng, keep_out), self._obstacle_widths
+        if self._random_levels:
+            self._apply_levels(mask)
+        # in place, as the simulator always reset its arrays: it keeps only the newest state
+        state = initial(
+            self.world, self._draws, mask, self.streams, self.world_state, in_place=True
         )
-        self._size_fixed_obstacles(layout, mask)
-        keep_out = float(getattr(scenario.obstacles, "keep_out", 0.0))
-        start = self._clear(start, agent.spawn, layout, max(keep_out, self._spawn_gap), params)
-        target = self._clear(target, scenario.target.spawn, layout, keep_out, params)
-        yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
-        if agent.face_target:
-            delta = target - start
-            yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
-        fresh = self.dynamics.initial_state(start, yaw)
-        if PLANT_SCALE in fresh:  # this episode's airframe (mass, thrust coefficient) factors
-            fresh[PLANT_SCALE] = np.stack([self.randomiser.values[p][mask] for p in self._plant], 1)
-        if not self.state:
-            self.state = {k: np.zeros((self.num_envs, *v.shape[1:])) for k, v in fresh.items()}
-        for key, value in fresh.items():
-            self.state[key][mask] = value
-        self.target[mask] = target
-        for name in ("cylinders", "cylinder_mask", "boxes", "box_mask", "spheres", "sphere_mask"):
-            getattr(self.obstacles, name)[mask] = getattr(layout, name)
-        self.action[mask] = 0.0
-        self.steps[mask] = 0
+        self.world_state = state
         self._running[mask] = True
-        self.gust[mask] = wind_init(self.wind.take(mask), m, self._rng_wind)
         self.rewards.reset(mask)
 
-    def _apply_randomised(self, mask: np.ndarray) -> None:
-        """Hand the randomiser's values of the envs where ``mask`` is true to the sensors and
-        the wind (the whole wind is rebuilt: its rows of other envs keep their values)."""
+    def _apply_levels(self, mask: np.ndarray) -> None:
+        """Hand the randomiser's sensor noise and dropout of the envs of ``mask`` to the
+        sensors (the wind's draws are the world state's, :func:`~uavspec.sim.world.initial`);
+        at resets only where some level is drawn (:attr:`_random_levels`: numbers stay as
+        they were set at the start)."""
         values = self.randomiser.values
-        sensors = [p.rsplit(".", 1)[0] for p in values if p.endswith(".noise_std")]
+        sensors = self._level_sensors
         self.pipeline.set_levels(
             mask,
             np.array([values[f"{s}.noise_std"][mask] for s in sensors]).reshape(len(sensors), -1),
             np.array([values[f"{s}.dropout"][mask] for s in sensors]).reshape(len(sensors), -1),
-        )
-        wind = self.spec.scenario.wind
-        self.wind = WindParams.from_values(
-            wind,
-            values["scenario.wind.speed"],
-            values["scenario.wind.direction_deg"],
-            values["scenario.wind.gust_std"],
-        )
-
-    def _size_fixed_obstacles(self, layout: ObstacleArrays, mask: np.ndarray) -> None:
-        """Give the fixed obstacles of ``layout`` (the envs of ``mask``, laid out at their
-        largest sizes) each env's drawn sizes and boxes' yaw, in place
-        (:func:`~uavspec.sim.placement.size_fixed_obstacles`)."""
-        size_fixed_obstacles(
-            layout,
-            self.spec.scenario.obstacles.fixed,
-            self.randomiser.values,
-            self.randomiser.random,
-            mask,
         )
 
     def _check_plant_factors(self) -> None:
@@ -269,25 +301,6 @@ class BatchedSim:
         from (empty without a schedule)."""
         return {} if self.schedule is None else self.schedule.current()
 
-    @property
-    def _spawn_gap(self) -> float:
-        return self.scene.collision_radius + self.scene.trigger_margin
-
-    def _clear(
-        self,
-        points: np.ndarray,
-        spawn: SpawnDistribution,
-        layout: ObstacleArrays,
-        gap: float,
-        params: dict[str, np.ndarray],
-    ) -> np.ndarray:
-        """Redraw the ``points`` (spawns or targets) within ``gap`` [m] of an obstacle's
-        surface (:func:`~uavspec.sim.placement.clear_of_obstacles`)."""
-        return clear_of_obstacles(
-            points, spawn, layout, gap, self.spec.scenario.world, self.scene.ground,
-            self._rng_scenario, params,
-        )  # fmt: skip
-
     # --- step -----------------------------------------------------------------------------
 
     def step(self, action: np.ndarray) -> StepResult:
@@ -303,32 +316,16 @@ class BatchedSim:
         return self._step(action)
 
     def _step(self, action: np.ndarray) -> StepResult:
-        if self.frame is None:
+        if self.world_state is None or self.frame is None:
             raise RuntimeError("call reset() before step()")
-        action = np.clip(np.asarray(action, dtype=np.float64).reshape(self.num_envs, -1), -1, 1)
-        if action.shape[1] != self.action_size:
-            raise ValueError(
-                f"action must have shape (N, {self.action_size}), but got {action.shape}"
-            )
-        action[:, self.compiled.locked] = 0.0
         before = self.frame
+        world = self.world
+        state, paths = transition(world, self.world_state, {self._agent: action}, self.streams)
+        self.world_state = state  # alive stays all true: an ended episode steps on
+        frames = frames_of(world, state)
+        events = events_of(world, frames, paths)[0]  # no outcomes: terminal's first part
+        after = frames[0]
         physics = self.spec.scenario.physics
-        wind_cfg = self.wind  # per env: the spec's wind with this episode's draws
-        winds = np.empty((physics.action_repeat, self.num_envs, 3))
-        for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
-            self.gust = wind_step(self.gust, wind_cfg, physics.dt, self._rng_wind)
-            winds[k] = air_velocity(wind_cfg, self.gust)
-        start = before.body.position
-        self.state, flown = self.dynamics.step_path(self.state, action, winds, physics.dt)
-        self.action = action
-        self.steps = self.steps + 1
-        after = self._frame(action, self.steps)
-        if self._accelerations:
-            velocity = after.body.velocity - before.body.velocity
-            acceleration = velocity / physics.control_period
-            after = replace(after, body=replace(after.body, acceleration=acceleration))
-        path = np.concatenate([start[None], flown])
-        events = detect_events(after, self.scene, self.spec.termination, path)
         out = self.rewards(
             Transition(before, after, events, physics.control_period, self.scene.max_steps)
         )
@@ -363,28 +360,18 @@ class BatchedSim:
             raise RuntimeError("call reset() before reading the frame")
         return self.frame
 
-    def _frame(self, action: np.ndarray, steps: np.ndarray) -> Frame:
-        return Frame(
-            body=self.dynamics.body(self.state),
-            target=self.target,
-            obstacles=self.obstacles,
-            action=action,
-            step=steps,
-        )
-
     def _observe(self, reset_mask: np.ndarray | None) -> np.ndarray:
         """Read the sensors: of the frame just stepped to, or after a reset of ``reset_mask``."""
         if reset_mask is None:
             obs = self.pipeline.observe(self.current_frame)
         else:
-            frame = self._frame(self.action, self.steps)
-            if self._accelerations:  # 0 where an episode starts, the last step's elsewhere
-                last = None if self.frame is None else self.frame.body.acceleration
-                kept = np.zeros_like(frame.body.velocity) if last is None else last.copy()
-                kept[reset_mask] = 0.0
-                frame = replace(frame, body=replace(frame.body, acceleration=kept))
-            self.frame = frame
-            obs = self.pipeline.reset(frame, reset_mask)
+            state, before = self.world_state, self.frame
+            assert state is not None  # set by the first reset
+            if before is None or reset_mask.all():
+                self.frame = frames_of(self.world, state)[0]
+            else:  # the last frame is the state's but in the reset envs: derive those only
+                self.frame = frames_of(self.world, state, (before,), reset_mask)[0]
+            obs = self.pipeline.reset(self.frame, reset_mask)
         weights = self.rewards.observed_weights()
         if weights is not None:
             obs = np.concatenate([obs, weights.astype(np.float32)], axis=1)

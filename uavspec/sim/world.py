@@ -22,17 +22,19 @@ keeps state. A dead agent is frozen where it died, its action is zero and it ear
 after its death step; a game ends when an outcome fires, a team is eliminated
 (``termination.elimination``), every agent is dead, or at ``termination.max_steps``.
 
-With one agent (one group, M_g = 1) every array and draw is the one-agent simulator's
-(:class:`uavspec.envs.core.BatchedSim`), in the same order: the same seed gives the same
-numbers.
+The one-agent simulator (:class:`uavspec.envs.core.BatchedSim`) is a world of one group of
+one agent and no outcomes, stepped by these functions (its events are :func:`events_of`, the
+first part of ``terminal``; nobody dies, an ended episode steps on until it is reset), so a
+one-agent game gives its numbers: the same seed, the same arrays and draws in the same order.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import MISSING, dataclass, replace
+from dataclasses import fields as dataclass_fields
 from functools import cached_property
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -99,10 +101,15 @@ class Group:
     locked: np.ndarray  # (A,) bool: channels held at neutral
     goal_choice: GoalChoice | None = None  # a tuple action (:mod:`uavspec.sim.goals`)
 
-    @property
+    @cached_property
     def size(self) -> int:
         """M_g, the agents of the group."""
         return len(self.agents)
+
+    @cached_property
+    def width(self) -> int:
+        """A, the dynamics' action channels."""
+        return len(self.dynamics.action_names)
 
     @cached_property
     def any_locked(self) -> bool:
@@ -116,17 +123,32 @@ class Group:
 
 @dataclass(frozen=True)
 class World:
-    """Everything static about a game: the spec, its groups and outcomes."""
+    """Everything static about a game: the spec, its groups and outcomes.
+
+    ``accelerations``: whether the state and the frames carry each body's acceleration (a
+    game's always do; the one-agent simulator's only when a sensor or reward term reads it,
+    :class:`~uavspec.envs.core.BatchedSim`, else the frames' bodies have none)."""
 
     spec: Spec
     groups: tuple[Group, ...]
     outcomes: tuple[Outcome, ...]
     obstacle_widths: tuple[int, int, int]
+    accelerations: bool = True
 
     @cached_property
     def agents(self) -> tuple[str, ...]:
         """Every agent's name, in scenario order (the columns of ``alive``)."""
         return tuple(a.name for a in self.spec.scenario.agents)
+
+    @cached_property
+    def agent_set(self) -> frozenset[str]:
+        """Every agent's name, as a set (what a step's actions may name)."""
+        return frozenset(self.agents)
+
+    @cached_property
+    def goal_choice(self) -> bool:
+        """Whether some group picks goal points (a tuple action, :mod:`uavspec.sim.goals`)."""
+        return any(group.goal_choice is not None for group in self.groups)
 
     def place(self, name: str) -> tuple[int, int]:
         """``(group, index in the group)`` of agent ``name``."""
@@ -172,7 +194,10 @@ class Draws:
 class WorldState:
     """N games. Per group ``g``, rows ``N * M_g``: ``dynamics[g]``, ``action[g]``,
     ``obstacles[g]`` (each row its env's). Per env: ``target`` (N, 3), ``world_obstacles``,
-    ``steps`` (N,), ``gust`` (N, 3), ``wind``; ``alive`` (N, M) in scenario order."""
+    ``steps`` (N,), ``gust`` (N, 3), ``wind``; ``alive`` (N, M) in scenario order.
+
+    A cached property of the state may depend on ``alive`` alone: :func:`transition` copies
+    the instance's dict, cached values included, into the state it makes (:func:`_stepped`)."""
 
     dynamics: tuple[State, ...]
     action: tuple[np.ndarray, ...]
@@ -193,6 +218,12 @@ class WorldState:
     @property
     def num_envs(self) -> int:
         return int(self.steps.shape[0])
+
+    @cached_property
+    def everyone_alive(self) -> bool:
+        """Whether every agent is alive in every env (no row to freeze or zero); kept by the
+        states :func:`transition` makes from this one (their ``alive`` is this one's)."""
+        return bool(np.count_nonzero(self.alive) == self.alive.size)
 
 
 @dataclass(frozen=True)
@@ -229,11 +260,34 @@ def _any_agent(flags: np.ndarray) -> np.ndarray:
     return out
 
 
+_T = TypeVar("_T")
+
+
+def _built(cls: type[_T], values: dict[str, Any]) -> _T:
+    """An instance of the frozen dataclass ``cls`` whose ``__dict__`` is ``values`` (every
+    field by name): what ``cls(**values)`` makes, for the step's hot path (a frozen
+    dataclass's ``__init__`` sets each field through ``object.__setattr__``, which costs more
+    than the rest of a one-agent frame; neither class has a ``__post_init__``)."""
+    out = object.__new__(cls)
+    object.__setattr__(out, "__dict__", values)
+    return out
+
+
+_FRAME_DEFAULTS = {f.name: f.default for f in dataclass_fields(Frame) if f.default is not MISSING}
+"""The fields of :class:`~uavspec.sim.types.Frame` that have defaults, and their defaults."""
+
 # --- reset ------------------------------------------------------------------------------
 
 
-def _assign(old: np.ndarray | None, rows: np.ndarray, value: np.ndarray, n: int) -> np.ndarray:
-    out = np.zeros((n, *value.shape[1:]), dtype=value.dtype) if old is None else old.copy()
+def _assign(
+    old: np.ndarray | None, rows: np.ndarray, value: np.ndarray, n: int, in_place: bool = False
+) -> np.ndarray:
+    """``old`` (a copy, or ``old`` itself ``in_place``; zeros when None) with ``rows`` set to
+    ``value``."""
+    if old is None:
+        out = np.zeros((n, *value.shape[1:]), dtype=value.dtype)
+    else:
+        out = old if in_place else old.copy()
     out[rows] = value
     return out
 
@@ -244,11 +298,13 @@ def _filled(
     shape: tuple[int, ...],
     dtype: Any = np.float64,
     fill: float = 0.0,
+    in_place: bool = False,
 ) -> np.ndarray:
-    """A copy of ``old`` with the ``rows`` set to ``fill``; ``shape`` of ``fill`` when None."""
+    """A copy of ``old`` (or ``old`` itself ``in_place``) with the ``rows`` set to ``fill``;
+    ``shape`` of ``fill`` when None."""
     if old is None:
         return np.full(shape, fill, dtype=dtype)
-    out = old.copy()
+    out = old if in_place else old.copy()
     out[rows] = fill
     return out
 
@@ -259,16 +315,17 @@ def _plant(draws: Draws, indices: Sequence[int], mask: np.ndarray) -> np.ndarray
         np.stack([draws.values[f"scenario.agents.{i}.{p}"][mask] for p in _PLANT], 1)
         for i in indices
     ]
-    return np.stack(per_agent, axis=1).reshape(-1, 2)
+    return per_agent[0] if len(indices) == 1 else np.stack(per_agent, axis=1).reshape(-1, 2)
 
 
 _PLANT = ("mass_scale", "thrust_scale")
+_WIND_PATHS = tuple(f"scenario.wind.{p}" for p in ("speed", "direction_deg", "gust_std"))
 
 
-def _spawns(world: World, draws: Draws, mask: np.ndarray, rng: np.random.Generator) -> Any:
-    """Target, obstacles, starts and yaws of the envs of ``mask`` (the one-agent order of
-    draws: target, starts, layout, clearing, yaws)."""
-    scenario, m = world.spec.scenario, int(mask.sum())
+def _spawns(world: World, draws: Draws, mask: np.ndarray, m: int, rng: np.random.Generator) -> Any:
+    """Target, obstacles, starts and yaws of the ``m`` envs of ``mask`` (the one-agent order
+    of draws: target, starts, layout, clearing, yaws)."""
+    scenario = world.spec.scenario
     agents = scenario.agents
     ground = world.groups[0].scene.ground
     params = spawn_parameters(draws.values, mask)
@@ -321,17 +378,23 @@ def initial(
     mask: np.ndarray,
     streams: Streams,
     state: WorldState | None = None,
+    *,
+    in_place: bool = False,
 ) -> WorldState:
     """A new episode in the envs where ``mask`` (N,) holds; the others keep ``state`` (every
-    env must be in ``mask`` when ``state`` is None). Returns a new state."""
+    env must be in ``mask`` when ``state`` is None). Returns a new state; ``state`` is left
+    as it was, unless ``in_place``: then the new episodes' rows are written into ``state``'s
+    own arrays, which the new state shares (no copies: for a caller that keeps only the
+    newest state and no view of its arrays it expects unchanged, as
+    :class:`~uavspec.envs.core.BatchedSim`). The numbers are the same either way."""
     mask = np.asarray(mask, dtype=bool)
     n = mask.shape[0]
     if state is None and not mask.all():
         raise ValueError("the first initial state must reset every env (mask all true)")
-    m = int(mask.sum())
+    m = int(np.count_nonzero(mask))
     if m == 0 and state is not None:
         return state
-    target, layout, starts, yaws = _spawns(world, draws, mask, streams.scenario)
+    target, layout, starts, yaws = _spawns(world, draws, mask, m, streams.scenario)
     envs = mask.nonzero()[0]  # integer rows: cheaper to assign through than the mask
     dynamics, actions, obstacles, accelerations = [], [], [], []
     for g, group in enumerate(world.groups):
@@ -347,71 +410,84 @@ def initial(
         old = None if state is None else state.dynamics[g]
         width = n * group.size
         dynamics.append(
-            {k: _assign(None if old is None else old[k], rows, v, width) for k, v in fresh.items()}
+            {
+                k: _assign(None if old is None else old[k], rows, v, width, in_place)
+                for k, v in fresh.items()
+            }
         )
-        a = len(group.dynamics.action_names)
         previous = None if state is None else state.action[g]
-        actions.append(_filled(previous, rows, (width, a)))
-        moved = None if state is None or not state.acceleration else state.acceleration[g]
-        accelerations.append(_filled(moved, rows, (width, 3)))
+        actions.append(_filled(previous, rows, (width, group.width), in_place=in_place))
+        if world.accelerations:
+            moved = None if state is None or not state.acceleration else state.acceleration[g]
+            accelerations.append(_filled(moved, rows, (width, 3), in_place=in_place))
     if state is not None and world.obstacle_widths == (0, 0, 0):
         world_obstacles = state.world_obstacles  # empty in every env: nothing to replace
         obstacles = list(state.obstacles)
     else:
         old_obstacles = None if state is None else state.world_obstacles
-        world_obstacles = _replace_rows(old_obstacles, mask, layout)
-        for group in world.groups:  # each row its env's (never written in place)
+        world_obstacles = _replace_rows(old_obstacles, mask, layout, in_place)
+        for group in world.groups:  # each row its env's (shared with world_obstacles at M_g = 1)
             size = group.size
             every = np.repeat(np.arange(n), size)
             obstacles.append(world_obstacles if size == 1 else world_obstacles.take(every))
     wind_cfg = world.spec.scenario.wind
     values = draws.values
-    wind_paths = [f"scenario.wind.{p}" for p in ("speed", "direction_deg", "gust_std")]
-    if state is not None and not any(p in draws.random for p in wind_paths):
+    if state is not None and not any(p in draws.random for p in _WIND_PATHS):
         wind = state.wind  # given by numbers: every env's the same as before
     else:
-        wind = WindParams.from_values(wind_cfg, *(values[p].copy() for p in wind_paths))
+        wind = WindParams.from_values(wind_cfg, *(values[p].copy() for p in _WIND_PATHS))
     old_gust = None if state is None else state.gust
     if wind.gusty:
-        gust = _assign(old_gust, envs, wind_init(wind.take(mask), m, streams.wind), n)
+        drawn = wind_init(wind.take(mask), m, streams.wind)
+        gust = _assign(old_gust, envs, drawn, n, in_place)
     else:  # no draws: the gusts start at zero
-        gust = _filled(old_gust, envs, (n, 3))
+        gust = _filled(old_gust, envs, (n, 3), in_place=in_place)
     points = visited = new = None
     poi = world.spec.scenario.points
     if poi is not None:  # drawn last: the other draws of the scenario stream are as without
         params = spawn_parameters(draws.values, mask)
         fresh_points = sample_points(poi, world.spec.scenario.world, m, streams.scenario, params)
         old_points = None if state is None else state.points
-        points = _assign(old_points, envs, fresh_points, n)
+        points = _assign(old_points, envs, fresh_points, n, in_place)
         old_visited = None if state is None else state.visited
-        visited = _assign(old_visited, envs, np.zeros((m, poi.count), dtype=bool), n)
+        unvisited = np.zeros((m, poi.count), dtype=bool)
+        visited = _assign(old_visited, envs, unvisited, n, in_place)
         old_new = None if state is None else state.new_visits
-        new = _assign(old_new, envs, np.zeros((m, len(world.agents), poi.count), bool), n)
-    return WorldState(
-        dynamics=tuple(dynamics),
-        action=tuple(actions),
-        obstacles=tuple(obstacles),
-        target=_assign(None if state is None else state.target, envs, target, n),
-        world_obstacles=world_obstacles,
-        steps=_filled(None if state is None else state.steps, envs, (n,), np.int64),
-        gust=gust,
-        wind=wind,
-        alive=_filled(
-            None if state is None else state.alive, envs, (n, len(world.agents)), bool, True
-        ),
-        acceleration=tuple(accelerations),
-        points=points,
-        visited=visited,
-        new_visits=new,
+        none_new = np.zeros((m, len(world.agents), poi.count), bool)
+        new = _assign(old_new, envs, none_new, n, in_place)
+    old_target, old_steps = (None, None) if state is None else (state.target, state.steps)
+    old_alive = None if state is None else state.alive
+    return _built(  # WorldState(**these), without its __init__'s cost (a reset at N = 1)
+        WorldState,
+        {
+            "dynamics": tuple(dynamics),
+            "action": tuple(actions),
+            "obstacles": tuple(obstacles),
+            "target": _assign(old_target, envs, target, n, in_place),
+            "world_obstacles": world_obstacles,
+            "steps": _filled(old_steps, envs, (n,), np.int64, in_place=in_place),
+            "gust": gust,
+            "wind": wind,
+            "alive": _filled(old_alive, envs, (n, len(world.agents)), bool, True, in_place),
+            "acceleration": tuple(accelerations),
+            "points": points,
+            "visited": visited,
+            "new_visits": new,
+        },
     )
 
 
 def _replace_rows(
-    old: ObstacleArrays | None, mask: np.ndarray, new: ObstacleArrays
+    old: ObstacleArrays | None, mask: np.ndarray, new: ObstacleArrays, in_place: bool = False
 ) -> ObstacleArrays:
-    """``old`` with the envs of ``mask`` replaced by ``new`` (a copy; ``new`` when none)."""
+    """``old`` with the envs of ``mask`` replaced by ``new`` (a copy, or ``old`` itself
+    ``in_place``; ``new`` when none)."""
     if old is None:
         return new
+    if in_place:
+        for name in OBSTACLE_FIELDS:
+            getattr(old, name)[mask] = getattr(new, name)
+        return old
     fields = {}
     for name in OBSTACLE_FIELDS:
         array = getattr(old, name).copy()
@@ -458,7 +534,7 @@ def _group_action(
     at zero. A goal-choice group's flat actions (:mod:`uavspec.sim.goals`) become its
     dynamics' actions first, from ``goal_view`` (every body's position, every agent's body).
     ``everyone_alive``: ``alive`` (N, M) is known to be all true (nothing to zero)."""
-    width = len(group.dynamics.action_names)
+    width = group.width
     parts = []
     for name, i in zip(group.agents, group.indices, strict=True):
         if name not in actions:
@@ -492,10 +568,10 @@ def transition(
     (agent name -> (N, A) in [-1, 1]). Returns the new state and, per group, the path flown:
     (R + 1, N * M_g, 3) positions at the start and after each physics step (dead agents stay
     where they are)."""
-    unknown = sorted(set(actions) - set(world.agents))
-    if unknown:
+    if not world.agent_set.issuperset(actions):
+        unknown = sorted(set(actions) - world.agent_set)
         raise KeyError(f"actions for unknown agents {unknown}; agents: {', '.join(world.agents)}")
-    n, physics = state.num_envs, world.spec.scenario.physics
+    n, physics = state.steps.shape[0], world.spec.scenario.physics
     gust = state.gust
     winds = np.empty((physics.action_repeat, n, 3))
     for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
@@ -504,36 +580,33 @@ def transition(
     dynamics, applied, paths, accelerations = [], [], [], []
     period = physics.dt * physics.action_repeat
     goal_view = None
-    if any(group.goal_choice is not None for group in world.groups):
+    if world.goal_choice:
         own = bodies(world, state)
         positions = {name: body.position for name, body in own.items()}
         positions[TARGET] = state.target
         goal_view = (positions, own)
-    everyone_alive = bool(state.alive.all())
+    everyone_alive = state.everyone_alive  # cached: transition's states keep it
     for g, group in enumerate(world.groups):
         action = _group_action(group, actions, state.alive, n, goal_view, everyone_alive)
         old = state.dynamics[g]
         start = group.dynamics.position(old)
         wind_rows = winds if group.size == 1 else np.repeat(winds, group.size, axis=1)
         new, flown = group.dynamics.step_path(old, action, wind_rows, physics.dt)
-        alive = (
-            state.alive[:, group.indices[0]]
-            if group.size == 1
-            else state.alive[:, list(group.indices)].reshape(-1)
-        )
-        if not everyone_alive and not alive.all():  # the dead are frozen where they died
-            new, flown = _frozen(new, old, flown, start, ~alive)
-        accelerations.append((new["velocity"] - old["velocity"]) / period)
+        if not everyone_alive:
+            alive = (
+                state.alive[:, group.indices[0]]
+                if group.size == 1
+                else state.alive[:, list(group.indices)].reshape(-1)
+            )
+            if not alive.all():  # the dead are frozen where they died
+                new, flown = _frozen(new, old, flown, start, ~alive)
+        if world.accelerations:
+            accelerations.append((new["velocity"] - old["velocity"]) / period)
         dynamics.append(new)
         applied.append(action)
         paths.append(np.concatenate([start[None], flown]))
-    after = replace(
-        state,
-        dynamics=tuple(dynamics),
-        action=tuple(applied),
-        steps=state.steps + 1,
-        gust=gust,
-        acceleration=tuple(accelerations),
+    after = _stepped(
+        state, tuple(dynamics), tuple(applied), state.steps + 1, gust, tuple(accelerations)
     )
     poi = world.spec.scenario.points
     if poi is not None and state.points is not None and state.visited is not None:
@@ -541,6 +614,26 @@ def transition(
         visits = new_visits(poi, by_agent, state.alive, state.points, state.visited)
         after = replace(after, visited=state.visited | visits.any(axis=1), new_visits=visits)
     return after, tuple(paths)
+
+
+def _stepped(
+    state: WorldState,
+    dynamics: tuple[State, ...],
+    action: tuple[np.ndarray, ...],
+    steps: np.ndarray,
+    gust: np.ndarray,
+    acceleration: tuple[np.ndarray, ...],
+) -> WorldState:
+    """``replace(state, dynamics=..., action=..., steps=..., gust=..., acceleration=...)``
+    (:func:`_built`; ``alive`` is kept, and with it a cached
+    :attr:`~WorldState.everyone_alive`)."""
+    values = dict(state.__dict__)
+    values["dynamics"] = dynamics
+    values["action"] = action
+    values["steps"] = steps
+    values["gust"] = gust
+    values["acceleration"] = acceleration
+    return _built(WorldState, values)
 
 
 def _agent_paths(world: World, paths: Sequence[np.ndarray], n: int) -> list[np.ndarray]:
@@ -587,10 +680,30 @@ def _by_agent(world: World, rows: Sequence[BodyState], n: int) -> dict[str, Body
     return out
 
 
+def _row_body(
+    world: World,
+    state: WorldState,
+    g: int,
+    previous: Sequence[Frame] | None = None,
+    changed: np.ndarray | None = None,
+) -> BodyState:
+    """The bodies of group ``g``'s ``N * M_g`` rows, with their accelerations where the world
+    carries them (of the ``changed`` envs only, given ``previous``: :func:`frames_of`)."""
+    group = world.groups[g]
+    if previous is None or changed is None:
+        body = group.dynamics.body(state.dynamics[g])
+    else:
+        size = group.size
+        envs = (changed if size == 1 else np.repeat(changed, size)).nonzero()[0]
+        body = group.dynamics.body_rows(state.dynamics[g], previous[g].body, envs)
+    if not world.accelerations:
+        return body
+    return _with_acceleration(body, _acceleration(state, g, body))
+
+
 def bodies(world: World, state: WorldState) -> dict[str, BodyState]:
     """Agent name -> its (N,) body in every env (with its acceleration, as the frames)."""
-    rows = [g.dynamics.body(d) for g, d in zip(world.groups, state.dynamics, strict=True)]
-    rows = [_with_acceleration(body, _acceleration(state, g, body)) for g, body in enumerate(rows)]
+    rows = [_row_body(world, state, g) for g in range(len(world.groups))]
     return _by_agent(world, rows, state.num_envs)
 
 
@@ -604,16 +717,15 @@ def frames_of(
     the row's env (what relative sensors read). ``previous``: the frames of a state equal to
     ``state`` but in the envs where ``changed`` (N,) holds (before a reset of them); then only
     those envs' bodies are derived again (:meth:`Dynamics.body_rows`, the same numbers)."""
+    if len(world.agents) == 1 and state.points is None:  # the one-agent simulator's frame
+        body = _row_body(world, state, 0, previous, changed)
+        return (
+            _built(Frame, {**_FRAME_DEFAULTS, "body": body, "target": state.target,
+                           "obstacles": state.obstacles[0], "action": state.action[0],
+                           "step": state.steps}),
+        )  # fmt: skip
     n = state.num_envs
-    rows = []
-    for g, (group, d) in enumerate(zip(world.groups, state.dynamics, strict=True)):
-        if previous is None or changed is None:
-            body = group.dynamics.body(d)
-        else:
-            size = group.size
-            envs = (changed if size == 1 else np.repeat(changed, size)).nonzero()[0]
-            body = group.dynamics.body_rows(d, previous[g].body, envs)
-        rows.append(_with_acceleration(body, _acceleration(state, g, body)))
+    rows = [_row_body(world, state, g, previous, changed) for g in range(len(world.groups))]
     everyone = _by_agent(world, rows, n) if len(world.agents) > 1 else None
     frames = []
     for g, group in enumerate(world.groups):
@@ -705,17 +817,29 @@ def _agent_columns(world: World, per_group: Sequence[np.ndarray], n: int) -> np.
     return out
 
 
+def events_of(
+    world: World, frames: Sequence[Frame], paths: Sequence[np.ndarray]
+) -> tuple[Events, ...]:
+    """Per group, the one-agent events of its rows (what :func:`terminal` starts from): all a
+    world of one agent and no outcomes decides."""
+    termination, groups = world.spec.termination, world.groups
+    if len(groups) == 1:  # one group (the one-agent simulator's every step): no generator
+        return (detect_events(frames[0], groups[0].scene, termination, paths[0]),)
+    return tuple(
+        detect_events(frame, group.scene, termination, path)
+        for group, frame, path in zip(groups, frames, paths, strict=True)
+    )
+
+
 def terminal(
     world: World, state: WorldState, frames: Sequence[Frame], paths: Sequence[np.ndarray]
 ) -> Terminal:
-    """The events of every agent (the one-agent rules, on its rows), then the game outcomes
-    of :attr:`World.outcomes` in order, for ``state`` just stepped to (``frames`` its frames,
-    ``paths`` the paths flown). ``state.alive`` is who was alive during the step."""
+    """The events of every agent (the one-agent rules, on its rows, :func:`events_of`), then
+    the game outcomes of :attr:`World.outcomes` in order, for ``state`` just stepped to
+    (``frames`` its frames, ``paths`` the paths flown). ``state.alive`` is who was alive
+    during the step."""
     n, spec = state.num_envs, world.spec
-    events = tuple(
-        detect_events(frame, group.scene, spec.termination, path)
-        for group, frame, path in zip(world.groups, frames, paths, strict=True)
-    )
+    events = events_of(world, frames, paths)
     own_end = _agent_columns(world, [e.terminated for e in events], n)
     code, collided = _fired(world, state, paths)
     timeout = state.steps >= spec.termination.max_steps
@@ -891,6 +1015,7 @@ __all__ = [
     "agent_events",
     "agent_frame",
     "bodies",
+    "events_of",
     "frames_of",
     "initial",
     "take_state",

@@ -289,7 +289,7 @@ def machine_facts() -> dict[str, str]:
         "Python": platform.python_version(),
         "numpy": np.__version__,
         "numba": f"{numba.__version__} (threading layer {numba.threading_layer()}, "
-        f"{numba.get_num_threads()} threads, parallel from N >= {_jit.PARALLEL_MIN_ENVS})",
+        f"{_jit.threads()} kernel thread by default, parallel from N >= {_jit.PARALLEL_MIN_ENVS})",
         "llvmlite": _version("llvmlite"),
         "gymnasium": _version("gymnasium"),
         "uavspec backend": _jit.backend(),

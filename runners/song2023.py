@@ -200,7 +200,21 @@ def league(runs: Path, out: Path, variants: list[str], seed: int, games: int) ->
     )
     names = [*variants, "pretrained", *RULES]
     record["names"] = dict(zip(entrants, names, strict=True))
+    record = _under(record, runs)
     (out / "league.json").write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+
+
+def _under(value: Any, runs: Path) -> Any:
+    """``value`` (a JSON record) with every checkpoint path written relative to ``runs``, so
+    that a committed record names no folder of the machine it ran on."""
+    prefix = f"{runs}/"
+    if isinstance(value, str):
+        return value.removeprefix(prefix)
+    if isinstance(value, list):
+        return [_under(v, runs) for v in value]
+    if isinstance(value, dict):
+        return {_under(k, runs): _under(v, runs) for k, v in value.items()}
+    return value
 
 
 def main() -> int:
@@ -230,7 +244,7 @@ def main() -> int:
             path.write_text(json.dumps(timing, indent=2) + "\n", encoding="utf-8")
         collect_results(args.runs, args.out, list(REGIME), args.seeds)
         return _render(args.out)
-    timing = None
+    timing: dict[str, Any] | None = None
     if not args.collect_only:
         timing = train(args.runs, args.variants, args.seeds, args.jobs, args.quick)
         print(f"trained in {timing['wall_s'] / 60:.1f} min with {args.jobs} jobs", flush=True)

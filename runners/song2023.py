@@ -238,10 +238,10 @@ def main() -> int:
     args = p.parse_args()
     if args.regime:
         if not args.collect_only:
-            timing = train(args.runs, list(REGIME), args.seeds, args.jobs, args.quick)
+            regime = train(args.runs, list(REGIME), args.seeds, args.jobs, args.quick)
             path = args.out / "timing-regime.json"
             path.parent.mkdir(parents=True, exist_ok=True)
-            path.write_text(json.dumps(timing, indent=2) + "\n", encoding="utf-8")
+            path.write_text(json.dumps(regime, indent=2) + "\n", encoding="utf-8")
         collect_results(args.runs, args.out, list(REGIME), args.seeds)
         return _render(args.out)
     timing: dict[str, Any] | None = None

@@ -48,9 +48,12 @@ RAYS, QUICK, POINT = CASES
 PEER = "PyFlyt QuadX-Waypoints-v4 (1 env)"
 REFERENCE = "quadrotor + rays, numpy reference"
 PROFILE_N = 1024
-TARGET_RAYS = 200_000  # env-steps/s, quadrotor + rays at N = 1024
+TARGET_RAYS = 600_000  # env-steps/s, quadrotor + rays at N = 1024 (the goal: 1,000,000)
+TARGET_RAYS_GOAL = 1_000_000
 TARGET_RATIO = 500  # x the peer's single-env rate
-TARGET_POINT = 500_000  # env-steps/s, point mass
+TARGET_POINT = 3_000_000  # env-steps/s, point mass at N = 1024
+TARGET_SINGLE = 20_000  # env-steps/s at N = 1 (how most people first try an env)
+MEMORY_SIZES = (1024, 8192)  # N of the peak-memory probes
 ACTION_POOL = 16  # pre-drawn random action batches, cycled
 RAY_READ = "rays: whole reading (directions, cast, encoding)"
 RAY_CAST = "rays: of which the cast (numpy path only)"
@@ -240,6 +243,34 @@ def compile_time(spec: Path, cold: bool) -> dict[str, float]:
     return result
 
 
+_MEMORY_SNIPPET = """
+import json, resource, sys
+import numpy as np, uavspec
+imported = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+n = int(sys.argv[2])
+env = uavspec.make_vec_env(sys.argv[1], n, seed=0)
+env.reset(seed=0)
+actions = np.random.default_rng(0).uniform(-1, 1, (n, env.sim.action_size)).astype(np.float32)
+for _ in range(int(sys.argv[3])):
+    env.step(actions)
+print(json.dumps({"imported": imported, "peak": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}))
+"""
+
+
+def peak_memory(spec: Path, n: int, steps: int = 400) -> dict[str, float]:
+    """Peak resident memory [MiB] of a fresh process after its imports, and after it built
+    ``n`` envs of ``spec`` and stepped them ``steps`` times (resets included)."""
+    out = subprocess.run(
+        [sys.executable, "-c", _MEMORY_SNIPPET, str(spec), str(n), str(steps)],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    )
+    kib = json.loads(out.stdout.strip().splitlines()[-1])  # Linux: ru_maxrss in KiB
+    return {k: v / 1024 for k, v in kib.items()}
+
+
 # --- machine facts -----------------------------------------------------------------------
 
 
@@ -387,16 +418,24 @@ def report(results: dict[str, Any]) -> str:
     checks = [
         (f"quadrotor + rays at N = {PROFILE_N} >= {_fmt(TARGET_RAYS)} env-steps/s", rays_rate,
          rays_rate >= TARGET_RAYS),
+        (f"quadrotor + rays at N = {PROFILE_N} >= {_fmt(TARGET_RAYS_GOAL)} env-steps/s (goal)",
+         rays_rate, rays_rate >= TARGET_RAYS_GOAL),
         (f"quadrotor + rays at N = {PROFILE_N} >= {TARGET_RATIO}x PyFlyt",
          rays_rate / peer_rate, rays_rate / peer_rate >= TARGET_RATIO),
         (f"point mass at N = {PROFILE_N} >= {_fmt(TARGET_POINT)} env-steps/s", point_rate,
          point_rate >= TARGET_POINT),
     ]  # fmt: skip
+    if 1 in sizes:
+        for case in CASES:
+            single = results["rates"][case][1].per_second
+            checks.append((f"{case} at N = 1 >= {_fmt(TARGET_SINGLE)} env-steps/s", single,
+                           single >= TARGET_SINGLE))  # fmt: skip
     lines += ["| target | measured | met |", "|---|---:|:---:|"]
     for text, value, ok in checks:
         lines.append(f"| {text} | {value:,.0f} | {'yes' if ok else 'no'} |")
     lines.append(f"\nPoint mass, best N: {_fmt(point_best)} env-steps/s.")
     lines += _breakdown_section(results)
+    lines += _memory_section(results)
     lines += _compile_section(results)
     lines += _analysis(results, peer_rate)
     return "\n".join(lines) + "\n"
@@ -431,6 +470,27 @@ def _breakdown_section(results: dict[str, Any]) -> list[str]:
         _, rate, _ = results["profile"][case]
         totals.append(f"{rate.seconds / rate.calls * 1e3:.2f} ms")
     out.append("| **step** | " + " | ".join(totals) + " |")
+    return out
+
+
+def _memory_section(results: dict[str, Any]) -> list[str]:
+    memory = results["memory"]
+    out = ["", "## Peak memory", ""]
+    out += [
+        "Peak resident set size (`ru_maxrss`) of a fresh process: after importing numpy and "
+        "uavspec, then after building N envs and stepping them 400 times with random actions "
+        "(resets included); the difference is what the envs, their buffers and the compiled "
+        "kernels add.",
+        "",
+        "| case | " + " | ".join(f"N = {n}" for n in MEMORY_SIZES) + " |",
+        "|---|" + "---:|" * len(MEMORY_SIZES),
+    ]
+    for case in CASES:
+        cells = []
+        for n in MEMORY_SIZES:
+            m = memory[case][n]
+            cells.append(f"{m['peak']:,.0f} MiB (+{m['peak'] - m['imported']:,.0f})")
+        out.append(f"| {case} | " + " | ".join(cells) + " |")
     return out
 
 
@@ -579,6 +639,8 @@ def main(argv: list[str] | None = None) -> int:
         case: breakdown(CASES[case], PROFILE_N, args.seconds) for case in (RAYS, QUICK, POINT)
     }
     results["profile"][REFERENCE] = numpy_reference(CASES[RAYS], PROFILE_N, args.seconds)
+    print("peak memory ...", flush=True)
+    results["memory"] = {c: {n: peak_memory(s, n) for n in MEMORY_SIZES} for c, s in CASES.items()}
     results["numpy_ref"] = results["profile"][REFERENCE][1]
     print("peer again ...", flush=True)
     peer_after, _ = run_peer(args.seconds)

@@ -8,6 +8,7 @@ import pytest
 from uavspec.sim.rotation import (
     body_to_world,
     cross,
+    heading,
     quat_conjugate,
     quat_from_euler,
     quat_from_rotvec,
@@ -17,6 +18,7 @@ from uavspec.sim.rotation import (
     quat_normalize,
     quat_to_euler,
     quat_to_matrix,
+    quat_yaw,
     rotate,
     rotate_by_yaw,
     rotate_transposed,
@@ -117,3 +119,13 @@ def test_rotate_by_yaw_matches_quaternion(rng: np.random.Generator) -> None:
     np.testing.assert_allclose(
         rotate_by_yaw(v, yaw), body_to_world(v, quat_from_yaw(yaw)), atol=1e-12
     )
+
+
+def test_heading_is_the_yaw_and_ignores_the_layout(rng: np.random.Generator) -> None:
+    q = random_quats(rng)
+    m = quat_to_matrix(q)
+    x_axis = m[:, :, 0]  # strided: the body x axis in the world frame
+    np.testing.assert_allclose(np.cos(heading(x_axis) - quat_yaw(q)), 1.0, atol=1e-12)
+    contiguous = np.arctan2(x_axis[:, 1].copy(), x_axis[:, 0].copy())
+    assert heading(x_axis).tobytes() == contiguous.tobytes()
+    assert heading(np.ascontiguousarray(x_axis)).tobytes() == contiguous.tobytes()

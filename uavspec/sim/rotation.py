@@ -64,6 +64,16 @@ def quat_yaw(q: np.ndarray) -> np.ndarray:
     return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
+def heading(v: np.ndarray) -> np.ndarray:
+    """(N,) heading ``atan2(v_y, v_x)`` [rad] of (N, >= 2) vectors.
+
+    The components are copied out first: numpy's SIMD ``arctan2`` falls back to the C
+    library's, whose last bits differ, when its output lands within the byte span of a
+    strided input, and where it lands is up to the allocator, so columns of a wider array
+    would give numbers that differ from run to run."""
+    return np.arctan2(v[:, 1].copy(), v[:, 0].copy())
+
+
 def quat_from_euler(euler: np.ndarray) -> np.ndarray:
     """(N, 3) roll, pitch, yaw (ZYX: q = q_z(yaw) q_y(pitch) q_x(roll)) -> (N, 4) unit quaternion.
 

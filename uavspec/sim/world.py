@@ -55,7 +55,7 @@ from uavspec.sim.placement import (
     size_fixed_obstacles,
 )
 from uavspec.sim.points import new_visits, sample_points
-from uavspec.sim.rotation import quat_yaw
+from uavspec.sim.rotation import heading, quat_yaw
 from uavspec.sim.spawn import sample_spawn, spawn_parameters
 from uavspec.sim.types import (
     OUTCOMES,
@@ -366,8 +366,7 @@ def _yaws(
     for agent, start in zip(agents, starts, strict=True):
         yaw = np.deg2rad(rng.uniform(agent.yaw_deg[0], agent.yaw_deg[1], size=m))
         if agent.face_target:
-            delta = target - start
-            yaw = yaw + np.arctan2(delta[:, 1], delta[:, 0])
+            yaw = yaw + heading(target - start)
         yaws.append(yaw)
     return yaws
 

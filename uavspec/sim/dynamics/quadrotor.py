@@ -77,6 +77,7 @@ from uavspec.sim.dynamics._rotors import allocate, motor_lag, rotor_wrench
 from uavspec.sim.dynamics.base import Dynamics
 from uavspec.sim.dynamics.registry import DYNAMICS
 from uavspec.sim.rotation import (
+    heading,
     quat_from_yaw,
     quat_to_matrix,
     rotate,
@@ -395,7 +396,7 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
         z_heading = np.stack(
             [np.cos(roll) * np.sin(pitch), -np.sin(roll), np.cos(roll) * np.cos(pitch)], axis=1
         )
-        yaw = np.arctan2(rotation[:, 1, 0], rotation[:, 0, 0])
+        yaw = heading(rotation[:, :, 0])  # of the body x axis
         z_desired = rotate_by_yaw(z_heading, yaw)
         yaw_rate = u[:, 3] * math.radians(c.max_yaw_rate_deg)
         rate_sp = tilt_rate_setpoint(rotation, z_desired, c.gains.attitude_p)
@@ -413,7 +414,7 @@ class Quadrotor(Dynamics[QuadrotorConfig]):
         norm = np.sqrt(v_xy[:, 0] ** 2 + v_xy[:, 1] ** 2)
         v_xy = v_xy * (np.minimum(norm, c.max_speed_xy) / np.maximum(norm, 1e-12))[:, None]
         setpoint = np.concatenate([v_xy, u[:, 2:3] * c.max_speed_z], axis=1)
-        yaw = np.arctan2(rotation[:, 1, 0], rotation[:, 0, 0])
+        yaw = heading(rotation[:, :, 0])  # of the body x axis
         setpoint = rotate_by_yaw(setpoint, yaw)
         g = c.gains
         reference, accel_ref = velocity_reference(

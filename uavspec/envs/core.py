@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -40,6 +41,7 @@ from uavspec.sim.world import (
     Streams,
     World,
     WorldState,
+    _built,
     events_of,
     frames_of,
     initial,
@@ -316,19 +318,21 @@ class BatchedSim:
         return self._step(action)
 
     def _step(self, action: np.ndarray) -> StepResult:
-        if self.world_state is None or self.frame is None:
-            raise RuntimeError("call reset() before step()")
         before = self.frame
+        if self.world_state is None or before is None:
+            raise RuntimeError("call reset() before step()")
         world = self.world
         state, paths = transition(world, self.world_state, {self._agent: action}, self.streams)
         self.world_state = state  # alive stays all true: an ended episode steps on
         frames = frames_of(world, state)
         events = events_of(world, frames, paths)[0]  # no outcomes: terminal's first part
         after = frames[0]
-        physics = self.spec.scenario.physics
+        control_period, max_steps = self._transition_constants
         out = self.rewards(
-            Transition(before, after, events, physics.control_period, self.scene.max_steps)
-        )
+            _built(Transition, {"before": before, "after": after, "events": events,
+                                "control_period": control_period, "max_steps": max_steps,
+                                "game": None})
+        )  # fmt: skip
         self.frame = after
         terminated, truncated = events.terminated, events.truncated
         finished = terminated | truncated
@@ -338,18 +342,20 @@ class BatchedSim:
             self._running = live & ~finished
         outcome = (
             np.where(finished, events.outcome_codes(), 0)
-            if finished.any()
+            if np.count_nonzero(finished)
             else np.zeros(self.num_envs, dtype=np.int64)
         )
-        return StepResult(
-            observation=self._observe(reset_mask=None),
-            reward=out.reward,
-            terminated=terminated,
-            truncated=truncated,
-            reward_terms=out.terms,
-            reward_vector=out.vector,
-            outcome=outcome,
-        )
+        return _built(  # StepResult(**these), without its __init__'s cost
+            StepResult,
+            {"observation": self._observe(reset_mask=None), "reward": out.reward,
+             "terminated": terminated, "truncated": truncated, "reward_terms": out.terms,
+             "reward_vector": out.vector, "outcome": outcome},
+        )  # fmt: skip
+
+    @cached_property
+    def _transition_constants(self) -> tuple[float, int]:
+        """``(control period [s], max_steps)`` of every step's :class:`Transition`."""
+        return self.spec.scenario.physics.control_period, self.scene.max_steps
 
     # --- views ----------------------------------------------------------------------------
 

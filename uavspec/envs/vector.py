@@ -69,6 +69,8 @@ class UavVectorEnv(VectorEnv):
         self._needs_reset = np.zeros(num_envs, dtype=bool)
         self._return = np.zeros(num_envs)
         self._length = np.zeros(num_envs, dtype=np.int64)
+        # infos["outcome"] of a step that ends no episode (a copy each step)
+        self._running_names = self.sim.outcome_names(np.zeros(num_envs, dtype=np.int64))
 
     def reset(
         self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
@@ -94,52 +96,57 @@ class UavVectorEnv(VectorEnv):
     def step(
         self, actions: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        pending = self._needs_reset.copy()
-        any_pending = bool(pending.any())
+        pending = self._needs_reset
+        any_pending = bool(np.count_nonzero(pending))  # ndarray.any's wrapper costs more
         result = self.sim.step(actions)
-        reward = result.reward.copy()
-        terminated, truncated = result.terminated.copy(), result.truncated.copy()
+        # the step's arrays are the sim's fresh ones (it keeps none of them): no copies
+        reward, terminated, truncated = result.reward, result.terminated, result.truncated
         obs = result.observation
+        terms, vector = result.reward_terms, result.reward_vector  # fresh arrays every step
         if any_pending:  # NEXT_STEP: these envs start over instead of stepping
             obs = obs.copy()
             obs[pending] = self.sim.reset(pending)[pending]
+            reward, terminated, truncated = reward.copy(), terminated.copy(), truncated.copy()
             reward[pending], terminated[pending], truncated[pending] = 0.0, False, False
             self._return[pending], self._length[pending] = 0.0, 0
-        live = ~pending
-        self._return[live] += reward[live]
-        self._length[live] += 1
-        done = terminated | truncated
-        any_done = bool(done.any())
-        outcome = np.where(done, result.outcome, 0) if any_done else np.zeros_like(result.outcome)
-        terms, vector = result.reward_terms, result.reward_vector  # fresh arrays every step
-        if any_pending:
+            live = ~pending
+            self._return[live] += reward[live]
+            self._length[live] += 1
             terms = {k: np.where(pending, 0.0, v) for k, v in terms.items()}
             vector = np.where(pending[:, None], 0.0, vector)
-        infos: dict[str, Any] = {
-            "reward_terms": terms,
-            "reward_vector": vector,
+        else:  # every env stepped: the same additions, without the masks
+            self._return += reward
+            self._length += 1
+        done = terminated | truncated
+        any_done = bool(np.count_nonzero(done))
+        infos: dict[str, Any] = {"reward_terms": terms, "reward_vector": vector}
+        if not any_done:
+            infos["outcome"] = self._running_names.copy()
+            if self.autoreset_mode == AutoresetMode.SAME_STEP:
+                self._needs_reset[:] = False
+            else:
+                self._needs_reset = done
+            return obs, reward, terminated, truncated, infos
+        outcome = np.where(done, result.outcome, 0)
+        infos["outcome"] = self.sim.outcome_names(outcome)
+        infos["episode"] = {
+            "r": np.where(done, self._return, 0.0),
+            "l": np.where(done, self._length, 0),
+            "success": done & (outcome == _SUCCESS),
             "outcome": self.sim.outcome_names(outcome),
         }
-        if any_done:
-            infos["episode"] = {
-                "r": np.where(done, self._return, 0.0),
-                "l": np.where(done, self._length, 0),
-                "success": done & (outcome == _SUCCESS),
-                "outcome": self.sim.outcome_names(outcome),
-            }
-            randomised = self.sim.randomised()  # before SAME_STEP resets: the ending episodes'
-            if randomised:
-                infos["episode"]["randomised"] = randomised
-            if self.sim.schedule is not None:  # the segment each ending episode was drawn from
-                infos["episode"]["schedule"] = self.sim.scheduled()
-            infos["_episode"] = done
-            self._return[done], self._length[done] = 0.0, 0
+        randomised = self.sim.randomised()  # before SAME_STEP resets: the ending episodes'
+        if randomised:
+            infos["episode"]["randomised"] = randomised
+        if self.sim.schedule is not None:  # the segment each ending episode was drawn from
+            infos["episode"]["schedule"] = self.sim.scheduled()
+        infos["_episode"] = done
+        self._return[done], self._length[done] = 0.0, 0
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
-            if any_done:
-                infos["final_obs"] = obs.copy()
-                infos["_final_obs"] = done
-                obs = obs.copy()
-                obs[done] = self.sim.reset(done)[done]
+            infos["final_obs"] = obs.copy()
+            infos["_final_obs"] = done
+            obs = obs.copy()
+            obs[done] = self.sim.reset(done)[done]
             self._needs_reset[:] = False
         else:
             self._needs_reset = done

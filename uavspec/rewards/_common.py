@@ -41,6 +41,8 @@ def channel_index(scene: SceneInfo, channel: str, term: str) -> int:
 
 def event_penalty(event: np.ndarray) -> np.ndarray:
     """(N,) float64: ``-1`` where the (N,) bool ``event`` holds, else ``0``."""
+    if not np.count_nonzero(event):  # the usual step: np.where's zeros, at a third the cost
+        return np.zeros(event.shape)
     return np.where(event, -1.0, 0.0)
 
 

@@ -186,9 +186,12 @@ class RewardFunction:
         # one objective: its column summed as a contiguous (N,) (the same additions from 0)
         column = np.zeros(n) if objectives == 1 else None
         vector = np.zeros((n, objectives)) if column is None else column.reshape(n, 1)
+        shape = (n,)
         for term, name, weight, k in self._plan:
-            value = np.asarray(term(transition), dtype=np.float64)
-            if value.shape != (n,):
+            value = term(transition)
+            if value.__class__ is not np.ndarray or value.dtype != np.float64:
+                value = np.asarray(value, dtype=np.float64)
+            if value.shape != shape:
                 raise ValueError(
                     f"reward term {name!r} must return shape ({n},), but got {value.shape}"
                 )

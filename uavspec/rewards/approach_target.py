@@ -10,6 +10,7 @@ from pydantic import Field
 from uavspec.rewards._common import target_distance
 from uavspec.rewards.base import RewardTerm, RewardTermConfig
 from uavspec.rewards.registry import REWARD_TERMS
+from uavspec.sim._ufunc import clip
 from uavspec.sim.types import Transition
 from uavspec.spec.base import NonNegativeFloat, PositiveFloat
 
@@ -43,4 +44,4 @@ class ApproachTarget(RewardTerm):
         if self.config.mode == "indicator":
             return np.where(closing > self.config.epsilon, 1.0, 0.0)
         step_length = self.config.max_speed * transition.control_period
-        return np.clip(closing / step_length, 0.0, 1.0)
+        return clip(closing / step_length, 0.0, 1.0)  # np.clip's numbers

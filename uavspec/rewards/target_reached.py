@@ -9,6 +9,7 @@ from pydantic import Field
 
 from uavspec.rewards.base import RewardTerm, RewardTermConfig
 from uavspec.rewards.registry import REWARD_TERMS
+from uavspec.sim._ufunc import clip
 from uavspec.sim.types import Transition
 from uavspec.spec.base import NonNegativeFloat
 
@@ -29,6 +30,8 @@ class TargetReached(RewardTerm):
     config: TargetReachedConfig
 
     def __call__(self, transition: Transition) -> np.ndarray:
-        remaining = 1.0 - np.clip(transition.after.step / transition.max_steps, 0.0, 1.0)
+        if not np.count_nonzero(transition.events.success):  # np.where's zeros
+            return np.zeros(transition.events.success.shape)
+        remaining = 1.0 - clip(transition.after.step / transition.max_steps, 0.0, 1.0)
         value = 1.0 + self.config.time_bonus * remaining
         return np.where(transition.events.success, value, 0.0)

@@ -22,4 +22,6 @@ class TimePenalty(RewardTerm):
     Config = TimePenaltyConfig
 
     def __call__(self, transition: Transition) -> np.ndarray:
-        return np.full(transition.after.step.shape, -1.0)
+        out = np.empty(transition.after.step.shape)  # np.full's array, without its wrapper
+        out.fill(-1.0)
+        return out

@@ -108,8 +108,10 @@ def target_relative_reading(
     """(N, 4) float32 ``[offset (3), distance]`` readings, as ``TargetRelative.read``."""
     n = attitude.shape[0]
     out = np.empty((n, 4), dtype=np.float32)
+    if target.shape != (n, 3):  # one target for every env
+        target = np.broadcast_to(target, (n, 3))
     _target_relative(
-        _f64(position), _f64(attitude), _f64(np.broadcast_to(target, (n, 3))), float(scale),
+        _f64(position), _f64(attitude), _f64(target), float(scale),
         frame == "body", out,
     )  # fmt: skip
     return out

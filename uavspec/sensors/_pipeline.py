@@ -25,6 +25,7 @@ import numpy as np
 
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim._ufunc import clip
 from uavspec.sim.types import Frame, SceneInfo, take_body, take_rows
 from uavspec.spec.distributions import is_random, largest
 
@@ -113,6 +114,10 @@ class ObservationPipeline:
             (s, s.width, n, d) for s, n, d in zip(sensors, noisy, lossy, strict=True)
         ]
         self._bounds = {s.name: reading_bounds(s) for s in sensors}
+        self._observe_plan = [  # what every observe reads: the newest reading's columns
+            (s, (num_envs, s.width), not (n or d), h[:, 0], h if s.config.stack > 1 else None)
+            for s, h, n, d in zip(sensors, self._history, noisy, lossy, strict=True)
+        ]
         self.low, self.high = observation_bounds(sensors)
 
     def set_levels(self, mask: np.ndarray, noise_std: np.ndarray, dropout: np.ndarray) -> None:
@@ -145,7 +150,7 @@ class ObservationPipeline:
         if noisy:  # std * N(0, 1): the same numbers as rng.normal(0, std) for one std
             noise = self.noise_std[k][:, None] * self.rng.standard_normal(full)
             x = x + (noise if rows is None else take_rows(noise, rows)).astype(np.float32)
-            x = np.clip(x, *self._bounds[sensor.name])
+            x = clip(x, *self._bounds[sensor.name])  # np.clip's numbers
         if lossy:
             lost = self.rng.random(full) < self.dropout[k][:, None]
             x = np.where(lost if rows is None else take_rows(lost, rows), sensor.null_value(), x)
@@ -170,12 +175,19 @@ class ObservationPipeline:
 
     def observe(self, frame: Frame) -> np.ndarray:
         """Take a reading of every env, push it into the history; (N, size) float32."""
-        for k, hist in enumerate(self._history):
-            x = self._read(k, frame)
-            if hist.shape[1] > 1:
+        for k, (sensor, shape, clean, newest, hist) in enumerate(self._observe_plan):
+            if clean:  # no draws: the reading goes into its history as it is
+                x = np.asarray(sensor.read(frame))
+                if x.shape != shape:
+                    raise ValueError(
+                        f"sensor {sensor.name!r} must read shape {shape}, but got {x.shape}"
+                    )
+            else:
+                x = self._read(k, frame)
+            if hist is not None:  # a stack: the older readings move back first
                 hist[:, 1:] = hist[:, :-1].copy()
-            hist[:, 0] = x
-        return self._assemble()
+            newest[...] = x  # float32 as np.asarray(x, dtype=np.float32) rounds it
+        return self._buffer.copy()  # the histories side by side, in the observation's layout
 
 
 def _fixed(value: object) -> float:

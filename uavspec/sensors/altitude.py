@@ -8,6 +8,7 @@ import numpy as np
 
 from uavspec.sensors.base import Sensor, SensorConfig, constant_bounds
 from uavspec.sensors.registry import SENSORS
+from uavspec.sim._ufunc import clip
 from uavspec.sim.types import Frame
 
 LOW, HIGH = -1.0, 2.0
@@ -31,7 +32,7 @@ class Altitude(Sensor):
     def read(self, frame: Frame) -> np.ndarray:
         z = frame.body.position[:, 2:3]
         height = (z - self.scene.ground) / self.scene.ceiling
-        return np.clip(height, LOW, HIGH).astype(np.float32)
+        return clip(height, LOW, HIGH).astype(np.float32)  # np.clip's numbers
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         return constant_bounds(self.width, LOW, HIGH)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -12,6 +13,7 @@ from uavspec.sensors._body_kernel import imu_reading
 from uavspec.sensors.base import PHYSICAL_LIMIT, Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim import _jit
+from uavspec.sim._ufunc import clip
 from uavspec.sim.rotation import quat_to_euler, world_to_body
 from uavspec.sim.types import Frame
 from uavspec.spec.base import PositiveFloat
@@ -46,7 +48,7 @@ class Imu(Sensor):
                 body.velocity, body.attitude, body.angular_velocity, cfg.velocity_scale,
                 cfg.rate_scale, cfg.include_yaw,
             )  # fmt: skip
-            return np.clip(reading, *self.bounds())
+            return clip(reading, *self._bounds)  # np.clip's numbers
         euler = quat_to_euler(body.attitude)
         parts = [
             world_to_body(body.velocity, body.attitude) / cfg.velocity_scale,
@@ -56,6 +58,11 @@ class Imu(Sensor):
             parts.append(np.stack([np.sin(euler[:, 2]), np.cos(euler[:, 2])], axis=1))
         parts.append(body.angular_velocity / cfg.rate_scale)
         return np.clip(np.concatenate(parts, axis=1).astype(np.float32), *self.bounds())
+
+    @cached_property
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`bounds`, derived once (what every reading is clipped to)."""
+        return self.bounds()
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
         yaw = [1.0, 1.0] if self.config.include_yaw else []

@@ -21,6 +21,10 @@ class PreviousAction(Sensor):
 
     Config = PreviousActionConfig
 
+    @property
+    def width(self) -> int:
+        return len(self.scene.action_names)
+
     def components(self) -> list[tuple[str, int]]:
         return [(name, 1) for name in self.scene.action_names]
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -34,7 +35,7 @@ class TargetRelative(Sensor):
     Config = TargetRelativeConfig
     config: TargetRelativeConfig
 
-    @property
+    @cached_property
     def scale(self) -> float:
         return self.config.scale or self.scene.horizontal_extent
 

@@ -7,7 +7,7 @@ Quaternions are (w, x, y, z) and rotate body vectors into the world frame.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 
 import numpy as np
@@ -178,7 +178,9 @@ class Frame:
     @cached_property
     def target_distance(self) -> FloatArray:
         """(N,) Euclidean distance ``|p - target|`` [m] of each env's body to its target."""
-        return np.linalg.norm(self.body.position - self.target, axis=1)
+        offset = self.body.position - self.target
+        # np.linalg.norm(offset, axis=1)'s numbers (its sum of squares), without its wrapper
+        return np.sqrt(np.add.reduce(offset * offset, axis=1))
 
 
 END_CODES: tuple[str, ...] = ("running", "crashed", "won", "lost", "tie")
@@ -205,7 +207,8 @@ class Events:
     """What happened on the last decision step, each (N,) bool.
 
     ``obstacle_trigger`` fires inside an obstacle's proximity zone without touching it;
-    it never terminates. ``timeout`` truncates; the others terminate.
+    it never terminates. ``timeout`` truncates; the others terminate. ``terminated`` and
+    ``truncated`` are derived on first use and kept (the arrays are never written in place).
     """
 
     success: np.ndarray
@@ -215,11 +218,11 @@ class Events:
     timeout: np.ndarray
     obstacle_trigger: np.ndarray
 
-    @property
+    @cached_property
     def terminated(self) -> np.ndarray:
         return self.success | self.crash_ground | self.crash_obstacle | self.out_of_bounds
 
-    @property
+    @cached_property
     def truncated(self) -> np.ndarray:
         return self.timeout & ~self.terminated
 
@@ -292,6 +295,21 @@ class SceneInfo:
     max_steps: int
     points: int = 0  # points of interest per episode (scenario.points), 0 without
     zones: ZoneGeometry = field(default_factory=ZoneGeometry)  # a planar world's (scenario.zones)
+
+    def __hash__(self) -> int:
+        """The hash of the fields (as the dataclass's), derived once: a scene keys caches that
+        every step looks up (its fields, the zones' shapes among them, cost microseconds)."""
+        cached = self.__dict__.get("_hash")
+        if cached is None:
+            cached = hash(tuple(getattr(self, f.name) for f in fields(self)))
+            object.__setattr__(self, "_hash", cached)
+        return cached
+
+    def __getstate__(self) -> dict[str, object]:
+        """The fields, without the cached hash (string hashes differ between processes)."""
+        state = dict(self.__dict__)
+        state.pop("_hash", None)
+        return state
 
     @property
     def planar(self) -> bool:

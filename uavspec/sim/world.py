@@ -30,6 +30,7 @@ one-agent game gives its numbers: the same seed, the same arrays and draws in th
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, dataclass, replace
 from dataclasses import fields as dataclass_fields
@@ -42,6 +43,7 @@ from uavspec.sensors._pipeline import take_frame
 from uavspec.sensors.base import Sensor
 from uavspec.sensors.relative import TARGET
 from uavspec.sim import _jit, _rows_kernel, _terminal_kernel
+from uavspec.sim._ufunc import clip
 from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
@@ -550,7 +552,7 @@ def _group_action(
                 group.goal_choice, group.dynamics.action_names, a, body.position,
                 quat_yaw(body.attitude), positions, name,
             )  # fmt: skip
-        a = np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's numbers, without its wrapper
+        a = clip(a, -1.0, 1.0)  # np.clip's numbers, without its wrapper (a fresh array)
         if a.shape[1] != width:
             raise ValueError(f"action of {name!r} must have shape (N, {width}), but got {a.shape}")
         if group.any_locked:
@@ -572,11 +574,18 @@ def transition(
         unknown = sorted(set(actions) - world.agent_set)
         raise KeyError(f"actions for unknown agents {unknown}; agents: {', '.join(world.agents)}")
     n, physics = state.steps.shape[0], world.spec.scenario.physics
-    gust = state.gust
+    gust, wind = state.gust, state.wind
     winds = np.empty((physics.action_repeat, n, 3))
-    for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
-        gust = wind_step(gust, state.wind, physics.dt, streams.wind)
-        winds[k] = air_velocity(state.wind, gust)
+    if not wind.gusty and not np.count_nonzero(gust):
+        # no draws, and zero gusts stay zero (their signs too): wind_step's and air_velocity's
+        # numbers at every physics step, computed once
+        gust = gust * math.exp(-physics.dt / wind.gust_tau)
+        np.add(wind.mean, gust, out=winds[0])
+        winds[1:] = winds[0]
+    else:
+        for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
+            gust = wind_step(gust, wind, physics.dt, streams.wind)
+            winds[k] = air_velocity(wind, gust)
     dynamics, applied, paths, accelerations = [], [], [], []
     period = physics.dt * physics.action_repeat
     goal_view = None

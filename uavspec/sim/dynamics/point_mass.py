@@ -13,6 +13,7 @@ Equations (world frame, semi-implicit Euler with step ``dt``)::
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -100,7 +101,6 @@ class PointMass(Dynamics[PointMassConfig]):
         :meth:`step` calls, bit for bit."""
         if self.backend != "numba":
             return super().step_path(state, action, winds, dt)
-        c = self.config
         position, velocity, yaw, yaw_rate, path = _point_mass_kernel.point_mass_path(
             np.ascontiguousarray(state["position"], dtype=np.float64),
             np.ascontiguousarray(state["velocity"], dtype=np.float64),
@@ -108,6 +108,17 @@ class PointMass(Dynamics[PointMassConfig]):
             np.ascontiguousarray(action, dtype=np.float64),
             np.ascontiguousarray(winds, dtype=np.float64),
             float(dt),
+            *self._kernel_constants,
+        )
+        new = {"position": position, "velocity": velocity, "yaw": yaw, "yaw_rate": yaw_rate}
+        return new, path
+
+    @cached_property
+    def _kernel_constants(self) -> tuple[bool, bool, float, float, float, float, float, float]:
+        """The config's arguments of :func:`_point_mass_kernel.point_mass_path`, in order
+        (the config is frozen)."""
+        c = self.config
+        return (
             c.frame == "heading",
             c.control == "velocity",
             float(c.max_accel),
@@ -117,8 +128,6 @@ class PointMass(Dynamics[PointMassConfig]):
             0.0 if c.gravity_compensation else GRAVITY,
             float(np.deg2rad(c.max_yaw_rate_deg)),
         )
-        new = {"position": position, "velocity": velocity, "yaw": yaw, "yaw_rate": yaw_rate}
-        return new, path
 
     def position(self, state: State) -> np.ndarray:
         return state["position"]

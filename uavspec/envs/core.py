@@ -33,7 +33,7 @@ from uavspec.sim import _jit
 from uavspec.sim._jit import Backend
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.placement import padded_obstacles
-from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition
+from uavspec.sim.types import OUTCOMES, Frame, ObstacleArrays, State, Transition, _built
 from uavspec.sim.wind import WindParams
 from uavspec.sim.world import (
     Draws,
@@ -41,7 +41,6 @@ from uavspec.sim.world import (
     Streams,
     World,
     WorldState,
-    _built,
     events_of,
     frames_of,
     initial,

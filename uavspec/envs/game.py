@@ -38,7 +38,7 @@ from uavspec.sensors._pipeline import ObservationPipeline
 from uavspec.sim import _jit, _terminal_kernel
 from uavspec.sim._jit import Backend
 from uavspec.sim.goals import flat_action
-from uavspec.sim.types import OUTCOMES, Events, Frame, GameResult, Transition
+from uavspec.sim.types import OUTCOMES, Events, Frame, GameResult, Transition, _built
 from uavspec.sim.world import (
     GAME_EVENTS,
     Draws,
@@ -53,6 +53,7 @@ from uavspec.sim.world import (
     initial,
     terminal,
     transition,
+    with_alive,
 )
 from uavspec.spec.models import Spec
 from uavspec.spec.study import ScheduleSegment
@@ -276,7 +277,7 @@ class BatchedGame:
         after, paths = transition(self.world, before, actions, self.streams)
         frames = frames_of(self.world, after)
         end = terminal(self.world, after, frames, paths)
-        self.state = self._framed = replace(after, alive=end.alive)
+        self.state = self._framed = with_alive(after, end.alive)
         if self._reads_end_code:
             frames = self._with_end_codes(frames, end)
         self.frames = frames
@@ -317,21 +318,25 @@ class BatchedGame:
     ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
         """Each agent's reward from its rows' transition (with the game's ``outcome`` names);
         0 after its death step."""
-        physics, max_steps = self.spec.scenario.physics, self.spec.termination.max_steps
+        control_period = self.spec.scenario.physics.control_period
+        max_steps = self.spec.termination.max_steps
         rewards, infos = {}, {}
         decided = end.outcome != 0  # code 0: running
         everyone_alive = bool(alive.all())
         for g, group in enumerate(self.world.groups):
             for k, (name, i) in enumerate(zip(group.agents, group.indices, strict=True)):
                 events = agent_events(group, end.events[g], k)
-                transition_k = Transition(
-                    agent_frame(group, before[g], k),
-                    agent_frame(group, after[g], k),
-                    events,
-                    physics.control_period,
-                    max_steps,
-                    GameResult(self.teams[name], outcome, end.winner, end.collided[:, i], decided),
-                )
+                game = _built(  # GameResult(...) and Transition(...), without their __init__
+                    GameResult,
+                    {"team": self.teams[name], "outcome": outcome, "winner": end.winner,
+                     "collided": end.collided[:, i], "decided": decided},
+                )  # fmt: skip
+                transition_k = _built(
+                    Transition,
+                    {"before": agent_frame(group, before[g], k),
+                     "after": agent_frame(group, after[g], k), "events": events,
+                     "control_period": control_period, "max_steps": max_steps, "game": game},
+                )  # fmt: skip
                 out = self.rewards[name](transition_k)
                 reward, terms, vector = out.reward, out.terms, out.vector
                 if not everyone_alive and not alive[:, i].all():

@@ -26,7 +26,7 @@ import numpy as np
 from uavspec.sensors.base import Sensor, SensorConfig
 from uavspec.sensors.registry import SENSORS
 from uavspec.sim._ufunc import clip
-from uavspec.sim.types import Frame, SceneInfo, take_body, take_rows
+from uavspec.sim.types import Frame, SceneInfo, _built, take_body, take_rows
 from uavspec.spec.distributions import is_random, largest
 
 NOISE_SIGMAS = 5.0
@@ -203,20 +203,23 @@ def take_frame(frame: Frame, rows: np.ndarray) -> Frame:
     def take(x: np.ndarray | None) -> np.ndarray | None:
         return None if x is None else take_rows(x, rows)
 
-    return Frame(
-        body=body,
-        target=take_rows(frame.target, rows),
-        obstacles=frame.obstacles.take(rows),
-        action=take_rows(frame.action, rows),
-        step=take_rows(np.asarray(frame.step), rows),
-        others=None
-        if others is None
-        else {k: body if v is frame.body else take_body(v, rows) for k, v in others.items()},
-        end_code=take(frame.end_code),
-        points=take(frame.points),
-        visited=take(frame.visited),
-        new_points=take(frame.new_points),
-        own_new_points=take(frame.own_new_points),
+    return _built(  # Frame(**these), without its __init__'s cost (a reset of a few envs)
+        Frame,
+        {
+            "body": body,
+            "target": take_rows(frame.target, rows),
+            "obstacles": frame.obstacles.take(rows),
+            "action": take_rows(frame.action, rows),
+            "step": take_rows(np.asarray(frame.step), rows),
+            "others": None
+            if others is None
+            else {k: body if v is frame.body else take_body(v, rows) for k, v in others.items()},
+            "end_code": take(frame.end_code),
+            "points": take(frame.points),
+            "visited": take(frame.visited),
+            "new_points": take(frame.new_points),
+            "own_new_points": take(frame.own_new_points),
+        },
     )
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from functools import cached_property
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -68,6 +69,19 @@ def box_footprint(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return c * hx + s * hy, s * hx + c * hy
 
 
+_T = TypeVar("_T")
+
+
+def _built(cls: type[_T], values: dict[str, Any]) -> _T:
+    """An instance of the frozen dataclass ``cls`` whose ``__dict__`` is ``values`` (every
+    field by name): what ``cls(**values)`` makes, for the step's hot path (a frozen
+    dataclass's ``__init__`` sets each field through ``object.__setattr__``, which costs more
+    than the rest of a one-agent frame; the classes it builds have no ``__post_init__``)."""
+    out = object.__new__(cls)
+    object.__setattr__(out, "__dict__", values)
+    return out
+
+
 def take_rows(x: np.ndarray, rows: np.ndarray) -> np.ndarray:
     """``x[rows]`` (N, ...) of an int or bool index over N: an int array through
     ``ndarray.take`` (the same array, at a third of numpy's cost of fancy indexing)."""
@@ -78,6 +92,18 @@ def take_rows(x: np.ndarray, rows: np.ndarray) -> np.ndarray:
 
 def take_body(body: BodyState, rows: np.ndarray) -> BodyState:
     """The bodies of the rows ``rows`` (an int or bool index over N)."""
+    if isinstance(rows, np.ndarray) and rows.dtype.kind in "iu":  # take_rows, inlined
+        acceleration = body.acceleration
+        return _built(
+            BodyState,
+            {
+                "position": body.position.take(rows, axis=0),
+                "velocity": body.velocity.take(rows, axis=0),
+                "attitude": body.attitude.take(rows, axis=0),
+                "angular_velocity": body.angular_velocity.take(rows, axis=0),
+                "acceleration": None if acceleration is None else acceleration.take(rows, axis=0),
+            },
+        )
     acceleration = None if body.acceleration is None else take_rows(body.acceleration, rows)
     return BodyState(
         take_rows(body.position, rows),
@@ -119,6 +145,11 @@ class ObstacleArrays:
 
     def take(self, index: np.ndarray) -> ObstacleArrays:
         """The obstacles of the envs selected by ``index`` (an int or bool index over N)."""
+        if isinstance(index, np.ndarray) and index.dtype.kind in "iu":  # take_rows, inlined
+            return _built(
+                ObstacleArrays,
+                {name: getattr(self, name).take(index, axis=0) for name in _OBSTACLE_FIELDS},
+            )
         return ObstacleArrays(
             take_rows(self.cylinders, index),
             take_rows(self.cylinder_mask, index),
@@ -127,6 +158,9 @@ class ObstacleArrays:
             take_rows(self.spheres, index),
             take_rows(self.sphere_mask, index),
         )
+
+
+_OBSTACLE_FIELDS = ("cylinders", "cylinder_mask", "boxes", "box_mask", "spheres", "sphere_mask")
 
 
 @dataclass(frozen=True)

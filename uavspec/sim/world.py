@@ -35,7 +35,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, dataclass, replace
 from dataclasses import fields as dataclass_fields
 from functools import cached_property
-from typing import Any, TypeVar
+from typing import Any
 
 import numpy as np
 
@@ -67,6 +67,7 @@ from uavspec.sim.types import (
     ObstacleArrays,
     SceneInfo,
     State,
+    _built,
     take_body,
 )
 from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
@@ -171,6 +172,12 @@ class World:
         return (RUNNING, *(o.name for o in self.outcomes), ELIMINATED, ALL_ENDED, TIMEOUT)
 
     @cached_property
+    def team_members(self) -> dict[str, tuple[str, ...]]:
+        """Team name -> its agents' names, in scenario order (:func:`_team_members`, derived
+        once; read, never changed)."""
+        return _team_members(self)
+
+    @cached_property
     def end_tables(self) -> EndTables:
         """The end-of-step tables of this world (:func:`end_tables`), derived once."""
         return end_tables(self)
@@ -259,19 +266,6 @@ def _any_agent(flags: np.ndarray) -> np.ndarray:
     out = flags[:, 0].copy()
     for j in range(1, flags.shape[1]):
         out |= flags[:, j]
-    return out
-
-
-_T = TypeVar("_T")
-
-
-def _built(cls: type[_T], values: dict[str, Any]) -> _T:
-    """An instance of the frozen dataclass ``cls`` whose ``__dict__`` is ``values`` (every
-    field by name): what ``cls(**values)`` makes, for the step's hot path (a frozen
-    dataclass's ``__init__`` sets each field through ``object.__setattr__``, which costs more
-    than the rest of a one-agent frame; neither class has a ``__post_init__``)."""
-    out = object.__new__(cls)
-    object.__setattr__(out, "__dict__", values)
     return out
 
 
@@ -645,6 +639,17 @@ def _stepped(
     return _built(WorldState, values)
 
 
+_STATE_FIELDS = tuple(f.name for f in dataclass_fields(WorldState))
+
+
+def with_alive(state: WorldState, alive: np.ndarray) -> WorldState:
+    """``replace(state, alive=alive)`` (:func:`_built`: the fields only, no cached property
+    of the old ``alive``)."""
+    values = {name: state.__dict__[name] for name in _STATE_FIELDS}
+    values["alive"] = alive
+    return _built(WorldState, values)
+
+
 def _agent_paths(world: World, paths: Sequence[np.ndarray], n: int) -> list[np.ndarray]:
     """Each agent's (R + 1, N, 3) path, in scenario order, from the groups' paths."""
     out: list[np.ndarray] = [np.empty(0)] * len(world.agents)
@@ -748,17 +753,21 @@ def frames_of(
         points = visited = anyone = own = None
         if state.points is not None:
             points, visited, anyone, own = _point_fields(group, state)
-        frame = Frame(
-            body=rows[g],
-            target=state.target if size == 1 else np.repeat(state.target, size, axis=0),
-            obstacles=state.obstacles[g],
-            action=state.action[g],
-            step=state.steps if size == 1 else np.repeat(state.steps, size),
-            others=others,
-            points=points,
-            visited=visited,
-            new_points=anyone,
-            own_new_points=own,
+        frame = _built(  # Frame(**these), without its __init__'s cost
+            Frame,
+            {
+                "body": rows[g],
+                "target": state.target if size == 1 else np.repeat(state.target, size, axis=0),
+                "obstacles": state.obstacles[g],
+                "action": state.action[g],
+                "step": state.steps if size == 1 else np.repeat(state.steps, size),
+                "others": others,
+                "end_code": None,
+                "points": points,
+                "visited": visited,
+                "new_points": anyone,
+                "own_new_points": own,
+            },
         )
         frames.append(frame)
     return tuple(frames)
@@ -994,7 +1003,7 @@ def _outcome_bodies(world: World, state: WorldState, paths: Sequence[np.ndarray]
         step=state.steps,
         ground=world.groups[0].scene.ground,
         max_steps=world.spec.termination.max_steps,
-        teams=_team_members(world),
+        teams=world.team_members,
         visited=state.visited,
         zones=world.groups[0].scene.zones,
     )
@@ -1030,4 +1039,5 @@ __all__ = [
     "take_state",
     "terminal",
     "transition",
+    "with_alive",
 ]

@@ -7,8 +7,9 @@ Quaternions are (w, x, y, z) and rotate body vectors into the world frame.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -68,6 +69,19 @@ def box_footprint(boxes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return c * hx + s * hy, s * hx + c * hy
 
 
+_T = TypeVar("_T")
+
+
+def _built(cls: type[_T], values: dict[str, Any]) -> _T:
+    """An instance of the frozen dataclass ``cls`` whose ``__dict__`` is ``values`` (every
+    field by name): what ``cls(**values)`` makes, for the step's hot path (a frozen
+    dataclass's ``__init__`` sets each field through ``object.__setattr__``, which costs more
+    than the rest of a one-agent frame; the classes it builds have no ``__post_init__``)."""
+    out = object.__new__(cls)
+    object.__setattr__(out, "__dict__", values)
+    return out
+
+
 def take_rows(x: np.ndarray, rows: np.ndarray) -> np.ndarray:
     """``x[rows]`` (N, ...) of an int or bool index over N: an int array through
     ``ndarray.take`` (the same array, at a third of numpy's cost of fancy indexing)."""
@@ -78,6 +92,18 @@ def take_rows(x: np.ndarray, rows: np.ndarray) -> np.ndarray:
 
 def take_body(body: BodyState, rows: np.ndarray) -> BodyState:
     """The bodies of the rows ``rows`` (an int or bool index over N)."""
+    if isinstance(rows, np.ndarray) and rows.dtype.kind in "iu":  # take_rows, inlined
+        acceleration = body.acceleration
+        return _built(
+            BodyState,
+            {
+                "position": body.position.take(rows, axis=0),
+                "velocity": body.velocity.take(rows, axis=0),
+                "attitude": body.attitude.take(rows, axis=0),
+                "angular_velocity": body.angular_velocity.take(rows, axis=0),
+                "acceleration": None if acceleration is None else acceleration.take(rows, axis=0),
+            },
+        )
     acceleration = None if body.acceleration is None else take_rows(body.acceleration, rows)
     return BodyState(
         take_rows(body.position, rows),
@@ -119,6 +145,11 @@ class ObstacleArrays:
 
     def take(self, index: np.ndarray) -> ObstacleArrays:
         """The obstacles of the envs selected by ``index`` (an int or bool index over N)."""
+        if isinstance(index, np.ndarray) and index.dtype.kind in "iu":  # take_rows, inlined
+            return _built(
+                ObstacleArrays,
+                {name: getattr(self, name).take(index, axis=0) for name in _OBSTACLE_FIELDS},
+            )
         return ObstacleArrays(
             take_rows(self.cylinders, index),
             take_rows(self.cylinder_mask, index),
@@ -127,6 +158,9 @@ class ObstacleArrays:
             take_rows(self.spheres, index),
             take_rows(self.sphere_mask, index),
         )
+
+
+_OBSTACLE_FIELDS = ("cylinders", "cylinder_mask", "boxes", "box_mask", "spheres", "sphere_mask")
 
 
 @dataclass(frozen=True)
@@ -178,7 +212,9 @@ class Frame:
     @cached_property
     def target_distance(self) -> FloatArray:
         """(N,) Euclidean distance ``|p - target|`` [m] of each env's body to its target."""
-        return np.linalg.norm(self.body.position - self.target, axis=1)
+        offset = self.body.position - self.target
+        # np.linalg.norm(offset, axis=1)'s numbers (its sum of squares), without its wrapper
+        return np.sqrt(np.add.reduce(offset * offset, axis=1))
 
 
 END_CODES: tuple[str, ...] = ("running", "crashed", "won", "lost", "tie")
@@ -205,7 +241,8 @@ class Events:
     """What happened on the last decision step, each (N,) bool.
 
     ``obstacle_trigger`` fires inside an obstacle's proximity zone without touching it;
-    it never terminates. ``timeout`` truncates; the others terminate.
+    it never terminates. ``timeout`` truncates; the others terminate. ``terminated`` and
+    ``truncated`` are derived on first use and kept (the arrays are never written in place).
     """
 
     success: np.ndarray
@@ -215,11 +252,11 @@ class Events:
     timeout: np.ndarray
     obstacle_trigger: np.ndarray
 
-    @property
+    @cached_property
     def terminated(self) -> np.ndarray:
         return self.success | self.crash_ground | self.crash_obstacle | self.out_of_bounds
 
-    @property
+    @cached_property
     def truncated(self) -> np.ndarray:
         return self.timeout & ~self.terminated
 
@@ -292,6 +329,21 @@ class SceneInfo:
     max_steps: int
     points: int = 0  # points of interest per episode (scenario.points), 0 without
     zones: ZoneGeometry = field(default_factory=ZoneGeometry)  # a planar world's (scenario.zones)
+
+    def __hash__(self) -> int:
+        """The hash of the fields (as the dataclass's), derived once: a scene keys caches that
+        every step looks up (its fields, the zones' shapes among them, cost microseconds)."""
+        cached = self.__dict__.get("_hash")
+        if cached is None:
+            cached = hash(tuple(getattr(self, f.name) for f in fields(self)))
+            object.__setattr__(self, "_hash", cached)
+        return cached
+
+    def __getstate__(self) -> dict[str, object]:
+        """The fields, without the cached hash (string hashes differ between processes)."""
+        state = dict(self.__dict__)
+        state.pop("_hash", None)
+        return state
 
     @property
     def planar(self) -> bool:

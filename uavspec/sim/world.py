@@ -30,11 +30,12 @@ one-agent game gives its numbers: the same seed, the same arrays and draws in th
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, dataclass, replace
 from dataclasses import fields as dataclass_fields
 from functools import cached_property
-from typing import Any, TypeVar
+from typing import Any
 
 import numpy as np
 
@@ -42,6 +43,7 @@ from uavspec.sensors._pipeline import take_frame
 from uavspec.sensors.base import Sensor
 from uavspec.sensors.relative import TARGET
 from uavspec.sim import _jit, _rows_kernel, _terminal_kernel
+from uavspec.sim._ufunc import clip
 from uavspec.sim.dynamics import Dynamics
 from uavspec.sim.dynamics._quadrotor_kernel import PLANT_SCALE
 from uavspec.sim.events import detect_events
@@ -65,6 +67,7 @@ from uavspec.sim.types import (
     ObstacleArrays,
     SceneInfo,
     State,
+    _built,
     take_body,
 )
 from uavspec.sim.wind import WindParams, air_velocity, wind_init, wind_step
@@ -169,6 +172,12 @@ class World:
         return (RUNNING, *(o.name for o in self.outcomes), ELIMINATED, ALL_ENDED, TIMEOUT)
 
     @cached_property
+    def team_members(self) -> dict[str, tuple[str, ...]]:
+        """Team name -> its agents' names, in scenario order (:func:`_team_members`, derived
+        once; read, never changed)."""
+        return _team_members(self)
+
+    @cached_property
     def end_tables(self) -> EndTables:
         """The end-of-step tables of this world (:func:`end_tables`), derived once."""
         return end_tables(self)
@@ -257,19 +266,6 @@ def _any_agent(flags: np.ndarray) -> np.ndarray:
     out = flags[:, 0].copy()
     for j in range(1, flags.shape[1]):
         out |= flags[:, j]
-    return out
-
-
-_T = TypeVar("_T")
-
-
-def _built(cls: type[_T], values: dict[str, Any]) -> _T:
-    """An instance of the frozen dataclass ``cls`` whose ``__dict__`` is ``values`` (every
-    field by name): what ``cls(**values)`` makes, for the step's hot path (a frozen
-    dataclass's ``__init__`` sets each field through ``object.__setattr__``, which costs more
-    than the rest of a one-agent frame; neither class has a ``__post_init__``)."""
-    out = object.__new__(cls)
-    object.__setattr__(out, "__dict__", values)
     return out
 
 
@@ -549,7 +545,7 @@ def _group_action(
                 group.goal_choice, group.dynamics.action_names, a, body.position,
                 quat_yaw(body.attitude), positions, name,
             )  # fmt: skip
-        a = np.minimum(np.maximum(a, -1.0), 1.0)  # np.clip's numbers, without its wrapper
+        a = clip(a, -1.0, 1.0)  # np.clip's numbers, without its wrapper (a fresh array)
         if a.shape[1] != width:
             raise ValueError(f"action of {name!r} must have shape (N, {width}), but got {a.shape}")
         if group.any_locked:
@@ -571,11 +567,18 @@ def transition(
         unknown = sorted(set(actions) - world.agent_set)
         raise KeyError(f"actions for unknown agents {unknown}; agents: {', '.join(world.agents)}")
     n, physics = state.steps.shape[0], world.spec.scenario.physics
-    gust = state.gust
+    gust, wind = state.gust, state.wind
     winds = np.empty((physics.action_repeat, n, 3))
-    for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
-        gust = wind_step(gust, state.wind, physics.dt, streams.wind)
-        winds[k] = air_velocity(state.wind, gust)
+    if not wind.gusty and not np.count_nonzero(gust):
+        # no draws, and zero gusts stay zero (their signs too): wind_step's and air_velocity's
+        # numbers at every physics step, computed once
+        gust = gust * math.exp(-physics.dt / wind.gust_tau)
+        np.add(wind.mean, gust, out=winds[0])
+        winds[1:] = winds[0]
+    else:
+        for k in range(physics.action_repeat):  # the wind has its own stream: drawn first
+            gust = wind_step(gust, wind, physics.dt, streams.wind)
+            winds[k] = air_velocity(wind, gust)
     dynamics, applied, paths, accelerations = [], [], [], []
     period = physics.dt * physics.action_repeat
     goal_view = None
@@ -632,6 +635,17 @@ def _stepped(
     values["steps"] = steps
     values["gust"] = gust
     values["acceleration"] = acceleration
+    return _built(WorldState, values)
+
+
+_STATE_FIELDS = tuple(f.name for f in dataclass_fields(WorldState))
+
+
+def with_alive(state: WorldState, alive: np.ndarray) -> WorldState:
+    """``replace(state, alive=alive)`` (:func:`_built`: the fields only, no cached property
+    of the old ``alive``)."""
+    values = {name: state.__dict__[name] for name in _STATE_FIELDS}
+    values["alive"] = alive
     return _built(WorldState, values)
 
 
@@ -738,17 +752,21 @@ def frames_of(
         points = visited = anyone = own = None
         if state.points is not None:
             points, visited, anyone, own = _point_fields(group, state)
-        frame = Frame(
-            body=rows[g],
-            target=state.target if size == 1 else np.repeat(state.target, size, axis=0),
-            obstacles=state.obstacles[g],
-            action=state.action[g],
-            step=state.steps if size == 1 else np.repeat(state.steps, size),
-            others=others,
-            points=points,
-            visited=visited,
-            new_points=anyone,
-            own_new_points=own,
+        frame = _built(  # Frame(**these), without its __init__'s cost
+            Frame,
+            {
+                "body": rows[g],
+                "target": state.target if size == 1 else np.repeat(state.target, size, axis=0),
+                "obstacles": state.obstacles[g],
+                "action": state.action[g],
+                "step": state.steps if size == 1 else np.repeat(state.steps, size),
+                "others": others,
+                "end_code": None,
+                "points": points,
+                "visited": visited,
+                "new_points": anyone,
+                "own_new_points": own,
+            },
         )
         frames.append(frame)
     return tuple(frames)
@@ -984,7 +1002,7 @@ def _outcome_bodies(world: World, state: WorldState, paths: Sequence[np.ndarray]
         step=state.steps,
         ground=world.groups[0].scene.ground,
         max_steps=world.spec.termination.max_steps,
-        teams=_team_members(world),
+        teams=world.team_members,
         visited=state.visited,
         zones=world.groups[0].scene.zones,
     )
@@ -1020,4 +1038,5 @@ __all__ = [
     "take_state",
     "terminal",
     "transition",
+    "with_alive",
 ]

@@ -11,10 +11,10 @@ several agents as a game, finished games reset by mask. A record holds the obser
 rewards, terminations, truncations, every array of the infos and, after each step, the states
 of the random generators (scenario, wind, observation noise, reward weights, randomiser).
 The first difference is printed and the script exits 1. The backend is the process-wide one
-(``UAVSPEC_SIM_BACKEND``), the same in both processes. On the numpy backend some specs are not
-reproducible run to run even within one checkout (the quadrotor specs at N = 1024, whose
-rewards differ after a few steps; ``specs/sujecki2026/base.yaml`` and ``trees.yaml``): compare
-those on the numba backend, or check a checkout against itself first.
+(``UAVSPEC_SIM_BACKEND``), the same in both processes. A checkout older than the quadrotor's
+contiguous heading (:func:`uavspec.sim.rotation.heading`) is not reproducible run to run on the
+numpy backend (numpy's arctan2 on strided views took another path by where memory landed):
+check such a reference against itself first.
 
 Usage::
 

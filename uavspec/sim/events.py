@@ -9,8 +9,8 @@ import numpy as np
 
 from uavspec.sim import _events_kernel, _jit
 from uavspec.sim.geometry import obstacle_clearance
-from uavspec.sim.sweep import segment_point_distance, swept_obstacle_contact
-from uavspec.sim.types import Events, Frame, SceneInfo
+from uavspec.sim.sweep import GOLDEN_ITERATIONS, segment_point_distance, swept_obstacle_contact
+from uavspec.sim.types import Events, Frame, SceneInfo, oriented_boxes
 from uavspec.spec.task import Termination
 
 
@@ -65,27 +65,31 @@ def detect_events(
     open_field = not (
         obstacles.cylinders.shape[1] or obstacles.boxes.shape[1] or obstacles.spheres.shape[1]
     )
-    if termination.crash_obstacle and not open_field:
-        obstacle = swept_obstacle_contact(path, obstacles, cr, scene.ground)
-    else:
-        obstacle = np.zeros((path.shape[0] - 1, path.shape[1]), dtype=bool)
-    if _jit.backend() == "numba":
-        first = _events_kernel.first_events(
-            np.ascontiguousarray(path, dtype=np.float64), obstacle,
-            np.ascontiguousarray(frame.target, dtype=np.float64), target_radius, cr,
-            scene.ground, termination.crash_ground and not scene.planar,
+    no_zone = open_field and math.isfinite(cr + scene.trigger_margin)  # clearance +inf
+    if _jit.backend() == "numba":  # one pass per env: contact, first events, trigger zone
+        first = _events_kernel.detect(
+            path, p,
+            (obstacles.cylinders, obstacles.cylinder_mask, oriented_boxes(obstacles.boxes),
+             obstacles.box_mask, obstacles.spheres, obstacles.sphere_mask),
+            cr, scene.ground, GOLDEN_ITERATIONS, termination.crash_obstacle and not open_field,
+            frame.target, target_radius, termination.crash_ground and not scene.planar,
             termination.out_of_bounds, scene.world_shape != "cylinder", _world_bounds(scene),
+            None if no_zone else (cr, cr + scene.trigger_margin),
         )  # fmt: skip
-        success, ground, obstacle_hit, out = first
+        success, ground, obstacle_hit, out, trigger = first
     else:
+        if termination.crash_obstacle and not open_field:
+            obstacle = swept_obstacle_contact(path, obstacles, cr, scene.ground)
+        else:
+            obstacle = np.zeros((path.shape[0] - 1, path.shape[1]), dtype=bool)
         success, ground, obstacle_hit, out = _first_events(
             path, obstacle, frame, scene, termination, target_radius
         )
-    if open_field and math.isfinite(cr + scene.trigger_margin):
-        trigger = np.zeros(path.shape[1], dtype=bool)  # the clearance is +inf: never in the zone
-    else:
-        clearance = obstacle_clearance(p, obstacles, ground=scene.ground)
-        trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
+        if no_zone:
+            trigger = np.zeros(path.shape[1], dtype=bool)  # never in the zone
+        else:
+            clearance = obstacle_clearance(p, obstacles, ground=scene.ground)
+            trigger = (clearance > cr) & (clearance <= cr + scene.trigger_margin)
     return Events(
         success=success,
         crash_ground=ground,

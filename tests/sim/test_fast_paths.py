@@ -14,7 +14,7 @@ from uavspec.sensors.imu import ImuConfig
 from uavspec.sensors.rays import RaysConfig, ray_directions
 from uavspec.sensors.target_relative import TargetRelativeConfig
 from uavspec.sim import _jit
-from uavspec.sim._geometry_kernel import ray_groups
+from uavspec.sim._geometry_kernel import ray_fan, ray_groups
 from uavspec.sim.dynamics.quadrotor import Control, Quadrotor, QuadrotorConfig
 from uavspec.sim.geometry import Walls, cast_rays, obstacle_clearance
 from uavspec.sim.rotation import quat_from_yaw
@@ -211,6 +211,21 @@ def test_ray_groups_join_one_azimuth_at_every_elevation() -> None:
     members, starts = ray_groups(None, 4)
     np.testing.assert_array_equal(members, [0, 1, 2, 3])
     np.testing.assert_array_equal(starts, [0, 1, 2, 3, 4])
+
+
+def test_ray_fan_bounds_the_horizontal_directions() -> None:
+    def azimuths(local: np.ndarray) -> list[float]:
+        ends = local[ray_fan(local)]
+        return np.round(np.degrees(np.arctan2(ends[:, 1], ends[:, 0])), 9).tolist()
+
+    local = ray_directions((0.0, -30.0, 30.0, 70.0), (-20.0, 0.0, 20.0))
+    assert azimuths(local) == [-30.0, 70.0]  # counter-clockwise from the first to the last
+    assert azimuths(ray_directions((150.0, 180.0, -150.0), (0.0,))) == [150.0, -150.0]
+    for spread in [(0.0, 90.0, 180.0, -90.0), (-100.0, 0.0, 100.0)]:  # wider than the limit
+        np.testing.assert_array_equal(ray_fan(ray_directions(spread, (0.0,))), [-1, -1])
+    up = np.concatenate([local, [[0.0, 0.0, 1.0]]])
+    np.testing.assert_array_equal(ray_fan(up), [-1, -1])  # a vertical ray: no fan
+    np.testing.assert_array_equal(ray_fan(None), [-1, -1])
 
 
 @pytest.mark.parametrize("ray_frame", ["heading", "body"])

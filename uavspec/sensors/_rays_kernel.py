@@ -13,7 +13,14 @@ import math
 
 import numpy as np
 
-from uavspec.sim._geometry_kernel import _bool, _cast_env, _f64, cast_scratch, ray_groups
+from uavspec.sim._geometry_kernel import (
+    _bool,
+    _cast_env,
+    _f64,
+    cast_scratch,
+    ray_fan,
+    ray_groups,
+)
 from uavspec.sim._jit import njit
 from uavspec.sim.types import oriented_boxes
 
@@ -65,7 +72,7 @@ def _encode_env(
 def _read_serial(
     origins, attitudes, local, body_frame, codes, max_length, ground, cyl, cyl_mask, box,
     box_mask, sph, sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls,
-    groups, out,
+    groups, fan, out,
 ):  # fmt: skip
     # per-env work arrays, reused from env to env (they stay in L1 cache)
     n_rays = local.shape[0]
@@ -78,7 +85,7 @@ def _read_serial(
         _cast_env(
             i, origins, directions, max_length, ground, cyl, cyl_mask, box, box_mask, sph,
             sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups,
-            scratch, dist, tag,
+            fan, scratch, dist, tag,
         )  # fmt: skip
         _encode_env(i, dist, tag, codes, max_length, out)
 
@@ -97,12 +104,15 @@ def read_rays(
     ceiling: float | None,
     walls: tuple[int, np.ndarray],
     groups: tuple[np.ndarray, np.ndarray] | None = None,
+    fan: np.ndarray | None = None,
 ) -> np.ndarray:
     """(N, R * (len(codes) + 2)) float32 readings of rays ``local`` (R, 3) from ``origins``
     (N, 3) at ``attitudes`` (N, 4); the other arguments as in
     :func:`uavspec.sim._geometry_kernel.cast_rays`. ``groups``: rays sharing a horizontal
     direction (:func:`~uavspec.sim._geometry_kernel.ray_groups` of ``local``; only for the
-    heading frame, where the rays turn about z alone); default one group per ray."""
+    heading frame, where the rays turn about z alone); default one group per ray. ``fan``: the
+    two rays that bound the horizontal directions (:func:`~uavspec.sim._geometry_kernel.
+    ray_fan` of ``local``; heading frame only); default none."""
     cyl, cyl_mask, box, box_mask, sph, sph_mask = obstacles
     box = oriented_boxes(box)
     origins = _f64(origins)
@@ -114,7 +124,8 @@ def read_rays(
         _f64(cyl), _bool(cyl_mask), _f64(box), _bool(box_mask), _f64(sph), _bool(sph_mask),
         _f64(np.broadcast_to(target, (n, 3))), float(target_radius),
         0.0 if ceiling is None else float(ceiling), ceiling is not None,
-        walls[0], _f64(walls[1]), ray_groups(None, r) if groups is None else groups, out,
+        walls[0], _f64(walls[1]), ray_groups(None, r) if groups is None else groups,
+        ray_fan(None) if fan is None else fan, out,
     )  # fmt: skip
     return out
 

@@ -152,6 +152,8 @@ class Rays(Sensor):
         self._groups = _geometry_kernel.ray_groups(
             self.local if cfg.frame == "heading" else None, len(self.local)
         )
+        # and a fan under 180 degrees bounds them all: trunks outside it are never gathered
+        self._fan = _geometry_kernel.ray_fan(self.local if cfg.frame == "heading" else None)
         self._walls_code = (
             (_geometry_kernel.WALLS_NONE, np.zeros(4))
             if self.walls is None
@@ -198,6 +200,7 @@ class Rays(Sensor):
                 self.ceiling,
                 self._walls_code,
                 self._groups,
+                self._fan,
             )  # fmt: skip
         obs = frame.obstacles
         if cfg.cast_radius > 0:

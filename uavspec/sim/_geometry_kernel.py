@@ -50,6 +50,31 @@ def ray_groups(directions: np.ndarray | None, n_rays: int) -> tuple[np.ndarray, 
     return members, starts
 
 
+FAN_MAX_DEGREES = 179.0
+"""Widest fan of horizontal ray directions that :func:`ray_fan` bounds (its cone is convex)."""
+
+
+def ray_fan(directions: np.ndarray | None) -> np.ndarray:
+    """``(first, last)`` (int64): two rays whose horizontal directions bound every ray's, the
+    arc from ``first`` counter-clockwise to ``last`` (at most :data:`FAN_MAX_DEGREES`) holding
+    them all; ``(-1, -1)`` when there is no such fan (``None``, a vertical ray, a wider spread).
+    Valid for world directions only while every env turns the rays about z alone."""
+    none = np.array([-1, -1], dtype=np.int64)
+    if directions is None or len(directions) == 0:
+        return none
+    xy = np.asarray(directions, dtype=np.float64)[:, :2]
+    if np.hypot(xy[:, 0], xy[:, 1]).min() <= 1e-6:
+        return none
+    angle = np.degrees(np.arctan2(xy[:, 1], xy[:, 0]))
+    order = np.argsort(angle, kind="stable")
+    ring = angle[order]
+    gaps = np.diff(np.concatenate([ring, ring[:1] + 360.0]))  # gap after each sorted ray
+    widest = int(np.argmax(gaps))
+    if 360.0 - gaps[widest] > FAN_MAX_DEGREES:
+        return none
+    return np.array([order[(widest + 1) % len(order)], order[widest]], dtype=np.int64)
+
+
 @njit()
 def _nonzero(d: float) -> float:
     """``d`` pushed away from 0 to at least ±1e-12 (sign kept)."""
@@ -185,6 +210,7 @@ def _cast_env(
     walls_kind: int,
     walls: np.ndarray,
     groups: tuple,
+    fan: np.ndarray,
     scratch: tuple,
     dist: np.ndarray,
     tag: np.ndarray,
@@ -203,10 +229,27 @@ def _cast_env(
     ``groups`` = ``(members, starts)``: the rays ``members[starts[g]:starts[g + 1]]`` share one
     horizontal direction (to rounding; see :func:`ray_groups`), so a trunk whose line test
     fails for the group's first ray, with a margin far above rounding, fails for all of them
-    and they are skipped together."""
+    and they are skipped together.
+
+    ``fan`` = ``(first, last)`` (:func:`ray_fan`; ``first < 0``: none): every ray's horizontal
+    direction lies in the arc from ray ``first`` counter-clockwise to ray ``last`` (under
+    180 degrees), so a ray's horizontal half-line, and with it any hit, stays in that convex
+    cone; a trunk whose circle lies wholly outside one of its two half-planes (beyond the
+    radius and the group margin) is a sure miss for every ray and is not gathered."""
     near, lines, box_live, sph_live = scratch
     members, starts = groups
     ox, oy, oz = origins[i, 0], origins[i, 1], origins[i, 2]
+    n_rays = directions.shape[0]
+    for j in range(n_rays):
+        dx, dy = directions[j, 0], directions[j, 1]
+        aa = max(dx * dx + dy * dy, EPS)
+        inv = 1.0 / math.sqrt(aa)
+        lines[0, j], lines[1, j], lines[2, j] = dy * inv, dx * -inv, aa
+        dist[j] = math.inf
+    # the fan's edges as lines: n . (origin - axis) is the axis' offset to the left of each
+    edged = fan[0] >= 0
+    lo, hi = max(fan[0], 0), max(fan[1], 0)
+    lo0, lo1, hi0, hi1 = lines[0, lo], lines[1, lo], lines[0, hi], lines[1, hi]
     live = 0
     for k in range(cyl.shape[1]):
         c0, c1, c2, c3 = cyl[i, k, 0], cyl[i, k, 1], cyl[i, k, 2], cyl[i, k, 3]
@@ -215,9 +258,11 @@ def _cast_env(
         ez = max(oz - ground - c3, 0.0)
         rho = max(rho, 0.0)
         gap = math.sqrt(rho * rho + ez * ez)
+        reach = c2 + GROUP_MARGIN * (abs(ex) + abs(ey) + 1.0)
+        ahead = (not lo0 * ex + lo1 * ey < -reach) & (not hi0 * ex + hi1 * ey > reach)
         # branch-free: always write slot `live`, keep it only when the cylinder is live
         near[0, live], near[1, live], near[2, live], near[3, live] = ex, ey, c2, ground + c3
-        live += 1 if cyl_mask[i, k] and gap <= max_length else 0
+        live += 1 if cyl_mask[i, k] and gap <= max_length and (ahead or not edged) else 0
     for k in range(box.shape[1]):
         q0, q1, q2 = box_excess(ox, oy, oz, box[i, k])
         q0, q1, q2 = max(q0, 0.0), max(q1, 0.0), max(q2, 0.0)
@@ -226,13 +271,6 @@ def _cast_env(
         px, py, pz = ox - sph[i, k, 0], oy - sph[i, k, 1], oz - sph[i, k, 2]
         gap = math.sqrt(px * px + py * py + pz * pz) - sph[i, k, 3]
         sph_live[k] = sph_mask[i, k] and gap <= max_length
-    n_rays = directions.shape[0]
-    for j in range(n_rays):
-        dx, dy = directions[j, 0], directions[j, 1]
-        aa = max(dx * dx + dy * dy, EPS)
-        inv = 1.0 / math.sqrt(aa)
-        lines[0, j], lines[1, j], lines[2, j] = dy * inv, dx * -inv, aa
-        dist[j] = math.inf
     for k in range(live):
         rx, ry, radius, top = near[0, k], near[1, k], near[2, k], near[3, k]
         # From outside the trunk's circle, a trunk behind the ray (``b = r.d > 0``) is a miss
@@ -252,6 +290,12 @@ def _cast_env(
                 dx, dy, dz = directions[j, 0], directions[j, 1], directions[j, 2]
                 t = _cylinder_t(rx, ry, oz, dx, dy, dz, lines[2, j], radius, top, ground)
                 dist[j] = min(dist[j], t)
+    wall_x0 = wall_x1 = wall_y0 = wall_y1 = 0.0  # a box world's walls: distances inside
+    walled = False  # inside a box world (outside, the walls are at 0: never skipped)
+    if walls_kind == WALLS_BOX:
+        wall_x0, wall_x1 = ox - walls[0], walls[1] - ox
+        wall_y0, wall_y1 = oy - walls[2], walls[3] - oy
+        walled = wall_x0 >= 0 and wall_x1 >= 0 and wall_y0 >= 0 and wall_y1 >= 0
     for j in range(n_rays):
         dx, dy, dz = directions[j, 0], directions[j, 1], directions[j, 2]
         # ground: the solid half-space below z = ground
@@ -283,9 +327,19 @@ def _cast_env(
             if t < best:
                 best, code = t, TAG_BOUNDARY
         if walls_kind != WALLS_NONE:
-            t = _walls_t(ox, oy, dx, dy, walls_kind, walls)
-            if t < best:
-                best, code = t, TAG_BOUNDARY
+            # a box's walls are at least the distance to the nearer wall ahead along x and y
+            # divided by max(|dx|, |dy|) away: beyond the best so far (or the ray length)
+            # they cannot change the reading, and their divisions are skipped
+            far = False
+            if walled:
+                bx = wall_x1 if math.copysign(1.0, dx) > 0 else wall_x0
+                by = wall_y1 if math.copysign(1.0, dy) > 0 else wall_y0
+                scale = max(max(abs(dx), abs(dy)), EPS)
+                far = min(bx, by) * (1.0 - 1e-9) > min(best, max_length) * scale
+            if not far:
+                t = _walls_t(ox, oy, dx, dy, walls_kind, walls)
+                if t < best:
+                    best, code = t, TAG_BOUNDARY
         if best > max_length:
             best, code = max_length, TAG_NONE
         dist[j] = best
@@ -306,14 +360,14 @@ def cast_scratch(n_rays: int, cyl: np.ndarray, box: np.ndarray, sph: np.ndarray)
 @njit()
 def _cast_serial(
     origins, directions, max_length, ground, cyl, cyl_mask, box, box_mask, sph, sph_mask,
-    target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups, dist, tag,
+    target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups, fan, dist, tag,
 ):  # fmt: skip
     scratch = cast_scratch(directions.shape[1], cyl, box, sph)
     for i in range(origins.shape[0]):
         _cast_env(
             i, origins, directions[i], max_length, ground, cyl, cyl_mask, box, box_mask, sph,
             sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups,
-            scratch, dist[i], tag[i],
+            fan, scratch, dist[i], tag[i],
         )  # fmt: skip
 
 
@@ -324,14 +378,14 @@ _cast_env_call = njit()(getattr(_cast_env, "py_func", _cast_env))
 @njit(parallel=True)
 def _cast_parallel(
     origins, directions, max_length, ground, cyl, cyl_mask, box, box_mask, sph, sph_mask,
-    target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups, dist, tag,
+    target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups, fan, dist, tag,
 ):  # fmt: skip
     for i in prange(origins.shape[0]):
         scratch = cast_scratch(directions.shape[1], cyl, box, sph)
         _cast_env_call(
             i, origins, directions[i], max_length, ground, cyl, cyl_mask, box, box_mask, sph,
             sph_mask, target, target_radius, ceiling, has_ceiling, walls_kind, walls, groups,
-            scratch, dist[i], tag[i],
+            fan, scratch, dist[i], tag[i],
         )  # fmt: skip
 
 
@@ -370,7 +424,7 @@ def cast_rays(
         _f64(cyl), _bool(cyl_mask), _f64(box), _bool(box_mask), _f64(sph), _bool(sph_mask),
         _f64(np.broadcast_to(target, (n, 3))), float(target_radius),
         0.0 if ceiling is None else float(ceiling), ceiling is not None,
-        walls[0], _f64(walls[1]), ray_groups(None, r), dist, tag,
+        walls[0], _f64(walls[1]), ray_groups(None, r), ray_fan(None), dist, tag,
     )  # fmt: skip
     return dist, tag
 
@@ -448,5 +502,6 @@ __all__ = [
     "WALLS_NONE",
     "cast_rays",
     "obstacle_clearance",
+    "ray_fan",
     "ray_groups",
 ]

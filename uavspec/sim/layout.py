@@ -181,16 +181,25 @@ def _random_trees_compiled(
     fixed: ObstacleArrays,
 ) -> tuple[np.ndarray, np.ndarray]:
     """:func:`_random_trees` after the count draw: every slot's candidates (x, y, radius,
-    height; (K, n, M) each) in one generator call, the constraints that ignore earlier trees in
+    height; (K, n, M) each) in one generator call (or, in a box world without fixed
+    obstacles, only those read, :func:`_layout_kernel.place_trees_drawn`), the constraints that ignore earlier trees in
     numpy where they need more than comparisons, the slot-by-slot accept/reject in
     :func:`_layout_kernel.place_trees`."""
-    u = rng.random((cfg.count_range[1], 4, count.shape[0], CANDIDATES))
+    shape = (cfg.count_range[1], 4, count.shape[0], CANDIDATES)
     rx, ry = _region(cfg, world)
     walls = (world.x, world.y) if world.shape == "box" else ((0.0, 0.0), (0.0, 0.0))
     bounds = np.array([rx, ry, cfg.radius, cfg.height, *walls], dtype=np.float64)
-    args = (u, bounds, count, keep_out, cfg.min_spacing, cfg.keep_out)
     n_fixed = fixed.cylinders.shape[1] + fixed.boxes.shape[1] + fixed.spheres.shape[1]
     if world.shape == "box" and not n_fixed:  # walls checked in the kernel
+        # the same draws generated as read, the unread ones skipped (a PCG64 generator)
+        drawn = _layout_kernel.place_trees_drawn(
+            rng, shape, bounds, count, keep_out, cfg.min_spacing, cfg.keep_out
+        )
+        if drawn is not None:
+            return drawn
+    u = rng.random(shape)
+    args = (u, bounds, count, keep_out, cfg.min_spacing, cfg.keep_out)
+    if world.shape == "box" and not n_fixed:
         return _layout_kernel.place_trees(*args)
     if _in_disc(cfg, world):
         rho = world.radius * np.sqrt(u[:, 0])

@@ -242,12 +242,20 @@ class BatchedSim:
                 return self._reset(mask)
         return self._reset(mask)
 
-    def _reset(self, mask: np.ndarray | None) -> np.ndarray:
+    def reset_rows(self, mask: np.ndarray) -> np.ndarray:
+        """:meth:`reset` of the envs where ``mask`` (N,) is true, returning their observations
+        alone: (M, size), ``reset(mask)[mask]`` without building the other rows."""
+        if self.backend is not None:
+            with _jit.backend_scope(self.backend):
+                return self._reset(mask, rows_only=True)
+        return self._reset(mask, rows_only=True)
+
+    def _reset(self, mask: np.ndarray | None, rows_only: bool = False) -> np.ndarray:
         mask = np.ones(self.num_envs, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
         m = int(np.count_nonzero(mask))
         if m or self.world_state is None:
             self._reset_rows(mask, m)
-        return self._observe(reset_mask=mask)
+        return self._observe(reset_mask=mask, rows_only=rows_only)
 
     def _reset_rows(self, mask: np.ndarray, m: int) -> None:
         """New draws, then :func:`~uavspec.sim.world.initial`, for the ``m`` envs of ``mask``."""
@@ -365,8 +373,9 @@ class BatchedSim:
             raise RuntimeError("call reset() before reading the frame")
         return self.frame
 
-    def _observe(self, reset_mask: np.ndarray | None) -> np.ndarray:
-        """Read the sensors: of the frame just stepped to, or after a reset of ``reset_mask``."""
+    def _observe(self, reset_mask: np.ndarray | None, rows_only: bool = False) -> np.ndarray:
+        """Read the sensors: of the frame just stepped to, or after a reset of ``reset_mask``
+        (with ``rows_only``, the observations of the reset envs alone)."""
         if reset_mask is None:
             obs = self.pipeline.observe(self.current_frame)
         else:
@@ -376,9 +385,11 @@ class BatchedSim:
                 self.frame = frames_of(self.world, state)[0]
             else:  # the last frame is the state's but in the reset envs: derive those only
                 self.frame = frames_of(self.world, state, (before,), reset_mask)[0]
-            obs = self.pipeline.reset(self.frame, reset_mask)
+            obs = self.pipeline.reset(self.frame, reset_mask, rows_only)
         weights = self.rewards.observed_weights()
         if weights is not None:
+            if rows_only and reset_mask is not None:
+                weights = weights[reset_mask]
             obs = np.concatenate([obs, weights.astype(np.float32)], axis=1)
         return obs
 

@@ -104,8 +104,7 @@ class UavVectorEnv(VectorEnv):
         obs = result.observation
         terms, vector = result.reward_terms, result.reward_vector  # fresh arrays every step
         if any_pending:  # NEXT_STEP: these envs start over instead of stepping
-            obs = obs.copy()
-            obs[pending] = self.sim.reset(pending)[pending]
+            obs[pending] = self.sim.reset_rows(pending)  # their rows alone, into obs
             reward, terminated, truncated = reward.copy(), terminated.copy(), truncated.copy()
             reward[pending], terminated[pending], truncated[pending] = 0.0, False, False
             self._return[pending], self._length[pending] = 0.0, 0
@@ -145,8 +144,7 @@ class UavVectorEnv(VectorEnv):
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
             infos["final_obs"] = obs.copy()
             infos["_final_obs"] = done
-            obs = obs.copy()
-            obs[done] = self.sim.reset(done)[done]
+            obs[done] = self.sim.reset_rows(done)
             self._needs_reset[:] = False
         else:
             self._needs_reset = done

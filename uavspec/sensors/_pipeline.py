@@ -159,9 +159,10 @@ class ObservationPipeline:
     def _assemble(self) -> np.ndarray:
         return self._buffer.copy()  # the histories side by side, in the observation's layout
 
-    def reset(self, frame: Frame, mask: np.ndarray) -> np.ndarray:
+    def reset(self, frame: Frame, mask: np.ndarray, rows_only: bool = False) -> np.ndarray:
         """Fill the whole history of the envs where ``mask`` (N,) is true with their current
-        reading; return the (N, size) observation (other envs keep their history)."""
+        reading; return the (N, size) observation (other envs keep their history), or with
+        ``rows_only`` the (M, size) observation of those envs alone (``[mask]`` of it)."""
         mask = np.asarray(mask, dtype=bool)
         rows = None if mask.all() else mask.nonzero()[0]
         sub = None if rows is None or not rows.size else take_frame(frame, rows)
@@ -171,7 +172,7 @@ class ObservationPipeline:
                 hist[:] = x[:, None, :]
             elif rows.size:
                 hist[rows] = x[:, None, :]
-        return self._assemble()
+        return self._buffer[mask] if rows_only else self._assemble()
 
     def observe(self, frame: Frame) -> np.ndarray:
         """Take a reading of every env, push it into the history; (N, size) float32."""

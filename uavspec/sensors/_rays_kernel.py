@@ -57,15 +57,18 @@ def _encode_env(
     """Row ``i`` of ``out`` (N, R * (T + 2)) float32 from the casts' ``dist`` and ``tag`` (R,)."""
     t = codes.shape[0]
     width = t + 2
-    for j in range(tag.shape[0]):
+    row = out[i]
+    for j in range(tag.shape[0]):  # branch-free: the tags of neighbouring rays vary
         base = j * width
-        seen = False
+        code = tag[j]
+        seen = 0.0
         for k in range(t):
-            hit = tag[j] == codes[k]
-            out[i, base + k] = 1.0 if hit else 0.0
-            seen = seen or hit
-        out[i, base + t] = 0.0 if seen else 1.0
-        out[i, base + t + 1] = dist[j] / max_length if seen else 1.0
+            hit = 1.0 if code == codes[k] else 0.0
+            row[base + k] = hit
+            seen += hit
+        ratio = dist[j] / max_length  # kept for a hit only (a miss reads 1)
+        row[base + t] = 1.0 if seen == 0.0 else 0.0
+        row[base + t + 1] = 1.0 if seen == 0.0 else ratio
 
 
 @njit()

@@ -108,15 +108,16 @@ def _detect_rows(
     for i in range(start, stop):
         for k in range(n_seg):
             hit[k] = False
+        lo0, lo1, lo2 = path[0, i, 0], path[0, i, 1], path[0, i, 2]  # the path's bounding box
+        hi0, hi1, hi2 = lo0, lo1, lo2
+        for k in range(1, n_seg + 1):
+            lo0, lo1 = min(lo0, path[k, i, 0]), min(lo1, path[k, i, 1])
+            lo2 = min(lo2, path[k, i, 2])
+            hi0, hi1 = max(hi0, path[k, i, 0]), max(hi1, path[k, i, 1])
+            hi2 = max(hi2, path[k, i, 2])
         # the swept contact: the tests and culls of _sweep_kernel._env_contact (the trunks'
         # cull on scalars, before any array view is taken)
         if contact_on:
-            lo0, lo1, lo2 = path[0, i, 0], path[0, i, 1], path[0, i, 2]
-            hi0, hi1 = lo0, lo1
-            for k in range(1, n_seg + 1):
-                lo0, lo1 = min(lo0, path[k, i, 0]), min(lo1, path[k, i, 1])
-                lo2 = min(lo2, path[k, i, 2])
-                hi0, hi1 = max(hi0, path[k, i, 0]), max(hi1, path[k, i, 1])
             near = 0  # first the cull alone, branch-free (it vectorises): most envs pass none
             for j in range(cyl.shape[1]):
                 c0, c1, c2, c3 = cyl[i, j, 0], cyl[i, j, 1], cyl[i, j, 2], cyl[i, j, 3]
@@ -168,11 +169,20 @@ def _detect_rows(
                         hit[k] = True
         # the first segment with an event: first_events' tests, in its order
         c0, c1, c2 = target[i, 0], target[i, 1], target[i, 2]
+        # a target farther than its radius (and a rounding margin) from the path's bounding
+        # box on some axis is missed by every segment: its closest points lie in the box
+        reach = target_radius + 1e-9 * (
+            1.0 + abs(c0) + abs(c1) + abs(c2) + abs(lo0) + abs(hi0) + abs(lo1) + abs(hi1)
+            + abs(lo2) + abs(hi2)
+        )  # fmt: skip
+        aimed = (not c0 + reach < lo0) & (not c0 - reach > hi0)
+        aimed &= (not c1 + reach < lo1) & (not c1 - reach > hi1)
+        aimed &= (not c2 + reach < lo2) & (not c2 - reach > hi2)
         a0, a1, a2 = path[0, i, 0], path[0, i, 1], path[0, i, 2]
         out[0, i], out[1, i], out[2, i], out[3, i] = False, False, False, False
         for k in range(n_seg):
             b0, b1, b2 = path[k + 1, i, 0], path[k + 1, i, 1], path[k + 1, i, 2]
-            reached = _target_hit(a0, a1, a2, b0, b1, b2, c0, c1, c2, target_radius)
+            reached = aimed and _target_hit(a0, a1, a2, b0, b1, b2, c0, c1, c2, target_radius)
             low = crash_ground and b2 - r <= ground
             if box_world:
                 left = b0 < w0 or b0 > w1 or b1 < w2 or b1 > w3

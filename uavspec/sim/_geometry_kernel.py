@@ -5,8 +5,10 @@ obstacle: an obstacle is examined by a ray only when it is live (masked in and w
 length of the origin) and the reference's pre-test passes (the ray's horizontal line within
 the trunk radius for cylinders, the bounding sphere for boxes, a real root for spheres). Boxes
 are (centre, half extents, cos yaw, sin yaw), tested in their own frame as in the reference.
-Two more culls skip only sure misses: a trunk behind a ray cast from outside it, and the line
-test of a whole group of rays that share one horizontal direction (:func:`ray_groups`).
+More culls skip only sure misses: a trunk behind a ray cast from outside it, the line test of
+a whole group of rays that share one horizontal direction (:func:`ray_groups`), every trunk
+outside the fan of the rays' horizontal directions (:func:`ray_fan`), and a box world's walls
+while they are surely farther than the nearest hit so far.
 Distances and tags agree with the reference to rounding (~1e-12; ``sqrt(x² + y²)`` stands for
 numpy's ``hypot``, ~1 ulp apart at these scales); each env is computed from its own row, so
 results do not depend on N.

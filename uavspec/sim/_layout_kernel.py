@@ -13,6 +13,7 @@ generator's state as it reads them and leaves the generator where the whole draw
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -259,6 +260,7 @@ def _place_trees_pcg(
     return end
 
 
+@functools.lru_cache(maxsize=256)
 def _jump(d: int, inc: int) -> tuple[int, int]:
     """``(A, C)``: ``d`` steps of the PCG64 state as one affine map (mod 2^128)."""
     a, c, mult, plus = 1, 0, _PCG_MULT, inc

@@ -23,7 +23,9 @@ Without numba installed the numpy reference runs.
 
 Kernels are compiled on first use and cached on disk (``cache=True``), so only the first run
 after an install or an edit pays the compile time (seconds; the quadrotor step, compiled once
-per control mode used, up to half a minute each).
+per control mode used, up to half a minute each). The cache folder is named by the kernels'
+sources (:mod:`uavspec.sim._kernel_cache`): an edit to a module a kernel calls or reads a
+constant of recompiles it, where numba alone would load it stale.
 
 Threads: kernels run on the calling thread unless ``UAVSPEC_SIM_THREADS`` (or
 :func:`set_threads`) asks for more; then batches of at least ``PARALLEL_MIN_ENVS`` envs are
@@ -35,6 +37,7 @@ each parallel call into a wait of a scheduler tick (milliseconds).
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import threading
@@ -157,16 +160,38 @@ def njit(
     def wrap(fn: Callable[..., Any]) -> Callable[..., Any]:
         if numba is None:  # pragma: no cover
             return fn
-        return numba.njit(
+        compile = numba.njit(
             cache=True,
             fastmath=False,
             parallel=parallel,
             nogil=True,
             error_model="numpy",
             inline="always" if inline else "never",
-        )(fn)
+        )
+        with _kernel_cache_dir():  # numba picks a function's cache folder as it decorates
+            return compile(fn)
 
     return wrap
+
+
+@functools.cache
+def _kernel_cache() -> str:
+    from uavspec.sim._kernel_cache import cache_dir
+
+    return cache_dir(numba.config.CACHE_DIR or None)
+
+
+@contextmanager
+def _kernel_cache_dir() -> Iterator[None]:
+    """numba's cache folder set to this package's (:mod:`uavspec.sim._kernel_cache`) for a
+    block, so that other libraries' cached functions keep theirs."""
+    config = numba.config
+    before = config.CACHE_DIR
+    config.CACHE_DIR = _kernel_cache()
+    try:
+        yield
+    finally:
+        config.CACHE_DIR = before
 
 
 prange: Callable[..., Any] = range if numba is None else numba.prange

@@ -178,14 +178,15 @@ def njit(
 def _kernel_cache() -> str:
     from uavspec.sim._kernel_cache import cache_dir
 
-    return cache_dir(numba.config.CACHE_DIR or None)
+    config: Any = numba.config
+    return cache_dir(config.CACHE_DIR or None)
 
 
 @contextmanager
 def _kernel_cache_dir() -> Iterator[None]:
     """numba's cache folder set to this package's (:mod:`uavspec.sim._kernel_cache`) for a
     block, so that other libraries' cached functions keep theirs."""
-    config = numba.config
+    config: Any = numba.config
     before = config.CACHE_DIR
     config.CACHE_DIR = _kernel_cache()
     try:

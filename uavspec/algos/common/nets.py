@@ -54,6 +54,15 @@ def mlp(
     return nn.Sequential(*layers)
 
 
+def run_layers(net: nn.Sequential, x: torch.Tensor) -> torch.Tensor:
+    """``net(x)``, each layer's ``forward`` called directly: the same ops without
+    ``Module.__call__``'s hook dispatch per layer (a few microseconds each, most of a small
+    MLP's forward at rollout batch sizes). The nets of :func:`mlp` carry no hooks."""
+    for layer in net:
+        x = layer.forward(x)
+    return x
+
+
 class Actor(nn.Module):
     """An actor: ``act(obs (B, D), deterministic, generator) -> actions (B, A) in [-1, 1]``."""
 
@@ -92,7 +101,7 @@ class GaussianActor(Actor):
 
     def forward(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """(mean, log_std), both (B, A)."""
-        mean = self.mean(obs)
+        mean = run_layers(self.mean, obs)
         return mean, self.log_std.expand_as(mean)
 
     def act(
@@ -261,7 +270,7 @@ class ValueCritic(nn.Module):
         self.v = mlp(obs_size, hidden, 1, activation, generator=generator, out_gain=1.0)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.v(obs).squeeze(-1)
+        return run_layers(self.v, obs).squeeze(-1)
 
 
 class QCritic(nn.Module):

@@ -20,6 +20,10 @@ class RunningMeanStd:
             b_mean = np.add.reduce(batch, axis=0) / b_count
             centred = batch - b_mean
             b_var = np.add.reduce(centred * centred, axis=0) / b_count
+        elif batch.dtype == np.float64:  # what .mean() and .var() compute, without their
+            b_mean = np.add.reduce(batch) / b_count  # Python-level wrappers (float64 only)
+            centred = batch - b_mean
+            b_var = np.add.reduce(centred * centred) / b_count
         else:  # numpy's scalar means differ in the last bit for float32
             b_mean, b_var = batch.mean(axis=0), batch.var(axis=0)
         delta = b_mean - self.mean

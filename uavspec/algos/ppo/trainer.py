@@ -175,72 +175,105 @@ class Trainer(BaseTrainer):
             order, size = rows[shuffle], max(1, rows.shape[0] // c.num_minibatches)
         return [order[s : s + size] for s in range(0, order.shape[0] - size + 1, size)]
 
-    def _ratio_stats(
-        self, ratio: torch.Tensor, logratio: torch.Tensor, adv: torch.Tensor
-    ) -> dict[str, torch.Tensor]:
-        """A minibatch's approximate KL (CleanRL's ``(r - 1) - log r``), clip fraction and
-        dual-clip fraction, from the ratios and advantages its loss used."""
-        c = self.config
-        return {
-            "losses/approx_kl": ((ratio - 1) - logratio).mean(),
-            "losses/clipfrac": ((ratio - 1.0).abs() > c.clip_coef).float().mean(),
-            "losses/dual_clip_fraction": dual_clip_active(ratio, adv, c.dual_clip).float().mean(),
-        }
-
     def update(self, advantages: np.ndarray, returns: np.ndarray) -> dict[str, float]:
         """``update_epochs`` passes of shuffled minibatches over the flattened batch (its valid
-        samples: a game's dead agents' rows are left out)."""
+        samples: a game's dead agents' rows are left out).
+
+        The per-minibatch metrics stay on the device, one stacked row per minibatch, and are
+        read once at the end; their sums are then taken in float32, minibatch by minibatch,
+        as the running device scalars would (the same bits, one read instead of many)."""
         c, b = self.config, self.buffer
         obs = self.tensor(b.obs.reshape(-1, self.obs_size))
         actions = self.tensor(b.actions.reshape(-1, self.act_size))
-        old_logprobs = self.tensor(b.logprobs.reshape(-1))
-        old_values = self.tensor(b.values.reshape(-1))
-        adv_all = self.tensor(advantages.reshape(-1))
-        ret_all = self.tensor(returns.reshape(-1))
-        sums: dict[str, torch.Tensor] = {}
-        count = 0
-        approx_kl = torch.zeros(())
+        # (4, B): old log-probs, old values, advantages, returns; one gather per minibatch
+        columns = np.stack(
+            [
+                b.logprobs.reshape(-1),
+                b.values.reshape(-1),
+                advantages.reshape(-1),
+                returns.reshape(-1),
+            ]
+        )
+        per_sample = self.tensor(columns)
+        params = [*self.actor.parameters(), *self.critic.parameters()]
+        clip_v = c.clip_coef if c.clip_vloss else None
+        zero = torch.zeros((), device=self.device)
+        rows: list[torch.Tensor] = []  # per minibatch: METRIC_NAMES, then its unordinary count
         policy_losses: list[torch.Tensor] = []
+        last_epoch_start, seen = 0, 0
         for _ in range(c.update_epochs):
-            unordinary, seen = torch.zeros((), device=self.device), 0
+            last_epoch_start, seen = len(rows), 0
+            approx_kl = zero
             for mb in self._minibatches():
-                mean, log_std = self.actor(obs[mb])
-                logratio = gaussian_log_prob(actions[mb], mean, log_std) - old_logprobs[mb]
+                mb_obs = obs[mb]
+                old_logprobs, old_values, adv, ret = per_sample[:, mb]
+                mean, log_std = self.actor(mb_obs)
+                logratio = gaussian_log_prob(actions[mb], mean, log_std) - old_logprobs
                 ratio = logratio.exp()
-                adv = adv_all[mb]
                 if c.norm_adv:
                     adv = (adv - adv.mean()) / (adv.std() + 1e-8)
                 pg_loss = ppo_policy_loss(ratio, adv, c.clip_coef, c.dual_clip).mean()
-                values = self.critic(obs[mb])
-                clip_v = c.clip_coef if c.clip_vloss else None
-                v_loss = ppo_value_loss(values, old_values[mb], ret_all[mb], clip_v)
+                values = self.critic(mb_obs)
+                v_loss = ppo_value_loss(values, old_values, ret, clip_v)
                 entropy = gaussian_entropy(log_std).mean()
                 loss = pg_loss - c.ent_coef * entropy + c.vf_coef * v_loss
                 self.optimizer.zero_grad()
                 loss.backward()
-                nn.utils.clip_grad_norm_(
-                    [*self.actor.parameters(), *self.critic.parameters()], c.max_grad_norm
-                )
+                nn.utils.clip_grad_norm_(params, c.max_grad_norm)
                 self.optimizer.step()
-                stats = self._ratio_stats(ratio.detach(), logratio.detach(), adv)
-                approx_kl = stats["losses/approx_kl"]
-                unordinary += unordinary_samples(ratio.detach(), adv, c.clip_coef).sum()
+                ratio, logratio = ratio.detach(), logratio.detach()
+                approx_kl = ((ratio - 1) - logratio).mean()
+                clipfrac = ((ratio - 1.0).abs() > c.clip_coef).float().mean()
+                if c.dual_clip is None:
+                    dual = zero  # dual_clip_active is all False: its mean is 0
+                else:
+                    dual = dual_clip_active(ratio, adv, c.dual_clip).float().mean()
+                unordinary = unordinary_samples(ratio, adv, c.clip_coef).sum()
+                pg_loss = pg_loss.detach()
+                policy_losses.append(pg_loss)
+                rows.append(
+                    torch.stack(
+                        [
+                            pg_loss,
+                            v_loss.detach(),
+                            entropy.detach(),
+                            approx_kl,
+                            clipfrac,
+                            dual,
+                            unordinary.to(zero.dtype),
+                        ]
+                    )
+                )
                 seen += int(mb.shape[0])
-                policy_losses.append(pg_loss.detach())
-                step_metrics = {
-                    "losses/policy_loss": pg_loss.detach(),
-                    "losses/value_loss": v_loss.detach(),
-                    "losses/entropy": entropy.detach(),
-                    **stats,
-                }
-                for name, value in step_metrics.items():
-                    sums[name] = sums.get(name, torch.zeros((), device=self.device)) + value
-                count += 1
             if c.target_kl is not None and float(approx_kl) > c.target_kl:
                 break
-        metrics = {name: float(total) / count for name, total in sums.items()}
-        self.last_diversity = float(unordinary) / max(seen, 1)
+        table = torch.stack(rows).cpu().numpy()  # (minibatches, 7) float32, the one read
+        sums = _float32_sums(table)
+        metrics = {name: float(sums[i]) / len(rows) for i, name in enumerate(METRIC_NAMES)}
+        unordinary_total = _float32_sums(table[last_epoch_start:, len(METRIC_NAMES)])
+        self.last_diversity = float(unordinary_total) / max(seen, 1)
         metrics["losses/unordinary_fraction"] = self.last_diversity
         metrics["losses/policy_loss_var"] = float(torch.stack(policy_losses).var(correction=0))
         metrics["losses/std"] = float(self.actor.log_std.detach().exp().mean())
         return metrics
+
+
+METRIC_NAMES = (
+    "losses/policy_loss",
+    "losses/value_loss",
+    "losses/entropy",
+    "losses/approx_kl",
+    "losses/clipfrac",
+    "losses/dual_clip_fraction",
+)
+"""The per-minibatch metrics :meth:`Trainer.update` averages over an update's minibatches."""
+
+
+def _float32_sums(values: np.ndarray) -> np.ndarray:
+    """Column sums of float32 ``values`` (rows, ...) in row order, ``((0 + v_0) + v_1) + ...``,
+    each addition rounded to float32: what adding each row to a float32 zero on the device
+    gives (IEEE additions, so the same bits on any device)."""
+    total = np.zeros(values.shape[1:], dtype=np.float32)
+    for row in values:
+        total = total + row
+    return total

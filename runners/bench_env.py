@@ -244,22 +244,32 @@ def compile_time(spec: Path, cold: bool) -> dict[str, float]:
 
 
 _MEMORY_SNIPPET = """
-import json, resource, sys
+import json, sys
+def peak():  # VmHWM, the process's own high-water mark (ru_maxrss keeps the parent's over exec)
+    with open("/proc/self/status") as status:
+        return next(int(l.split()[1]) for l in status if l.startswith("VmHWM:"))
 import numpy as np, uavspec
-imported = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-n = int(sys.argv[2])
-env = uavspec.make_vec_env(sys.argv[1], n, seed=0)
-env.reset(seed=0)
-actions = np.random.default_rng(0).uniform(-1, 1, (n, env.sim.action_size)).astype(np.float32)
-for _ in range(int(sys.argv[3])):
-    env.step(actions)
-print(json.dumps({"imported": imported, "peak": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}))
+def run(n, steps):
+    env = uavspec.make_vec_env(sys.argv[1], n, seed=0)
+    env.reset(seed=0)
+    actions = np.random.default_rng(0).uniform(-1, 1, (n, env.sim.action_size))
+    for _ in range(steps):
+        env.step(actions.astype(np.float32))
+    env.close()
+run(1, 20)  # every module imported, every kernel loaded
+one = peak()
+run(int(sys.argv[2]), int(sys.argv[3]))
+print(json.dumps({"imported": one, "peak": peak()}))
 """
 
 
 def peak_memory(spec: Path, n: int, steps: int = 400) -> dict[str, float]:
-    """Peak resident memory [MiB] of a fresh process after its imports, and after it built
-    ``n`` envs of ``spec`` and stepped them ``steps`` times (resets included)."""
+    """Peak resident memory [MiB] of a fresh process after it stepped one env of ``spec``
+    (every module and kernel loaded: ``imported``), and after it built ``n`` envs and stepped
+    them ``steps`` times (resets included: ``peak``); Linux only
+    (``/proc/self/status``), nan elsewhere."""
+    if not Path("/proc/self/status").is_file():
+        return {"imported": float("nan"), "peak": float("nan")}
     out = subprocess.run(
         [sys.executable, "-c", _MEMORY_SNIPPET, str(spec), str(n), str(steps)],
         capture_output=True,
@@ -267,7 +277,7 @@ def peak_memory(spec: Path, n: int, steps: int = 400) -> dict[str, float]:
         check=True,
         cwd=ROOT,
     )
-    kib = json.loads(out.stdout.strip().splitlines()[-1])  # Linux: ru_maxrss in KiB
+    kib = json.loads(out.stdout.strip().splitlines()[-1])  # VmHWM is in KiB
     return {k: v / 1024 for k, v in kib.items()}
 
 
@@ -477,10 +487,10 @@ def _memory_section(results: dict[str, Any]) -> list[str]:
     memory = results["memory"]
     out = ["", "## Peak memory", ""]
     out += [
-        "Peak resident set size (`ru_maxrss`) of a fresh process: after importing numpy and "
-        "uavspec, then after building N envs and stepping them 400 times with random actions "
-        "(resets included); the difference is what the envs, their buffers and the compiled "
-        "kernels add.",
+        "Peak resident set size (`VmHWM`) of a fresh process: after it stepped one env (every "
+        "module imported and every kernel loaded), then after it built N envs and stepped "
+        "them 400 times with random actions (resets included); in brackets the difference, "
+        "what the N envs and their buffers add.",
         "",
         "| case | " + " | ".join(f"N = {n}" for n in MEMORY_SIZES) + " |",
         "|---|" + "---:|" * len(MEMORY_SIZES),

@@ -450,6 +450,10 @@ def _reading(res: dict[str, Any]) -> list[str]:
             if quad["dynamics"] > quad["step"] / 2
             else "Faster quadrotor games now need less game overhead more than a faster kernel."
         ),
+        "- VMAS has no quadrotor: its discs are point masses, so the 5x target compares "
+        "like physics in the point-mass row; the quadrotor row's ratio prices 10 inner steps of "
+        "cascaded control and rigid body per decision against VMAS's discs, and is shown for "
+        "scale (its own target is the agent-step rate).",
         f"- Point masses at N = {PROFILE_N}: no part dominates; the physics kernel is "
         f"{point['dynamics'] * 1e3:.2f} ms, and the time is spread over a dozen parts of "
         "0.1-0.5 ms, each a handful of numpy calls over (N, 3) arrays per agent, and the "

@@ -11,7 +11,7 @@ alike; a rate is the median over rounds, a ratio the median of the rounds' ratio
 
 Usage (the ``bench`` extra holds VMAS and MPE2)::
 
-    python runners/bench_game.py --out reports/bench/game.md [--seconds 0.5] [--rounds 7]
+    python runners/bench_game.py --out reports/bench/game.md [--seconds 1.0] [--rounds 15]
 """
 
 from __future__ import annotations
@@ -468,9 +468,9 @@ def main(argv: list[str] | None = None) -> int:
         "--out", type=Path, default=ROOT / "reports/bench/game.md", help="Markdown report to write."
     )
     parser.add_argument(
-        "--seconds", type=float, default=0.5, help="Wall time per cell and round [s]."
+        "--seconds", type=float, default=1.0, help="Wall time per cell and round [s]."
     )
-    parser.add_argument("--rounds", type=int, default=7, help="Rounds per cell.")
+    parser.add_argument("--rounds", type=int, default=15, help="Rounds per cell.")
     parser.add_argument(
         "--sizes", type=int, nargs="+", default=[1, 64, 1024], help="Numbers of games N."
     )

@@ -20,17 +20,16 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import os
-import pickle
-import subprocess
 import sys
-import time
 from collections.abc import Iterator
 from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _identity
 
 ROOT = Path(__file__).resolve().parent.parent
 GAMES = ("specs/song2023/game_small.yaml", "specs/song2023/game_full.yaml")
@@ -74,51 +73,23 @@ def play(game_path: str, n: int, steps: int, seed: int) -> Iterator[dict[str, An
             yield _record(env, obs, {})
 
 
-def _same(a: Any, b: Any) -> bool:
-    """Equal arrays, and the same bytes of the same dtype and shape."""
-    a, b = np.asarray(a), np.asarray(b)
-    same_bytes = a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
-    return same_bytes and bool(np.array_equal(a, b))
+def runs(args: argparse.Namespace) -> Iterator[tuple[str, Iterator[dict[str, Any]]]]:
+    """Every (game, N) of ``args``, named, with its records."""
+    for game in args.games:
+        for n in args.num_envs:
+            yield f"{game} N={n}", play(game, n, args.steps, args.seed)
 
 
 def emit(args: argparse.Namespace) -> None:
     """The reference side: stream the records of every (game, N) to stdout."""
-    import uavspec
-
-    out = sys.stdout.buffer
-    pickle.dump({"uavspec": uavspec.__file__}, out)
-    for game in args.games:
-        for n in args.num_envs:
-            for rec in play(game, n, args.steps, args.seed):
-                pickle.dump(rec, out, protocol=pickle.HIGHEST_PROTOCOL)
-    out.flush()
+    _identity.emit(runs(args))
 
 
 def compare(args: argparse.Namespace) -> int:
     """Run the reference, replay here, compare every record; 0 when all are identical."""
-    import uavspec
-
-    env = {**os.environ, "PYTHONPATH": str(Path(args.reference).resolve())}
     cmd = [sys.executable, __file__, "--emit", "--steps", str(args.steps), "--seed", str(args.seed)]
     cmd += ["--num-envs", *map(str, args.num_envs), "--games", *args.games]
-    ref = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=env, cwd=args.reference)
-    assert ref.stdout is not None
-    head = pickle.load(ref.stdout)
-    print(f"reference: {head['uavspec']}\nthis:      {uavspec.__file__}")
-    for game in args.games:
-        for n in args.num_envs:
-            started, count, arrays = time.perf_counter(), 0, 0
-            for step, mine in enumerate(play(game, n, args.steps, args.seed)):
-                theirs = pickle.load(ref.stdout)
-                differ = [k for k in theirs if k not in mine or not _same(mine[k], theirs[k])]
-                if differ or sorted(theirs) != sorted(mine):
-                    print(f"{game} N={n} record {step}: differs in {differ or 'its keys'}")
-                    ref.kill()
-                    return 1
-                count, arrays = count + 1, arrays + len(theirs)
-            wall = time.perf_counter() - started
-            print(f"{game} N={n}: {count} records, {arrays} arrays identical ({wall:.1f} s)")
-    return ref.wait()
+    return _identity.compare(cmd, args.reference, runs(args))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -25,16 +25,16 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import os
 import pickle
-import subprocess
 import sys
-import time
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _identity
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = (
@@ -149,53 +149,15 @@ def runs(args: argparse.Namespace) -> Iterator[tuple[str, Iterator[dict[str, Any
                 yield f"{spec} game N={n}", play_game(spec, n, args.steps, args.seed)
 
 
-def _same(a: Any, b: Any) -> bool:
-    """Equal arrays, and the same bytes of the same dtype and shape (object arrays: items)."""
-    if isinstance(a, bytes) or isinstance(b, bytes):
-        return a == b
-    a, b = np.asarray(a), np.asarray(b)
-    if a.dtype != b.dtype or a.shape != b.shape:
-        return False
-    if a.dtype == object:
-        return a.tolist() == b.tolist()
-    return a.tobytes() == b.tobytes() and bool(np.array_equal(a, b, equal_nan=a.dtype.kind == "f"))
-
-
 def emit(args: argparse.Namespace) -> None:
-    import uavspec
-
-    out = sys.stdout.buffer
-    pickle.dump({"uavspec": uavspec.__file__}, out)
-    for _, records in runs(args):
-        for rec in records:
-            pickle.dump(rec, out, protocol=pickle.HIGHEST_PROTOCOL)
-    out.flush()
+    _identity.emit(runs(args))
 
 
 def compare(args: argparse.Namespace) -> int:
-    import uavspec
-
-    env = {**os.environ, "PYTHONPATH": str(Path(args.reference).resolve())}
     cmd = [sys.executable, __file__, "--emit", "--steps", str(args.steps), "--seed", str(args.seed)]
     cmd += ["--num-envs", *map(str, args.num_envs), "--specs", *args.specs]
     cmd += ["--game"] if args.game else []
-    ref = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=env, cwd=args.reference)
-    assert ref.stdout is not None
-    head = pickle.load(ref.stdout)
-    print(f"reference: {head['uavspec']}\nthis:      {uavspec.__file__}", flush=True)
-    for name, records in runs(args):
-        started, count, arrays = time.perf_counter(), 0, 0
-        for step, mine in enumerate(records):
-            theirs = pickle.load(ref.stdout)
-            differ = [k for k in theirs if k not in mine or not _same(mine[k], theirs[k])]
-            if differ or sorted(theirs) != sorted(mine):
-                print(f"{name} record {step}: differs in {differ or 'its keys'}")
-                ref.kill()
-                return 1
-            count, arrays = count + 1, arrays + len(theirs)
-        wall = time.perf_counter() - started
-        print(f"{name}: {count} records, {arrays} arrays identical ({wall:.1f} s)", flush=True)
-    return ref.wait()
+    return _identity.compare(cmd, args.reference, runs(args))
 
 
 def main(argv: list[str] | None = None) -> int:

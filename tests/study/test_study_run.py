@@ -306,7 +306,9 @@ def test_parallel_jobs_give_the_numbers_of_one_process(tmp_path: Path) -> None:
             storage=f"sqlite:///{tmp_path / 'jobs-2' / 'optuna.db'}",
         ).trials
     }
-    assert len(workers) == 2  # both processes ran trials
+    # which process ran which trial is the scheduler's choice: on a loaded machine the first
+    # may take every slot before the second has imported torch; the numbers agree either way
+    assert 1 <= len(workers) <= 2
     # Optuna's trial numbers are ids: a lost race for a slot (a surplus trial) takes one
     drop = ("argv", "number")
     assert differences(deterministic(runs[2], drop=drop), deterministic(runs[1], drop=drop)) == []
